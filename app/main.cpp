@@ -1,0 +1,44 @@
+// fala — speech-synchronized 3D talking head for Brazilian Portuguese and its
+// audiovisual intelligibility-experiment platform. This file only parses the
+// command line, runs one subcommand and maps errors to exit codes.
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "commands/registry.h"
+#include "fala/core/error.h"
+#include "fala/core/version.h"
+
+int main(int argc, char** argv) {
+  using namespace fala;
+  CLI::App app{"fala: a Brazilian Portuguese talking head (De Martino & Violaro) and the\n"
+               "audiovisual intelligibility experiment that evaluates it.",
+               "fala"};
+  app.require_subcommand(1);
+  app.set_version_flag("-V,--version", versionLine());
+  auto& commands = cli::Registry::all();
+  std::sort(commands.begin(), commands.end());
+  for (const auto& entry : commands) entry.second(app);
+
+  if (argc < 2) {  // no subcommand: show what there is
+    std::fputs(app.help().c_str(), stderr);
+    return cli::kInputError;
+  }
+  try {
+    app.parse(argc, argv);
+    return cli::kOk;
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? cli::kOk : cli::kInputError;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "fala: error: %s\n", e.what());
+    return cli::kInputError;
+  } catch (const SystemError& e) {
+    std::fprintf(stderr, "fala: system error: %s\n", e.what());
+    return cli::kSystemError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fala: error: %s\n", e.what());
+    return cli::kFailure;
+  }
+}

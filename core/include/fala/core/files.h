@@ -1,0 +1,50 @@
+// File helpers: whole-file reads with clear errors, atomic writes, data lookup.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+namespace fala {
+
+/// Reads a whole file as bytes. Throws InputError naming the file when it
+/// cannot be opened or read.
+std::string readFile(const std::filesystem::path& path);
+
+/// Writes `bytes` to `path` atomically (temporary sibling, fsync, rename).
+void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes);
+
+/// An output file that appears under its final name only after commit().
+/// Until then it lives as "<name>.tmp-<pid>-<n>" beside the target; if the
+/// object is destroyed without commit() (an exception, say) the temporary is
+/// removed, so no partial output ever looks complete.
+class AtomicOutput {
+ public:
+  explicit AtomicOutput(std::filesystem::path target);
+  ~AtomicOutput();
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+
+  /// Path to write to (the temporary).
+  const std::filesystem::path& tempPath() const { return temp_; }
+  const std::filesystem::path& target() const { return target_; }
+  /// fsyncs the temporary and renames it onto the target.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temp_;
+  bool committed_ = false;
+};
+
+/// Finds a bundled data file (e.g. "visemes/cdv.toml"). Search order:
+/// $FALA_DATA_DIR, <executable dir>/../share/fala, the source tree's data/.
+/// Throws InputError listing the places searched when none has it.
+std::filesystem::path findDataFile(std::string_view relative);
+
+/// Lowercase hex SHA-256 of bytes / of a file's contents.
+std::string sha256Hex(std::string_view bytes);
+std::string sha256File(const std::filesystem::path& path);
+
+}  // namespace fala

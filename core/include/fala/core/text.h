@@ -1,0 +1,36 @@
+// Small text utilities: UTF-8 handling and edit distance for "did you mean".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace fala::text {
+
+/// Decodes UTF-8 into code points; std::nullopt at the first invalid byte
+/// (errorOffset, when given, receives its byte offset).
+std::optional<std::u32string> decodeUtf8(std::string_view s, size_t* errorOffset = nullptr);
+
+/// Encodes code points as UTF-8.
+std::string encodeUtf8(std::u32string_view s);
+
+/// Levenshtein distance over code points (bytes when s is not valid UTF-8).
+size_t editDistance(std::string_view a, std::string_view b);
+
+/// The candidates closest to `word` (at most `maxResults`, distance ≤ maxDistance),
+/// best first, ties in the candidates' order.
+std::vector<std::string> closeMatches(std::string_view word, const std::vector<std::string>& candidates,
+                                      size_t maxResults = 3, size_t maxDistance = 2);
+
+/// Leading and trailing ASCII whitespace removed.
+std::string_view trim(std::string_view s);
+
+/// Splits on runs of ASCII whitespace.
+std::vector<std::string_view> splitWhitespace(std::string_view s);
+
+/// Joins with a separator.
+std::string join(const std::vector<std::string>& parts, std::string_view sep);
+
+}  // namespace fala::text

@@ -1,0 +1,69 @@
+// The in-memory head: what the glTF loader and the default-head generator
+// produce, what the rig deforms and what the renderer draws.
+//
+// Coordinates are the head model's own units after baking node transforms,
+// y up, +z out of the face, +x the speaker's left (DESIGN.md "Head frame").
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+namespace fala::face {
+
+/// An RGBA8 image (row 0 at the top).
+struct Texture {
+  int width = 0;
+  int height = 0;
+  std::vector<uint8_t> rgba;
+};
+
+struct Material {
+  std::string name;
+  glm::vec4 baseColor{1.0f};  ///< linear RGBA multiplier
+  int texture = -1;           ///< index into HeadMesh::textures, -1 = none
+  float roughness = 0.6f;
+  float specular = 0.25f;     ///< strength of the highlight (skin low, teeth/eyes higher)
+};
+
+/// How a part moves with the jaw.
+enum class JawRole {
+  Skin,   ///< deformed per vertex by the rig's regions (the face surface)
+  Jaw,    ///< rigidly follows the mandible (lower teeth, tongue)
+  Rigid,  ///< never moves (upper teeth, eyes, skull)
+};
+
+/// A triangle list sharing one material.
+struct Primitive {
+  std::vector<uint32_t> indices;  ///< into the part's vertex arrays, 3 per triangle
+  int material = 0;
+};
+
+/// One mesh of the head with its own vertex arrays.
+struct MeshPart {
+  std::string name;
+  JawRole role = JawRole::Skin;
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;   ///< same size as positions (may be recomputed)
+  std::vector<glm::vec2> uvs;       ///< empty or same size as positions
+  std::vector<glm::vec4> colors;    ///< empty or same size as positions (vertex colour)
+  std::vector<Primitive> primitives;
+};
+
+struct HeadMesh {
+  std::vector<MeshPart> parts;
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
+
+  size_t triangleCount() const;
+  size_t vertexCount() const;
+};
+
+/// Area-weighted smooth vertex normals of a part, from its triangles.
+void recomputeNormals(MeshPart& part);
+
+}  // namespace fala::face

@@ -1,0 +1,90 @@
+// Visemes: articulatory targets of the four fiducial points and the rules that
+// pick a context-dependent viseme for each phone (paper §IV, Tables I–II).
+//
+// All numbers and rules live in data files (data/visemes/*.toml), never in code.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "fala/phonetics/phone.h"
+
+namespace fala::visemes {
+
+/// Fiducial points, in the order of the paper (§III, Fig. 2).
+enum Fiducial : int { P1 = 0, P2 = 1, P3 = 2, P4 = 3 };
+inline constexpr int kFiducialCount = 4;
+
+/// A 12-D posture: P1 upper-lip middle, P2 left mouth corner, P3 lower-lip
+/// middle, P4 chin tip; each (x, y, z) in millimetres as a displacement from
+/// the rest posture, head frame: x lateral (speaker's left +), y up, z forward.
+struct Posture {
+  std::array<glm::dvec3, kFiducialCount> p{};
+
+  /// The 12 numbers P1x,P1y,P1z,…,P4z.
+  std::array<double, 12> flat() const;
+  static Posture fromFlat(const std::array<double, 12>& v);
+};
+
+/// One viseme of a model.
+struct Viseme {
+  std::string name;                 ///< e.g. "p1", "ʃ2", "i1", "rest"
+  std::string kind;                 ///< "consonantal", "vocalic" or "rest"
+  std::vector<std::string> phones;  ///< IPA of the homophene group it serves
+  Posture target;                   ///< articulatory target
+  double instant = 0.5;             ///< target time as a fraction of the segment (may be < 0)
+  bool provisional = true;          ///< true until measured values replace it
+  std::string note;                 ///< provenance of the numbers
+};
+
+/// A viseme set with its context rules, loaded from a TOML data file.
+class VisemeModel {
+ public:
+  /// Loads a model file; InputError (file:line:key) on any problem.
+  static VisemeModel load(const std::filesystem::path& path);
+  /// A bundled model by name: "cdv" (context-dependent, default) or "civ"
+  /// (context-independent baseline), from data/visemes/<name>.toml.
+  static VisemeModel builtin(std::string_view name);
+
+  const std::string& name() const;
+  const std::vector<Viseme>& visemes() const;
+  /// The viseme called `name`; throws fala::Error when the model lacks it.
+  const Viseme& viseme(std::string_view name) const;
+
+  /// The viseme for phones[i] in its context, and the rule that chose it.
+  struct Choice {
+    std::string viseme;
+    std::string rule;  ///< human-readable reason, e.g. "context [a_ɐ] in Table I"
+  };
+  Choice choose(const std::vector<phonetics::Phone>& phones, size_t i) const;
+
+  struct Impl;
+  explicit VisemeModel(std::shared_ptr<const Impl> impl);
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// One phone with its viseme, timed.
+struct VisemeSegment {
+  size_t phoneIndex = 0;
+  std::string phone;    ///< IPA, or phonetics::kPause
+  std::string viseme;   ///< viseme name
+  std::string rule;     ///< why this viseme
+  double start_s = 0;
+  double end_s = 0;
+  double target_s = 0;  ///< start_s + instant × duration
+  Posture target;
+};
+using VisemeTrack = std::vector<VisemeSegment>;
+
+/// Maps every phone of a transcription to its viseme and target instant.
+VisemeTrack assignVisemes(const phonetics::Transcription& transcription, const VisemeModel& model);
+
+}  // namespace fala::visemes

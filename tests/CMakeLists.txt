@@ -1,0 +1,13 @@
+# Unit tests per module (tests/<module>/*_test.cpp) and end-to-end tests that
+# drive the `fala` binary (tests/e2e). Fixtures live in tests/fixtures.
+add_library(fala_test_support STATIC support/test_support.cpp)
+target_include_directories(fala_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fala_test_support PUBLIC fala_core GTest::gtest)
+target_compile_definitions(fala_test_support PUBLIC
+  FALA_TEST_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
+  FALA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FALA_BINARY="$<TARGET_FILE:fala>")
+
+foreach(module core phonetics visemes motion face render media stimuli experiment analysis e2e)
+  add_subdirectory(${module})
+endforeach()

@@ -1,0 +1,1 @@
+fala_test(analysis DEPS fala_analysis)

@@ -1,0 +1,1 @@
+fala_test(core DEPS fala_core)

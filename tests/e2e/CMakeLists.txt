@@ -1,0 +1,4 @@
+fala_test(e2e DEPS fala_core)
+if(TARGET e2e_tests)
+  add_dependencies(e2e_tests fala)
+endif()

@@ -1,0 +1,1 @@
+fala_test(experiment DEPS fala_experiment)

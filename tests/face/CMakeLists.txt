@@ -1,0 +1,1 @@
+fala_test(face DEPS fala_face)

@@ -1,0 +1,1 @@
+fala_test(media DEPS fala_media)

@@ -1,0 +1,1 @@
+fala_test(motion DEPS fala_motion)

@@ -1,0 +1,1 @@
+fala_test(phonetics DEPS fala_phonetics)

@@ -1,0 +1,1 @@
+fala_test(render DEPS fala_render)

@@ -1,0 +1,1 @@
+fala_test(stimuli DEPS fala_stimuli)

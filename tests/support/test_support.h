@@ -1,0 +1,36 @@
+// Shared helpers for fala's tests: fixture paths, scratch folders, running the
+// `fala` binary, and the optional ../shared folder.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fala::test {
+
+/// tests/fixtures/<relative>
+std::filesystem::path fixture(const std::string& relative);
+
+/// The source tree's root.
+std::filesystem::path sourceDir();
+
+/// A fresh, empty folder under the system temp dir, removed at process exit.
+std::filesystem::path scratchDir(const std::string& label);
+
+/// ../shared beside the source tree, when present (third-party heads, seed).
+std::optional<std::filesystem::path> sharedDir();
+
+struct RunResult {
+  int exitCode = -1;
+  std::string out;  ///< stdout
+  std::string err;  ///< stderr
+};
+
+/// Runs the built `fala` binary with arguments (no shell interpolation of args).
+RunResult runFala(const std::vector<std::string>& args);
+
+/// Writes text to a file (creating parent folders).
+void writeText(const std::filesystem::path& path, const std::string& text);
+
+}  // namespace fala::test

@@ -1,0 +1,1 @@
+fala_test(visemes DEPS fala_visemes)
