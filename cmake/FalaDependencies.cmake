@@ -8,8 +8,10 @@ find_package(nlohmann_json 3 REQUIRED)               # manifests, results.json, 
 find_package(CLI11 REQUIRED)                         # the `fala` command line
 find_package(glm REQUIRED)                           # vectors, matrices
 find_package(TinyGLTF REQUIRED)                      # glTF heads
-# OpenImageIO's CMake config references its command-line tools (openimageio-tools).
-find_package(OpenImageIO REQUIRED)                   # PNG frames, textures
+# OpenImageIO (PNG frames, textures) through pkg-config: Debian's CMake config
+# for it references OpenCV include folders that its -dev package does not pull in.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
+add_library(OpenImageIO::OpenImageIO ALIAS PkgConfig::OIIO)
 find_package(glfw3 3.3 REQUIRED)                     # windows and input
 find_package(Eigen3 REQUIRED NO_MODULE)              # statistics
 find_package(Boost 1.74 REQUIRED)                    # Boost.Math distributions (header-only)
