@@ -1,0 +1,44 @@
+#include "commands/options.h"
+
+#include <charconv>
+#include <cmath>
+
+#include "fala/core/error.h"
+
+namespace fala::cli {
+
+static bool parseDouble(std::string_view s, double& out) {
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), out);
+  return r.ec == std::errc() && r.ptr == s.data() + s.size();
+}
+
+double parseFps(const std::string& text, const std::string& option) {
+  double value = 0;
+  bool ok = false;
+  if (const size_t slash = text.find('/'); slash != std::string::npos) {
+    double num = 0, den = 0;
+    ok = parseDouble(std::string_view(text).substr(0, slash), num) &&
+         parseDouble(std::string_view(text).substr(slash + 1), den) && den != 0;
+    value = ok ? num / den : 0;
+  } else {
+    ok = parseDouble(text, value);
+  }
+  if (!ok || !std::isfinite(value) || value <= 0 || value > 1000) {
+    throw InputError({"", 0, option}, "expected a frame rate such as 30, 29.97 or 30000/1001, got '" + text + "'");
+  }
+  return value;
+}
+
+visemes::VisemeModel loadModel(const std::string& nameOrPath) {
+  if (nameOrPath.find('/') != std::string::npos || nameOrPath.ends_with(".toml")) {
+    return visemes::VisemeModel::load(nameOrPath);
+  }
+  if (nameOrPath != "cdv" && nameOrPath != "civ") {
+    throw InputError({"", 0, "--model"}, "unknown viseme model '" + nameOrPath +
+                                             "': expected cdv (context-dependent), civ (context-independent) "
+                                             "or the path of a model file (.toml)");
+  }
+  return visemes::VisemeModel::builtin(nameOrPath);
+}
+
+}  // namespace fala::cli

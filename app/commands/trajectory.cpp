@@ -1,0 +1,72 @@
+// `fala trajectory <transcription>`: fiducial-point trajectories sampled per frame, as CSV.
+#include <cstdio>
+#include <sstream>
+
+#include "commands/options.h"
+#include "commands/registry.h"
+#include "fala/core/files.h"
+#include "fala/motion/trajectory.h"
+#include "fala/phonetics/transcription_io.h"
+
+namespace fala::cli {
+namespace {
+
+struct Options {
+  std::string transcription;
+  std::string fps = "30";
+  std::string model = "cdv";
+  std::string phoneTier;
+  std::string out = "-";
+};
+
+std::string csv(const motion::FiducialTrajectory& traj, double fps, int64_t frames) {
+  std::string text = "t_s,P1x,P1y,P1z,P2x,P2y,P2z,P3x,P3y,P3z,P4x,P4y,P4z\n";
+  text.reserve(static_cast<size_t>(frames) * 120 + text.size());
+  char row[512];
+  for (int64_t k = 0; k < frames; ++k) {
+    const double t = motion::frameTime(k, fps);
+    const visemes::Posture p = traj.at(t);
+    const int n = std::snprintf(row, sizeof row, "%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                                t, p.p[0].x, p.p[0].y, p.p[0].z, p.p[1].x, p.p[1].y, p.p[1].z, p.p[2].x,
+                                p.p[2].y, p.p[2].z, p.p[3].x, p.p[3].y, p.p[3].z);
+    text.append(row, static_cast<size_t>(n));
+  }
+  return text;
+}
+
+void run(const Options& o) {
+  const double fps = parseFps(o.fps);
+  phonetics::ReadOptions read;
+  read.phoneTier = o.phoneTier;
+  const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
+  const visemes::VisemeModel model = loadModel(o.model);
+  const auto traj = motion::FiducialTrajectory::build(visemes::assignVisemes(t, model));
+  const std::string text = csv(traj, fps, motion::framesCovering(t.end_s(), fps));
+  if (o.out == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+  } else {
+    writeFileAtomic(o.out, text);
+  }
+}
+
+void setup(CLI::App& app) {
+  auto o = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "trajectory",
+      "Write the trajectories of the fiducial points P1 (upper lip), P2 (left mouth corner),\n"
+      "P3 (lower lip) and P4 (chin) as CSV, one row per video frame k at t_s = k / fps:\n"
+      "t_s,P1x,P1y,P1z,...,P4z in millimetres from the rest posture (x speaker's left,\n"
+      "y up, z forward). Frames cover the transcription, rounded up to whole frames.");
+  cmd->add_option("transcription", o->transcription, "TextGrid, HTK/MFA .lab, or phone-duration text")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
+  cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
+  cmd->add_option("--phone-tier", o->phoneTier, "TextGrid tier with the phones");
+  cmd->add_option("-o,--out", o->out, "Output CSV ('-' for standard output)")->capture_default_str();
+  cmd->callback([o] { run(*o); });
+}
+
+}  // namespace
+FALA_COMMAND(setup);
+}  // namespace fala::cli
