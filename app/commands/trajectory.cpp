@@ -1,9 +1,9 @@
 // `fala trajectory <transcription>`: fiducial-point trajectories sampled per frame, as CSV.
 #include <cstdio>
-#include <sstream>
 
 #include "commands/options.h"
 #include "commands/registry.h"
+#include "commands/tables.h"
 #include "fala/core/files.h"
 #include "fala/motion/trajectory.h"
 #include "fala/phonetics/transcription_io.h"
@@ -19,21 +19,6 @@ struct Options {
   std::string out = "-";
 };
 
-std::string csv(const motion::FiducialTrajectory& traj, double fps, int64_t frames) {
-  std::string text = "t_s,P1x,P1y,P1z,P2x,P2y,P2z,P3x,P3y,P3z,P4x,P4y,P4z\n";
-  text.reserve(static_cast<size_t>(frames) * 120 + text.size());
-  char row[512];
-  for (int64_t k = 0; k < frames; ++k) {
-    const double t = motion::frameTime(k, fps);
-    const visemes::Posture p = traj.at(t);
-    const int n = std::snprintf(row, sizeof row, "%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
-                                t, p.p[0].x, p.p[0].y, p.p[0].z, p.p[1].x, p.p[1].y, p.p[1].z, p.p[2].x,
-                                p.p[2].y, p.p[2].z, p.p[3].x, p.p[3].y, p.p[3].z);
-    text.append(row, static_cast<size_t>(n));
-  }
-  return text;
-}
-
 void run(const Options& o) {
   const double fps = parseFps(o.fps);
   phonetics::ReadOptions read;
@@ -41,7 +26,7 @@ void run(const Options& o) {
   const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
   const visemes::VisemeModel model = loadModel(o.model);
   const auto traj = motion::FiducialTrajectory::build(visemes::assignVisemes(t, model));
-  const std::string text = csv(traj, fps, motion::framesCovering(t.end_s(), fps));
+  const std::string text = trajectoryTable(traj, fps, motion::framesCovering(t.end_s(), fps));
   if (o.out == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {

@@ -3,6 +3,7 @@
 
 #include "commands/options.h"
 #include "commands/registry.h"
+#include "commands/tables.h"
 #include "fala/phonetics/transcription_io.h"
 #include "fala/visemes/viseme.h"
 
@@ -21,13 +22,8 @@ void run(const Options& o) {
   read.phoneTier = o.phoneTier;
   const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
   const visemes::VisemeModel model = loadModel(o.model);
-  const visemes::VisemeTrack track = visemes::assignVisemes(t, model);
-  std::printf("start_s\tend_s\tphone\tviseme\ttarget_s%s\n", o.explain ? "\trule" : "");
-  for (const visemes::VisemeSegment& s : track) {
-    std::printf("%.6f\t%.6f\t%s\t%s\t%.6f", s.start_s, s.end_s, s.phone.c_str(), s.viseme.c_str(), s.target_s);
-    if (o.explain) std::printf("\t%s", s.rule.c_str());
-    std::printf("\n");
-  }
+  const std::string text = visemeTable(visemes::assignVisemes(t, model), o.explain);
+  std::fwrite(text.data(), 1, text.size(), stdout);
 }
 
 void setup(CLI::App& app) {
