@@ -16,11 +16,11 @@ inline constexpr const char* kPause = "sil";
 
 /// One timed phone.
 struct Phone {
-  std::string ipa;      ///< canonical IPA symbol from the Inventory, or kPause
-  double start_s = 0;   ///< onset, seconds
-  double end_s = 0;     ///< offset, seconds (> start_s)
+  std::string ipa;        ///< canonical IPA symbol from the Inventory, or kPause
+  double start_s = 0;     ///< onset, seconds
+  double end_s = 0;       ///< offset, seconds (> start_s)
   bool stressed = false;  ///< carried a stress mark (ˈ) in the source
-  int sourceLine = 0;   ///< line in the source file (0 = not from a file)
+  int sourceLine = 0;     ///< line in the source file (0 = not from a file)
 
   bool isPause() const { return ipa == kPause; }
   double duration_s() const { return end_s - start_s; }
@@ -37,8 +37,8 @@ struct Word {
 /// phones.back().end_s] without gaps or overlaps (readers fill gaps with pauses).
 struct Transcription {
   std::vector<Phone> phones;
-  std::vector<Word> words;   ///< empty when the source had no words tier
-  std::string sourceFile;    ///< for messages
+  std::vector<Word> words;  ///< empty when the source had no words tier
+  std::string sourceFile;   ///< for messages
 
   double start_s() const { return phones.empty() ? 0.0 : phones.front().start_s; }
   double end_s() const { return phones.empty() ? 0.0 : phones.back().end_s; }

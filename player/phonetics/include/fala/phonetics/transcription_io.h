@@ -12,6 +12,7 @@
 #include <string>
 #include <string_view>
 
+#include "fala/phonetics/inventory.h"
 #include "fala/phonetics/phone.h"
 
 namespace fala::phonetics {
@@ -25,13 +26,19 @@ struct ReadOptions {
   std::string phoneTier;
   /// TextGrid tier holding the words; empty = first named words/word/orthography.
   std::string wordTier;
+  /// How non-IPA labels are read (Any: precedence IPA > X-SAMPA > SAMPA-PT > espeak-ng).
+  AliasScheme scheme = AliasScheme::Any;
 };
+
+/// The format readTranscription() would use for this file name and content.
+TranscriptionFormat detectFormat(const std::filesystem::path& name, std::string_view utf8Text);
 
 /// Reads a file in any supported format.
 Transcription readTranscription(const std::filesystem::path& path, const ReadOptions& options = {});
 
 /// Parses bytes already in memory; `name` is used in error messages.
-Transcription parseTranscription(std::string_view bytes, const std::string& name, const ReadOptions& options = {});
+Transcription parseTranscription(std::string_view bytes, const std::string& name,
+                                 const ReadOptions& options = {});
 
 /// Long-format TextGrid text with a "phones" tier (IPA labels, pauses as "")
 /// and a "words" tier when the transcription has words.
