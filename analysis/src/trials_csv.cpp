@@ -1,0 +1,138 @@
+// Trials CSV reader/writer (see trials.h).
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "fala/analysis/csv.h"
+#include "fala/analysis/trials.h"
+#include "fala/core/error.h"
+#include "fala/core/files.h"
+#include "fala/core/text.h"
+
+namespace fala::analysis {
+
+namespace {
+
+double parseNumber(std::string_view s, const SourceLocation& at, std::string_view what) {
+  const std::string_view t = text::trim(s);
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v))
+    throw InputError(at, "expected " + std::string(what) + ", got \"" + std::string(s) + "\"");
+  return v;
+}
+
+bool parseCorrect(std::string_view s, const SourceLocation& at) {
+  const std::string_view t = text::trim(s);
+  if (t == "1" || t == "true" || t == "TRUE" || t == "True") return true;
+  if (t == "0" || t == "false" || t == "FALSE" || t == "False") return false;
+  throw InputError(at, "expected 0 or 1 (correct answer), got \"" + std::string(s) + "\"");
+}
+
+std::string requireText(std::string_view s, const SourceLocation& at) {
+  const std::string_view t = text::trim(s);
+  if (t.empty()) throw InputError(at, "expected a non-empty value");
+  return std::string(t);
+}
+
+// Column positions in the header; -1 when absent.
+struct Columns {
+  int subject = -1, condition = -1, snr = -1, item = -1, correct = -1, response = -1, session = -1, rt = -1;
+};
+
+Columns mapHeader(const CsvRecord& header, const std::string& file) {
+  std::map<std::string, int> index;
+  for (size_t i = 0; i < header.fields.size(); ++i) {
+    const std::string name(text::trim(header.fields[i]));
+    if (index.count(name)) throw InputError({file, header.line, name}, "column appears twice in the header");
+    index[name] = static_cast<int>(i);
+  }
+  auto find = [&](const char* name) { return index.count(name) ? index[name] : -1; };
+  Columns c{find("subject"), find("condition"), find("snr_db"),  find("item"),
+            find("correct"), find("response"),  find("session"), find("rt_ms")};
+  std::vector<std::string> names;
+  for (const auto& [name, _] : index) names.push_back(name);
+  for (std::string_view required : kRequiredColumns) {
+    if (index.count(std::string(required))) continue;
+    std::string msg = "missing required column (the header needs subject,condition,snr_db,item,correct)";
+    const auto close = text::closeMatches(required, names);
+    if (!close.empty()) msg += "; the header has \"" + close.front() + "\": a misspelling?";
+    throw InputError({file, header.line, std::string(required)}, msg);
+  }
+  return c;
+}
+
+Trial parseRow(const CsvRecord& row, const Columns& c, const std::vector<std::string>& header,
+               const std::string& file) {
+  if (row.fields.size() != header.size())
+    throw InputError({file, row.line}, "expected " + std::to_string(header.size()) +
+                                           " fields as in the header, got " +
+                                           std::to_string(row.fields.size()));
+  auto at = [&](int col) { return SourceLocation{file, row.line, header[static_cast<size_t>(col)]}; };
+  auto field = [&](int col) -> const std::string& { return row.fields[static_cast<size_t>(col)]; };
+  Trial t;
+  t.line = row.line;
+  t.subject = requireText(field(c.subject), at(c.subject));
+  t.condition = requireText(field(c.condition), at(c.condition));
+  t.snr_db = parseNumber(field(c.snr), at(c.snr), "an SNR in dB (a number)");
+  t.item = requireText(field(c.item), at(c.item));
+  t.correct = parseCorrect(field(c.correct), at(c.correct));
+  if (c.response >= 0) t.response = std::string(text::trim(field(c.response)));
+  if (c.session >= 0) t.session = std::string(text::trim(field(c.session)));
+  if (c.rt >= 0 && !text::trim(field(c.rt)).empty())
+    t.rt_ms = parseNumber(field(c.rt), at(c.rt), "a response time in ms (a number or empty)");
+  return t;
+}
+
+}  // namespace
+
+TrialSet parseTrialsCsv(std::string_view textIn, const std::string& file) {
+  const std::vector<CsvRecord> records = parseCsv(textIn, file);
+  if (records.empty())
+    throw InputError({file, 1}, "empty file: expected a header with subject,condition,snr_db,item,correct");
+  const CsvRecord& header = records.front();
+  const Columns cols = mapHeader(header, file);
+  std::vector<std::string> names;
+  for (const auto& f : header.fields) names.emplace_back(text::trim(f));
+  TrialSet set;
+  set.source = file;
+  set.trials.reserve(records.size() - 1);
+  bool allResponses = cols.response >= 0;
+  for (size_t r = 1; r < records.size(); ++r) {
+    set.trials.push_back(parseRow(records[r], cols, names, file));
+    if (set.trials.back().response.empty()) allResponses = false;
+  }
+  set.hasResponse = allResponses && !set.trials.empty();
+  return set;
+}
+
+TrialSet readTrials(const std::filesystem::path& path) {
+  std::string ext = path.extension().string();
+  for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (ext == ".csv" || ext == ".txt") return parseTrialsCsv(readFile(path), path.string());
+  throw InputError({path.string()},
+                   "unsupported trials file type \"" + ext +
+                       "\" (expected a .csv export with subject,condition,snr_db,item,correct)");
+}
+
+std::string trialsToCsv(const TrialSet& set) {
+  std::string out = "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms\n";
+  char snr[32];
+  int index = 0;
+  for (const Trial& t : set.trials) {
+    std::snprintf(snr, sizeof snr, "%.17g", t.snr_db);
+    const std::string stimulus = t.item + "_" + t.condition + "_" + snr;
+    std::string rt;
+    if (t.rt_ms) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.17g", *t.rt_ms);
+      rt = b;
+    }
+    out += csvLine({t.subject, t.session, std::to_string(++index), stimulus, t.item, t.condition, snr,
+                    t.response, t.correct ? "1" : "0", rt});
+  }
+  return out;
+}
+
+}  // namespace fala::analysis
