@@ -14,6 +14,7 @@
 #include "fala/core/error.h"
 #include "fala/media/clip_reader.h"
 
+#include "media_test_util.h"
 #include "support/test_support.h"
 
 extern "C" {
@@ -26,30 +27,11 @@ namespace fala::media {
 namespace {
 namespace fs = std::filesystem;
 
-constexpr int kW = 64, kH = 48;  // small frames keep the suite fast; the bench uses 640×480
-
-/// Frame k's pixels encode k, x and y, so a swapped, shifted or lossy frame shows.
-std::vector<uint8_t> syntheticFrame(int64_t k, int w = kW, int h = kH) {
-  std::vector<uint8_t> rgba(static_cast<size_t>(w) * h * 4);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      uint8_t* p = &rgba[(static_cast<size_t>(y) * w + x) * 4];
-      p[0] = static_cast<uint8_t>(k);
-      p[1] = static_cast<uint8_t>((k >> 8) ^ (x * 7));
-      p[2] = static_cast<uint8_t>(y * 5 + x * x + k * 3);
-      p[3] = 255;
-    }
-  }
-  return rgba;
-}
-
-AudioBuffer noiseAudio(double seconds, int rate, int channels, SampleEncoding e, unsigned seed = 1) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<double> v(static_cast<size_t>(std::llround(seconds * rate)) * channels);
-  for (auto& x : v) x = u(rng);
-  return fromDouble(v, rate, channels, e);
-}
+using test_util::kH;
+using test_util::kW;
+using test_util::noiseAudio;
+using test_util::syntheticFrame;
+using test_util::writeClip;
 
 /// The PCM bytes a lossless clip must carry for `a` (little-endian, interleaved).
 std::string expectedPcmBytes(const AudioBuffer& a) {
@@ -164,13 +146,6 @@ RawClip readRaw(const fs::path& path) {
   avcodec_free_context(&dec);
   avformat_close_input(&in);
   return raw;
-}
-
-void writeClip(const fs::path& path, const VideoFormat& v, const AudioBuffer& audio) {
-  ClipWriter writer(path, v, audio);
-  for (int64_t k = 0; k < writer.framesExpected(); ++k)
-    writer.writeFrame(syntheticFrame(k, v.width, v.height));
-  writer.finish();
 }
 
 struct ClipCase {
