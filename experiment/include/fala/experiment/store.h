@@ -1,0 +1,115 @@
+// The response store: one SQLite database per study (WAL, synchronous=FULL).
+// Every answer is committed before the next trial starts, so after a crash,
+// kill -9 or power cut the session resumes at the first unanswered trial with
+// no answer lost or duplicated. Schema: docs/database.md (versioned).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fala/experiment/schedule.h"
+
+struct sqlite3;
+
+namespace fala::experiment {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct StudyInfo {
+  std::string studyId;       ///< protocol's study id
+  std::string protocolHash;  ///< sha256 of the protocol file
+  std::string manifestHash;  ///< sha256 of the stimulus manifest
+};
+
+/// One answered trial.
+struct Response {
+  int64_t subjectId = 0;
+  int64_t sessionId = 0;
+  int trial = 0;            ///< schedule position
+  Stimulus stimulus;
+  std::string answer;       ///< item id answered, or "none"
+  bool correct = false;
+  double rtFromEnd_ms = 0;  ///< answer time − clip end
+  double rtFromStart_ms = 0;
+  std::string clipStartUtc, clipEndUtc, answeredUtc;  ///< ISO 8601 wall-clock times
+  int replays = 0;
+  double avOffsetMean_ms = 0;  ///< mean |presentation − k/fps| over the clip's frames
+  double avOffsetMax_ms = 0;
+  int lateFrames = 0;
+  int droppedFrames = 0;
+  std::string frameLog;        ///< JSON: per frame [k, audio clock at presentation] (may be empty)
+};
+
+/// A row of the tidy export.
+struct TrialRow {
+  std::string subject;
+  int64_t session = 0;
+  Response response;
+};
+
+class Store {
+ public:
+  /// Opens (creating if needed) the database; InputError naming the file when
+  /// it is not a fala database or has a newer schema.
+  explicit Store(const std::filesystem::path& path);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  /// Records the study on first use; afterwards checks that the database
+  /// belongs to the same protocol and manifest (InputError otherwise).
+  void bindStudy(const StudyInfo& study);
+  std::optional<StudyInfo> study() const;
+
+  /// The subject's id, created on first use. Codes are pseudonymous (letters,
+  /// digits, '-', '_', at most 32): InputError for anything else.
+  int64_t subject(const std::string& code);
+  /// 0-based order of enrolment (for Latin squares).
+  int subjectOrdinal(int64_t subjectId) const;
+
+  bool hasSchedule(int64_t subjectId) const;
+  /// Stores the schedule (one transaction). Throws if one already exists.
+  void saveSchedule(int64_t subjectId, const Schedule& schedule);
+  Schedule loadSchedule(int64_t subjectId) const;
+
+  /// A new session row (status "running"); sessions left "running" by a
+  /// crash are marked "interrupted" first.
+  int64_t beginSession(int64_t subjectId, const std::string& mode);
+  void endSession(int64_t sessionId, const std::string& status);  ///< "completed" | "aborted"
+
+  /// The first schedule position without a (non-undone) answer; the schedule
+  /// size when all are answered.
+  int firstUnanswered(int64_t subjectId) const;
+  /// Commits one answer durably before returning. Throws if that trial is
+  /// already answered (never a duplicate).
+  void recordResponse(const Response& r);
+  /// Marks the subject's last answer as undone (kept, flagged) and logs an
+  /// event; returns its trial index, or -1 when there is none.
+  int undoLast(int64_t subjectId, int64_t sessionId);
+  void logEvent(int64_t sessionId, const std::string& kind, const std::string& detail);
+
+  /// All answered (non-undone) trials, in subject then trial order.
+  std::vector<TrialRow> trials() const;
+  /// Number of events of a kind (for tests and reports).
+  int countEvents(const std::string& kind) const;
+
+ private:
+  void exec(const char* sql) const;
+  void migrate();
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+/// Current UTC time as ISO 8601 with milliseconds.
+std::string utcNow();
+
+/// The tidy CSV of Store::trials(): subject,session,trial,stimulus,item,
+/// condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,
+/// av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames.
+std::string trialsCsv(const std::vector<TrialRow>& rows);
+
+}  // namespace fala::experiment

@@ -1,0 +1,376 @@
+#include "fala/experiment/store.h"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include "fala/core/error.h"
+#include "fala/core/version.h"
+#include "sqlite_util.h"
+
+namespace fala::experiment {
+namespace {
+
+using detail::Statement;
+
+// Schema version 1 (docs/database.md). Responses are never deleted: an undo
+// flags a row; the partial unique index forbids two live answers to a trial.
+const char* kSchemaV1 = R"sql(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE study (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  study_id TEXT NOT NULL, protocol_hash TEXT NOT NULL, manifest_hash TEXT NOT NULL,
+  created_utc TEXT NOT NULL, fala_version TEXT NOT NULL);
+CREATE TABLE subjects (
+  id INTEGER PRIMARY KEY, code TEXT NOT NULL UNIQUE, created_utc TEXT NOT NULL);
+CREATE TABLE sessions (
+  id INTEGER PRIMARY KEY, subject_id INTEGER NOT NULL REFERENCES subjects(id),
+  mode TEXT NOT NULL, status TEXT NOT NULL, started_utc TEXT NOT NULL, ended_utc TEXT,
+  fala_version TEXT NOT NULL);
+CREATE TABLE schedules (
+  subject_id INTEGER PRIMARY KEY REFERENCES subjects(id), seed TEXT NOT NULL,
+  block_order TEXT NOT NULL, created_utc TEXT NOT NULL);
+CREATE TABLE schedule_trials (
+  subject_id INTEGER NOT NULL REFERENCES subjects(id), trial INTEGER NOT NULL, block INTEGER NOT NULL,
+  stimulus TEXT NOT NULL, item TEXT NOT NULL, condition TEXT NOT NULL, snr_db REAL NOT NULL,
+  sha256 TEXT NOT NULL, PRIMARY KEY (subject_id, trial));
+CREATE TABLE responses (
+  id INTEGER PRIMARY KEY, subject_id INTEGER NOT NULL REFERENCES subjects(id),
+  session_id INTEGER NOT NULL REFERENCES sessions(id), trial INTEGER NOT NULL,
+  stimulus TEXT NOT NULL, item TEXT NOT NULL, condition TEXT NOT NULL, snr_db REAL NOT NULL,
+  answer TEXT NOT NULL, correct INTEGER NOT NULL,
+  rt_from_end_ms REAL NOT NULL, rt_from_start_ms REAL NOT NULL,
+  clip_start_utc TEXT NOT NULL, clip_end_utc TEXT NOT NULL, answered_utc TEXT NOT NULL,
+  replays INTEGER NOT NULL, av_offset_mean_ms REAL NOT NULL, av_offset_max_ms REAL NOT NULL,
+  late_frames INTEGER NOT NULL, dropped_frames INTEGER NOT NULL, frame_log TEXT NOT NULL,
+  undone INTEGER NOT NULL DEFAULT 0);
+CREATE UNIQUE INDEX responses_live ON responses(subject_id, trial) WHERE undone = 0;
+CREATE TABLE events (
+  id INTEGER PRIMARY KEY, session_id INTEGER REFERENCES sessions(id), at_utc TEXT NOT NULL,
+  kind TEXT NOT NULL, detail TEXT NOT NULL);
+)sql";
+
+bool validCode(const std::string& code) {
+  if (code.empty() || code.size() > 32) return false;
+  for (unsigned char c : code)
+    if (!(std::isalnum(c) || c == '-' || c == '_')) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string utcNow() {
+  using namespace std::chrono;
+  const auto now = system_clock::now();
+  const std::time_t t = system_clock::to_time_t(now);
+  const auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03lldZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<long long>(ms));
+  return buf;
+}
+
+Store::Store(const std::filesystem::path& path) : path_(path.string()) {
+  if (sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    throw InputError({path_}, "cannot open the study database: " + why);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  try {
+    // A file that is not SQLite fails here with "file is not a database".
+    exec("PRAGMA journal_mode=WAL");
+    exec("PRAGMA synchronous=FULL");
+    exec("PRAGMA foreign_keys=ON");
+    migrate();
+  } catch (const SystemError& e) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw InputError({path_}, std::string("not a usable fala study database: ") + e.what());
+  }
+}
+
+Store::~Store() { sqlite3_close(db_); }
+
+void Store::exec(const char* sql) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    throw SystemError(path_ + ": " + msg);
+  }
+}
+
+void Store::migrate() {
+  Statement hasMeta(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='meta'", path_);
+  hasMeta.step();
+  if (hasMeta.integer(0) == 0) {
+    Statement any(db_, "SELECT count(*) FROM sqlite_master", path_);
+    any.step();
+    if (any.integer(0) != 0) throw InputError({path_}, "an SQLite database, but not a fala study database");
+    exec("BEGIN IMMEDIATE");
+    exec(kSchemaV1);
+    Statement(db_, "INSERT INTO meta VALUES ('schema_version', ?)", path_).bind(1, std::to_string(kSchemaVersion)).run();
+    Statement(db_, "INSERT INTO meta VALUES ('created_by', ?)", path_).bind(1, versionLine()).run();
+    exec("COMMIT");
+    return;
+  }
+  Statement v(db_, "SELECT value FROM meta WHERE key='schema_version'", path_);
+  const int version = v.step() ? std::stoi(v.text(0)) : 0;
+  if (version > kSchemaVersion)
+    throw InputError({path_}, "database schema version " + std::to_string(version) + " is newer than this fala (" +
+                                  std::to_string(kSchemaVersion) + "): use a newer fala");
+  if (version < 1) throw InputError({path_}, "database has no schema version: not a fala study database");
+}
+
+void Store::bindStudy(const StudyInfo& s) {
+  if (const auto existing = study()) {
+    if (existing->studyId != s.studyId || existing->protocolHash != s.protocolHash ||
+        existing->manifestHash != s.manifestHash) {
+      throw InputError({path_}, "this database belongs to study '" + existing->studyId + "' (protocol " +
+                                    existing->protocolHash.substr(0, 12) + ", manifest " +
+                                    existing->manifestHash.substr(0, 12) + "), not to '" + s.studyId +
+                                    "' (protocol " + s.protocolHash.substr(0, 12) + ", manifest " +
+                                    s.manifestHash.substr(0, 12) + "): use another --db");
+    }
+    return;
+  }
+  Statement(db_, "INSERT INTO study VALUES (1, ?, ?, ?, ?, ?)", path_)
+      .bind(1, s.studyId).bind(2, s.protocolHash).bind(3, s.manifestHash).bind(4, utcNow()).bind(5, versionLine())
+      .run();
+}
+
+std::optional<StudyInfo> Store::study() const {
+  Statement q(db_, "SELECT study_id, protocol_hash, manifest_hash FROM study WHERE id = 1", path_);
+  if (!q.step()) return std::nullopt;
+  return StudyInfo{q.text(0), q.text(1), q.text(2)};
+}
+
+int64_t Store::subject(const std::string& code) {
+  if (!validCode(code))
+    throw InputError({"", 0, "--subject"}, "subject code '" + code +
+                                               "' must be a pseudonymous code of letters, digits, '-' or '_' "
+                                               "(at most 32), never a name");
+  Statement(db_, "INSERT OR IGNORE INTO subjects(code, created_utc) VALUES (?, ?)", path_).bind(1, code).bind(2, utcNow()).run();
+  Statement q(db_, "SELECT id FROM subjects WHERE code = ?", path_);
+  q.bind(1, code).step();
+  return q.integer(0);
+}
+
+int Store::subjectOrdinal(int64_t subjectId) const {
+  Statement q(db_, "SELECT count(*) FROM subjects WHERE id < ?", path_);
+  q.bind(1, subjectId).step();
+  return static_cast<int>(q.integer(0));
+}
+
+bool Store::hasSchedule(int64_t subjectId) const {
+  Statement q(db_, "SELECT count(*) FROM schedules WHERE subject_id = ?", path_);
+  q.bind(1, subjectId).step();
+  return q.integer(0) > 0;
+}
+
+void Store::saveSchedule(int64_t subjectId, const Schedule& s) {
+  if (hasSchedule(subjectId)) throw Error("internal: subject already has a schedule");
+  std::string blocks;
+  for (const auto& b : s.blockOrder) blocks += (blocks.empty() ? "" : ",") + b;
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement(db_, "INSERT INTO schedules VALUES (?, ?, ?, ?)", path_)
+        .bind(1, subjectId).bind(2, std::to_string(s.seed)).bind(3, blocks).bind(4, utcNow()).run();
+    Statement ins(db_, "INSERT INTO schedule_trials VALUES (?, ?, ?, ?, ?, ?, ?, ?)", path_);
+    for (const ScheduledTrial& t : s.trials) {
+      ins.bind(1, subjectId).bind(2, t.index).bind(3, t.block).bind(4, t.stimulus.file).bind(5, t.stimulus.item)
+          .bind(6, t.stimulus.condition).bind(7, t.stimulus.snr_db).bind(8, t.stimulus.sha256);
+      ins.run();
+      ins.reset();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+Schedule Store::loadSchedule(int64_t subjectId) const {
+  Schedule s;
+  Statement head(db_, "SELECT seed, block_order FROM schedules WHERE subject_id = ?", path_);
+  if (!head.bind(1, subjectId).step()) throw Error("internal: no schedule stored for subject " + std::to_string(subjectId));
+  s.seed = std::stoull(head.text(0));
+  const std::string blocks = head.text(1);
+  for (size_t pos = 0; pos < blocks.size();) {
+    const size_t comma = std::min(blocks.find(',', pos), blocks.size());
+    s.blockOrder.push_back(blocks.substr(pos, comma - pos));
+    pos = comma + 1;
+  }
+  Statement q(db_, "SELECT trial, block, stimulus, item, condition, snr_db, sha256 FROM schedule_trials "
+                   "WHERE subject_id = ? ORDER BY trial", path_);
+  q.bind(1, subjectId);
+  while (q.step())
+    s.trials.push_back({static_cast<int>(q.integer(0)), static_cast<int>(q.integer(1)),
+                        Stimulus{q.text(2), q.text(3), q.text(4), q.real(5), q.text(6)}});
+  return s;
+}
+
+int64_t Store::beginSession(int64_t subjectId, const std::string& mode) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement stale(db_, "SELECT id FROM sessions WHERE subject_id = ? AND status = 'running'", path_);
+    stale.bind(1, subjectId);
+    std::vector<int64_t> interrupted;
+    while (stale.step()) interrupted.push_back(stale.integer(0));
+    for (int64_t id : interrupted) {
+      Statement(db_, "UPDATE sessions SET status = 'interrupted' WHERE id = ?", path_).bind(1, id).run();
+      Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'interrupted', "
+                     "'session ended without closing (crash, kill or power cut); found on next start')", path_)
+          .bind(1, id).bind(2, utcNow()).run();
+    }
+    Statement(db_, "INSERT INTO sessions(subject_id, mode, status, started_utc, fala_version) VALUES (?, ?, 'running', ?, ?)",
+              path_).bind(1, subjectId).bind(2, mode).bind(3, utcNow()).bind(4, versionLine()).run();
+    const int64_t id = sqlite3_last_insert_rowid(db_);
+    exec("COMMIT");
+    return id;
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void Store::endSession(int64_t sessionId, const std::string& status) {
+  Statement(db_, "UPDATE sessions SET status = ?, ended_utc = ? WHERE id = ?", path_)
+      .bind(1, status).bind(2, utcNow()).bind(3, sessionId).run();
+}
+
+int Store::firstUnanswered(int64_t subjectId) const {
+  Statement q(db_, "SELECT min(trial) FROM schedule_trials t WHERE subject_id = ?1 AND NOT EXISTS "
+                   "(SELECT 1 FROM responses r WHERE r.subject_id = ?1 AND r.trial = t.trial AND r.undone = 0)", path_);
+  q.bind(1, subjectId).step();
+  if (!q.isNull(0)) return static_cast<int>(q.integer(0));
+  Statement n(db_, "SELECT count(*) FROM schedule_trials WHERE subject_id = ?", path_);
+  n.bind(1, subjectId).step();
+  return static_cast<int>(n.integer(0));
+}
+
+void Store::recordResponse(const Response& r) {
+  // One statement in autocommit mode is one durable transaction (WAL +
+  // synchronous=FULL): when this returns, the answer survives a power cut.
+  Statement ins(db_, "INSERT INTO responses(subject_id, session_id, trial, stimulus, item, condition, snr_db, answer, "
+                     "correct, rt_from_end_ms, rt_from_start_ms, clip_start_utc, clip_end_utc, answered_utc, replays, "
+                     "av_offset_mean_ms, av_offset_max_ms, late_frames, dropped_frames, frame_log) "
+                     "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", path_);
+  ins.bind(1, r.subjectId).bind(2, r.sessionId).bind(3, r.trial).bind(4, r.stimulus.file).bind(5, r.stimulus.item)
+      .bind(6, r.stimulus.condition).bind(7, r.stimulus.snr_db).bind(8, r.answer).bind(9, r.correct ? 1 : 0)
+      .bind(10, r.rtFromEnd_ms).bind(11, r.rtFromStart_ms).bind(12, r.clipStartUtc).bind(13, r.clipEndUtc)
+      .bind(14, r.answeredUtc).bind(15, r.replays).bind(16, r.avOffsetMean_ms).bind(17, r.avOffsetMax_ms)
+      .bind(18, r.lateFrames).bind(19, r.droppedFrames).bind(20, r.frameLog);
+  try {
+    ins.run();
+  } catch (const SystemError& e) {
+    if (sqlite3_extended_errcode(db_) == SQLITE_CONSTRAINT_UNIQUE)
+      throw Error("trial " + std::to_string(r.trial) + " of this subject is already answered");
+    throw;
+  }
+}
+
+int Store::undoLast(int64_t subjectId, int64_t sessionId) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement q(db_, "SELECT id, trial, answer FROM responses WHERE subject_id = ? AND undone = 0 ORDER BY id DESC LIMIT 1",
+                path_);
+    if (!q.bind(1, subjectId).step()) {
+      exec("ROLLBACK");
+      return -1;
+    }
+    const int64_t id = q.integer(0);
+    const int trial = static_cast<int>(q.integer(1));
+    const std::string answer = q.text(2);
+    Statement(db_, "UPDATE responses SET undone = 1 WHERE id = ?", path_).bind(1, id).run();
+    Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'undo', ?)", path_)
+        .bind(1, sessionId).bind(2, utcNow())
+        .bind(3, "trial " + std::to_string(trial) + " answer '" + answer + "' withdrawn (response id " +
+                     std::to_string(id) + ")")
+        .run();
+    exec("COMMIT");
+    return trial;
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void Store::logEvent(int64_t sessionId, const std::string& kind, const std::string& detail) {
+  Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, ?, ?)", path_)
+      .bind(1, sessionId).bind(2, utcNow()).bind(3, kind).bind(4, detail).run();
+}
+
+std::vector<TrialRow> Store::trials() const {
+  Statement q(db_, "SELECT s.code, r.session_id, r.trial, r.stimulus, r.item, r.condition, r.snr_db, r.answer, "
+                   "r.correct, r.rt_from_end_ms, r.rt_from_start_ms, r.replays, r.av_offset_mean_ms, "
+                   "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id "
+                   "FROM responses r JOIN subjects s ON s.id = r.subject_id WHERE r.undone = 0 "
+                   "ORDER BY s.id, r.trial", path_);
+  std::vector<TrialRow> out;
+  while (q.step()) {
+    TrialRow row;
+    row.subject = q.text(0);
+    row.session = q.integer(1);
+    Response& r = row.response;
+    r.sessionId = row.session;
+    r.trial = static_cast<int>(q.integer(2));
+    r.stimulus = Stimulus{q.text(3), q.text(4), q.text(5), q.real(6), ""};
+    r.answer = q.text(7);
+    r.correct = q.integer(8) != 0;
+    r.rtFromEnd_ms = q.real(9);
+    r.rtFromStart_ms = q.real(10);
+    r.replays = static_cast<int>(q.integer(11));
+    r.avOffsetMean_ms = q.real(12);
+    r.avOffsetMax_ms = q.real(13);
+    r.lateFrames = static_cast<int>(q.integer(14));
+    r.droppedFrames = static_cast<int>(q.integer(15));
+    r.subjectId = q.integer(16);
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+int Store::countEvents(const std::string& kind) const {
+  Statement q(db_, "SELECT count(*) FROM events WHERE kind = ?", path_);
+  q.bind(1, kind).step();
+  return static_cast<int>(q.integer(0));
+}
+
+static std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string trialsCsv(const std::vector<TrialRow>& rows) {
+  std::string out =
+      "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
+      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames\n";
+  char num[256];
+  for (const TrialRow& row : rows) {
+    const Response& r = row.response;
+    out += csvField(row.subject) + ",";
+    std::snprintf(num, sizeof num, "%lld,%d,", static_cast<long long>(row.session), r.trial);
+    out += num;
+    out += csvField(r.stimulus.file) + "," + csvField(r.stimulus.item) + "," + csvField(r.stimulus.condition) + ",";
+    std::snprintf(num, sizeof num, "%g,", r.stimulus.snr_db);
+    out += num;
+    out += csvField(r.answer) + ",";
+    std::snprintf(num, sizeof num, "%d,%.1f,%.1f,%d,%.3f,%.3f,%d,%d\n", r.correct ? 1 : 0, r.rtFromEnd_ms,
+                  r.rtFromStart_ms, r.replays, r.avOffsetMean_ms, r.avOffsetMax_ms, r.lateFrames, r.droppedFrames);
+    out += num;
+  }
+  return out;
+}
+
+}  // namespace fala::experiment
