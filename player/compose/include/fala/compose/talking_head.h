@@ -1,0 +1,91 @@
+// The talking head end to end (paper Fig. 1): a head and its rig, an offscreen
+// renderer and a frontal camera, turning a timed transcription into frames and
+// a clip composed with its audio.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "fala/face/face_rig.h"
+#include "fala/face/mesh.h"
+#include "fala/media/audio.h"
+#include "fala/media/clip.h"
+#include "fala/phonetics/phone.h"
+#include "fala/render/camera.h"
+#include "fala/render/image.h"
+#include "fala/render/offscreen_renderer.h"
+#include "fala/visemes/viseme.h"
+
+namespace fala::compose {
+
+/// A head ready to be rigged.
+struct Head {
+  face::HeadMesh mesh;
+  face::Landmarks landmarks;
+  std::string name;  ///< "default head" or the file it came from
+};
+
+/// The built-in head for "" or "default", else a glTF head file with its
+/// landmarks (sidecar or extras; `landmarks` overrides).
+Head loadHead(const std::string& pathOrDefault,
+              const std::optional<std::filesystem::path>& landmarks = std::nullopt);
+
+struct FrameSize {
+  int width = 640;
+  int height = 480;
+};
+
+/// "640x480" → {640, 480}; InputError naming `option` otherwise.
+FrameSize parseSize(const std::string& text, const std::string& option = "--size");
+
+/// Called after each frame with (frames done, frames total).
+using Progress = std::function<void(int64_t, int64_t)>;
+
+struct ClipOptions {
+  media::FrameRate fps{30, 1};
+  std::optional<std::filesystem::path> framesDir;  ///< also write frame_000000.png …
+  /// How much longer than the transcription the audio may be (seconds) before
+  /// it is refused as probably not the same utterance.
+  double maxAudioExcess_s = 2.0;
+  /// How much shorter than the transcription the audio may be (rounding of
+  /// segmentation tools), seconds.
+  double audioShortTolerance_s = 0.010;
+  Progress progress;
+};
+
+class TalkingHead {
+ public:
+  /// Rigs the head and creates the offscreen renderer (EGL). Throws
+  /// InputError for a head the rig cannot use, SystemError without GL.
+  TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions = {});
+
+  /// One frame of the head in a posture (mm from rest).
+  render::Image renderPosture(const visemes::Posture& posture);
+
+  /// Renders and encodes a clip: frame k at k / fps shows the trajectory's
+  /// posture at that instant of the audio clock; the audio is copied
+  /// bit-identically. Checks that audio and transcription agree in length.
+  /// Atomic: on any error no clip (nor partial frame folder file) is left.
+  void renderClip(const media::AudioBuffer& audio, const std::string& audioName,
+                  const phonetics::Transcription& transcription, const visemes::VisemeModel& model,
+                  const std::filesystem::path& out, const ClipOptions& options = {});
+
+  const face::FaceRig& rig() const { return rig_; }
+  const render::Camera& camera() const { return camera_; }
+
+ private:
+  Head head_;
+  face::FaceRig rig_;
+  render::OffscreenRenderer renderer_;
+  render::Camera camera_;
+  face::HeadMesh deformed_;
+  render::Image image_;
+};
+
+/// Refuses audio that does not fit the transcription (InputError naming both files).
+void checkAudioCoversTranscription(const media::AudioBuffer& audio, const std::string& audioName,
+                                   const phonetics::Transcription& transcription, const ClipOptions& options);
+
+}  // namespace fala::compose
