@@ -1,0 +1,1 @@
+fala_test(compose DEPS fala_compose)
