@@ -1,0 +1,73 @@
+// One subject's session over a study: the schedule (made and stored before the
+// first trial), the current trial, answers committed one by one, undo, breaks
+// and the end. The voting window and the simulated subjects both drive this
+// class, so they share every rule of the store (docs/database.md).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fala/experiment/schedule.h"
+#include "fala/experiment/store.h"
+
+namespace fala::experiment {
+
+/// What a session needs to know about its study.
+struct StudySpec {
+  StudyInfo info;
+  uint64_t seed = 0;                 ///< the protocol's study seed
+  ScheduleOptions schedule;
+  std::vector<Stimulus> stimuli;     ///< every test stimulus
+  std::vector<std::string> itemIds;  ///< response options, in protocol order
+  std::vector<std::string> itemLabels;  ///< what the buttons show (orthography)
+  std::string noneLabel = "Nenhuma das anteriores";
+  bool allowUndo = false;
+  int breakEvery = 0;
+  double interTrialInterval_s = 1.0;
+  int replayLimit = 0;
+  std::vector<std::string> practiceItems;
+};
+
+/// The answer given for "none of the above".
+inline constexpr const char* kNoneAnswer = "none";
+
+class Session {
+ public:
+  /// Binds the study, enrols the subject, makes and stores the schedule on
+  /// first use (seed from the study seed and the subject code) and opens a
+  /// session row. A subject who has answered everything gets a session that
+  /// is immediately done().
+  Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode);
+
+  bool done() const { return position_ >= static_cast<int>(schedule_.trials.size()); }
+  int position() const { return position_; }  ///< index of the current trial
+  int total() const { return static_cast<int>(schedule_.trials.size()); }
+  const ScheduledTrial& current() const;
+  const Schedule& schedule() const { return schedule_; }
+  int64_t subjectId() const { return subjectId_; }
+  int64_t sessionId() const { return sessionId_; }
+  /// True when a break is due before the current trial.
+  bool breakDue() const;
+
+  /// Commits the answer to the current trial (subject, session, trial index,
+  /// stimulus and correctness are filled here) and advances.
+  void answer(Response response);
+  /// Withdraws the last answer where the protocol allows it (an event is
+  /// recorded); returns false when not allowed or nothing to undo.
+  bool undo();
+  void log(const std::string& kind, const std::string& detail);
+  /// Closes the session row: "completed" when done, else "aborted".
+  void close();
+
+ private:
+  Store& store_;
+  const StudySpec& spec_;
+  Schedule schedule_;
+  int64_t subjectId_ = 0;
+  int64_t sessionId_ = 0;
+  int position_ = 0;
+  bool closed_ = false;
+};
+
+}  // namespace fala::experiment

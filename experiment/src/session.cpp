@@ -1,0 +1,59 @@
+#include "fala/experiment/session.h"
+
+#include "fala/core/error.h"
+
+namespace fala::experiment {
+
+Session::Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode)
+    : store_(store), spec_(spec) {
+  store_.bindStudy(spec_.info);
+  subjectId_ = store_.subject(subjectCode);
+  if (!store_.hasSchedule(subjectId_)) {
+    const Schedule fresh = makeSchedule(spec_.stimuli, spec_.schedule, subjectSeed(spec_.seed, subjectCode),
+                                        store_.subjectOrdinal(subjectId_));
+    store_.saveSchedule(subjectId_, fresh);
+  }
+  schedule_ = store_.loadSchedule(subjectId_);
+  sessionId_ = store_.beginSession(subjectId_, mode);
+  position_ = store_.firstUnanswered(subjectId_);
+  if (position_ > 0 && !done()) store_.logEvent(sessionId_, "resume", "resumed at trial " + std::to_string(position_));
+}
+
+const ScheduledTrial& Session::current() const {
+  if (done()) throw Error("internal: the session has no current trial (all answered)");
+  return schedule_.trials[static_cast<size_t>(position_)];
+}
+
+bool Session::breakDue() const {
+  return spec_.breakEvery > 0 && position_ > 0 && !done() && position_ % spec_.breakEvery == 0;
+}
+
+void Session::answer(Response r) {
+  const ScheduledTrial& t = current();
+  r.subjectId = subjectId_;
+  r.sessionId = sessionId_;
+  r.trial = t.index;
+  r.stimulus = t.stimulus;
+  r.correct = r.answer == t.stimulus.item;
+  if (r.answeredUtc.empty()) r.answeredUtc = utcNow();
+  store_.recordResponse(r);
+  position_ = store_.firstUnanswered(subjectId_);
+}
+
+bool Session::undo() {
+  if (!spec_.allowUndo) return false;
+  const int trial = store_.undoLast(subjectId_, sessionId_);
+  if (trial < 0) return false;
+  position_ = store_.firstUnanswered(subjectId_);
+  return true;
+}
+
+void Session::log(const std::string& kind, const std::string& detail) { store_.logEvent(sessionId_, kind, detail); }
+
+void Session::close() {
+  if (closed_) return;
+  store_.endSession(sessionId_, done() ? "completed" : "aborted");
+  closed_ = true;
+}
+
+}  // namespace fala::experiment
