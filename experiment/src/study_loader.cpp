@@ -1,0 +1,108 @@
+#include "fala/experiment/study_loader.h"
+
+#include <nlohmann/json.hpp>
+
+#include "fala/core/error.h"
+#include "fala/core/files.h"
+
+namespace fala::experiment {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+const char* kindName(stimuli::ConditionKind k) {
+  switch (k) {
+    case stimuli::ConditionKind::AudioOnly: return "audio-only";
+    case stimuli::ConditionKind::Video: return "video";
+    case stimuli::ConditionKind::TalkingHead: return "talking-head";
+  }
+  return "audio-only";
+}
+
+template <typename T>
+T field(const json& j, const char* key, const std::string& file, size_t index) {
+  if (!j.contains(key)) throw InputError({file, 0, "files[" + std::to_string(index) + "]." + key}, "missing");
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception&) {
+    throw InputError({file, 0, "files[" + std::to_string(index) + "]." + key}, "wrong type");
+  }
+}
+
+std::vector<Stimulus> readManifest(const json& m, const std::string& file) {
+  if (!m.contains("files") || !m["files"].is_array()) throw InputError({file, 0, "files"}, "expected an array of stimulus files");
+  std::vector<Stimulus> out;
+  for (size_t i = 0; i < m["files"].size(); ++i) {
+    const json& f = m["files"][i];
+    out.push_back({field<std::string>(f, "file", file, i), field<std::string>(f, "item", file, i),
+                   field<std::string>(f, "condition", file, i), field<double>(f, "snr_db", file, i),
+                   field<std::string>(f, "sha256", file, i)});
+  }
+  return out;
+}
+
+void verifyStimuli(const fs::path& dir, const std::vector<Stimulus>& stimuli) {
+  std::string problems;
+  size_t count = 0;
+  for (const Stimulus& s : stimuli) {
+    const fs::path p = dir / s.file;
+    std::error_code ec;
+    if (!fs::is_regular_file(p, ec)) {
+      problems += "\n  missing: " + s.file;
+      ++count;
+    } else if (sha256File(p) != s.sha256) {
+      problems += "\n  changed since the build (sha256 differs): " + s.file;
+      ++count;
+    }
+  }
+  if (count > 0)
+    throw InputError({dir.string()}, std::to_string(count) + " stimulus file(s) do not match the manifest; the "
+                                         "session cannot start:" + problems +
+                                         "\nRebuild the set (fala stimuli build) or restore the files.");
+}
+
+}  // namespace
+
+StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
+  StimulusSetInfo info;
+  info.dir = dir;
+  const fs::path manifestPath = dir / "manifest.json";
+  const std::string bytes = readFile(manifestPath);
+  json m;
+  try {
+    m = json::parse(bytes);
+  } catch (const json::parse_error& e) {
+    throw InputError({manifestPath.string()}, std::string("not valid JSON: ") + e.what());
+  }
+  info.protocol = stimuli::loadProtocol(dir / "protocol.toml");
+  const std::string protocolHash = m.value("protocol_hash", "");
+  if (protocolHash != info.protocol.hash)
+    throw InputError({manifestPath.string(), 0, "protocol_hash"},
+                     "the manifest was built from another protocol than " + (dir / "protocol.toml").string() +
+                         " (hash " + protocolHash.substr(0, 12) + " vs " + info.protocol.hash.substr(0, 12) + ")");
+  StudySpec& spec = info.spec;
+  spec.info = {info.protocol.study.id, info.protocol.hash, sha256Hex(bytes)};
+  spec.seed = info.protocol.study.seed;
+  spec.stimuli = readManifest(m, manifestPath.string());
+  const stimuli::SessionSettings& ss = info.protocol.session;
+  spec.schedule.maxRunCondition = ss.schedule.maxRunCondition;
+  spec.schedule.maxRunSnr = ss.schedule.maxRunSnr;
+  spec.schedule.blockByCondition = ss.schedule.blockedByCondition;
+  spec.schedule.latinSquare = ss.schedule.latinSquare;
+  for (const stimuli::Item& item : info.protocol.items) {
+    spec.itemIds.push_back(item.id);
+    spec.itemLabels.push_back(item.orthography);
+  }
+  spec.noneLabel = ss.noneLabel;
+  spec.allowUndo = ss.allowUndo;
+  spec.breakEvery = ss.breakEvery;
+  spec.interTrialInterval_s = ss.interTrialInterval_s;
+  spec.replayLimit = ss.replayLimit;
+  spec.practiceItems = ss.practiceItems;
+  for (const stimuli::Condition& c : info.protocol.conditions) info.conditionKinds[c.id] = kindName(c.kind);
+  if (verifyFiles) verifyStimuli(dir, spec.stimuli);
+  return info;
+}
+
+}  // namespace fala::experiment
