@@ -1,0 +1,167 @@
+// The face rig of §V: a rigid mandible driven by the chin point P4 through the
+// temporomandibular joint (TMJ, eq. 2–4) and two lip regions of influence
+// bounded by inner and outer spheroids (eq. 5–8). docs/face.md explains the
+// regions, the blend band and how the fiducial vertices are kept exact.
+//
+// Frames and units: the rig works in the head's own units and frame (after
+// node transforms). Its "rig frame" has its origin at the TMJ centre C, x along
+// the TMJ axis toward the speaker's left corner P2, y up (the model's +y made
+// orthogonal to x), z = x × y forward. Postures (fala::visemes::Posture) are
+// millimetre displacements in the head frame of DESIGN.md; the rig takes that
+// frame to be its rig frame and scales them by Landmarks::unitsPerMm.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "fala/face/landmarks.h"
+#include "fala/face/mesh.h"
+#include "fala/visemes/viseme.h"
+
+namespace fala::face {
+
+/// Orthonormal rig frame (see the file comment), in model coordinates.
+struct RigFrame {
+  glm::dvec3 origin{0.0};  ///< TMJ centre C(t0)
+  glm::dvec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
+  glm::dvec3 toLocal(const glm::dvec3& p) const;        ///< model point -> rig coordinates
+  glm::dvec3 vectorToModel(const glm::dvec3& v) const;  ///< rig vector -> model vector
+};
+
+/// The mandible's pose at one instant (eq. 2–3), head units.
+struct TmjPose {
+  double theta_rad = 0;       ///< θ4(t): angle of P4 − C in the rig's (y, z) plane, atan2(z, y)
+  double deltaTheta_rad = 0;  ///< θ4(t) − θ4(t0), wrapped to (−π, π]
+  glm::dvec3 translation{0};  ///< (t_x, t_y(t) − t_y(t0), t_z(t) − t_z(t0)) in rig axes
+};
+
+/// Eq. 2–4 for one head: r4 and θ4(t0) from the rest chin, the pose from P4(t).
+class TmjModel {
+ public:
+  TmjModel() = default;
+  /// p4Rest in rig coordinates (relative to C).
+  explicit TmjModel(const glm::dvec3& p4Rest);
+  double r4() const { return r4_; }             ///< eq. 4
+  double theta0_rad() const { return theta0_; }  ///< eq. 2 at t0
+  /// Pose for P4 displaced by `p4Displacement` (rig axes, head units).
+  TmjPose pose(const glm::dvec3& p4Displacement) const;
+
+ private:
+  glm::dvec3 p4Rest_{0.0};
+  double r4_ = 0;
+  double theta0_ = 0;
+};
+
+/// Eq. 7: the corner/middle interpolation factor, 1 at P2 (d2 = 0), 0 at P_i.
+double lipInterpolationD(double d2, double di);
+/// Eq. 8: the fall-off factor for S (eq. 5's left side) and scale F (F > 1):
+/// cos((1 − S)π/2) inside (S ≤ 1), cos((S − 1)/(F² − 1)·π/2) outside, 0 beyond F².
+double lipFalloffR(double s, double f);
+
+/// One lip spheroid pair (eq. 5) in the mouth frame: centre at the corners'
+/// midpoint, x along the corners' line.
+struct LipSpheroid {
+  glm::dvec3 centre{0.0};
+  glm::dvec3 ex{1, 0, 0}, ey{0, 1, 0}, ez{0, 0, 1};
+  double a = 1;  ///< half the corner distance
+  double b = 1;  ///< distance from the major axis to P_i
+  double f = 2;  ///< outer scale F_i (outer spheroid: S = F²)
+  /// Eq. 5's left side at model point p.
+  double s(const glm::dvec3& p) const;
+};
+
+struct RigOptions {
+  /// Half-width of the smooth band across the mandible region's boundary
+  /// planes, in mm (scaled by unitsPerMm). 0 gives the paper's sharp region.
+  double blendHalfWidth_mm = 3.0;
+  std::string sourceName;  ///< file named in errors (InputError location)
+};
+
+/// A vertex of the head: part and index.
+struct VertexRef {
+  int part = -1;
+  int vertex = -1;
+};
+
+/// Indices of the rig's fiducial vertices.
+enum RigFiducial : int { kP1 = 0, kP2 = 1, kP2Mirror = 2, kP3 = 3, kP4 = 4 };
+inline constexpr int kRigFiducialCount = 5;
+
+/// What the rig precomputed for one skin vertex (for tests and inspection).
+struct VertexWeights {
+  double jaw = 0;     ///< 0..1 share of the mandible transform
+  int region = 0;     ///< 0 none, 1 upper lip (P1), 3 lower lip (P3)
+  int corner = 0;     ///< 0: P2 (left, x ≥ 0), 1: P2' (right)
+  double r = 0;       ///< eq. 8
+  double d = 0;       ///< eq. 7
+};
+
+class FaceRig {
+ public:
+  /// Builds the rig; throws InputError (RigOptions::sourceName, key = the
+  /// landmark) when the landmarks do not make a usable rig.
+  FaceRig(const HeadMesh& rest, const Landmarks& landmarks, RigOptions options = {});
+
+  /// Deforms the rest head by a posture (mm from rest, head frame) into `out`.
+  /// `out` is resized to the rest head on first use; later calls reuse it.
+  void deform(const visemes::Posture& posture, HeadMesh& out) const;
+
+  const HeadMesh& rest() const { return rest_; }
+  const RigFrame& frame() const { return frame_; }
+  const TmjModel& tmj() const { return tmj_; }
+  const LipSpheroid& upperLip() const { return upper_; }
+  const LipSpheroid& lowerLip() const { return lower_; }
+  double unitsPerMm() const { return unitsPerMm_; }
+
+  TmjPose tmjPose(const visemes::Posture& posture) const;
+  VertexRef fiducialVertex(RigFiducial f) const { return fiducials_[f]; }
+  /// Where the fiducial vertex must be for a posture: rest + unitsPerMm × displacement
+  /// (P2' takes P2's displacement with x negated), model coordinates.
+  glm::dvec3 fiducialTarget(RigFiducial f, const visemes::Posture& posture) const;
+  VertexWeights weights(VertexRef v) const;
+
+ private:
+  struct SkinVertex;
+  void buildFrame(const Landmarks& lm);
+  void resolveFiducials(const Landmarks& lm);
+  void buildRegions();
+  void buildLipWeights(const std::vector<int>& side, const std::vector<bool>& reachable);
+  glm::dvec3 displacementModel(RigFiducial f, const visemes::Posture& posture) const;
+  double jawWeightAt(const glm::dvec3& p, bool lowerSide) const;
+  glm::dvec3 restPosition(VertexRef v) const;
+
+  HeadMesh rest_;
+  RigOptions options_;
+  double unitsPerMm_ = 1;
+  RigFrame frame_;
+  TmjModel tmj_;
+  LipSpheroid upper_, lower_;
+  std::array<VertexRef, kRigFiducialCount> fiducials_{};
+  std::array<int, kRigFiducialCount> fiducialSide_{};  ///< 0 upper, 1 lower
+
+  // Mandible region boundary planes (unit normals, negative side = inside).
+  struct Plane {
+    glm::dvec3 point{0.0}, normal{0.0, 1.0, 0.0};
+    double signedDistance(const glm::dvec3& p) const;
+  };
+  Plane mandible_, upperLipPlane_, lowerLipPlane_, neck_;
+  double blendHalfWidth_ = 0;
+  std::array<double, 2> cornerJawUpper_{}, cornerJawLower_{};  ///< jaw weight at P2, P2' per side
+
+  // Per-part precomputation.
+  struct PartRig {
+    JawRole role = JawRole::Skin;
+    std::vector<glm::dvec3> restPositions;
+    std::vector<glm::vec3> restComputedNormals;  ///< recomputeNormals of the rest part
+    std::vector<VertexWeights> weights;          ///< skin parts only
+    std::vector<uint32_t> active;                ///< skin vertices with jaw > 0 or r > 0
+  };
+  std::vector<PartRig> parts_;
+};
+
+}  // namespace fala::face

@@ -1,0 +1,415 @@
+// Assembling the rig (§V): frame, fiducial vertices, regions and per-vertex
+// weights at construction; the per-frame deformation (eq. 2–8) in deform().
+#include "fala/face/face_rig.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <string>
+#include <unordered_map>
+
+#include <glm/geometric.hpp>
+
+#include "fala/core/error.h"
+
+namespace fala::face {
+
+glm::dvec3 RigFrame::toLocal(const glm::dvec3& p) const {
+  const glm::dvec3 d = p - origin;
+  return {glm::dot(d, ex), glm::dot(d, ey), glm::dot(d, ez)};
+}
+
+glm::dvec3 RigFrame::vectorToModel(const glm::dvec3& v) const { return v.x * ex + v.y * ey + v.z * ez; }
+
+namespace {
+
+const char* kFiducialKeys[kRigFiducialCount] = {"p1", "p2", "p2_mirror", "p3", "p4"};
+
+// The mouth frame of eq. 5: x along the corners' line toward P2, y the rig's
+// up made orthogonal to it, z = x × y.
+void setMouthAxes(LipSpheroid& s, const glm::dvec3& p2, const glm::dvec3& p2m, const glm::dvec3& up) {
+  s.centre = (p2 + p2m) * 0.5;
+  s.ex = glm::normalize(p2 - p2m);
+  s.ey = glm::normalize(up - glm::dot(up, s.ex) * s.ex);
+  s.ez = glm::cross(s.ex, s.ey);
+  s.a = glm::length(p2 - p2m) * 0.5;
+}
+
+double distanceToAxis(const LipSpheroid& s, const glm::dvec3& p) {
+  const glm::dvec3 d = p - s.centre;
+  return glm::length(d - glm::dot(d, s.ex) * s.ex);
+}
+
+// (R − I) for a rotation by `angle` about unit axis k (Rodrigues). Exactly
+// zero at angle 0, so a zero posture moves nothing.
+glm::dmat3 rotationMinusIdentity(const glm::dvec3& k, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle), t = 1.0 - c;
+  glm::dmat3 m(0.0);  // column-major: m[col][row]
+  m[0] = {c - 1.0 + t * k.x * k.x, t * k.x * k.y + s * k.z, t * k.x * k.z - s * k.y};
+  m[1] = {t * k.x * k.y - s * k.z, c - 1.0 + t * k.y * k.y, t * k.y * k.z + s * k.x};
+  m[2] = {t * k.x * k.z + s * k.y, t * k.y * k.z - s * k.x, c - 1.0 + t * k.z * k.z};
+  return m;
+}
+
+}  // namespace
+
+FaceRig::FaceRig(const HeadMesh& rest, const Landmarks& lm, RigOptions options)
+    : rest_(rest), options_(std::move(options)), unitsPerMm_(lm.unitsPerMm) {
+  if (!(unitsPerMm_ > 0) || !std::isfinite(unitsPerMm_))
+    throw InputError({options_.sourceName, 0, "units_per_mm"}, "expected a positive number");
+  for (int p : lm.jawParts)
+    if (p >= 0 && p < static_cast<int>(rest_.parts.size())) rest_.parts[p].role = JawRole::Jaw;
+  for (int p : lm.rigidParts)
+    if (p >= 0 && p < static_cast<int>(rest_.parts.size())) rest_.parts[p].role = JawRole::Rigid;
+  resolveFiducials(lm);
+  buildFrame(lm);
+  buildRegions();
+}
+
+glm::dvec3 FaceRig::restPosition(VertexRef v) const { return glm::dvec3(rest_.parts[v.part].positions[v.vertex]); }
+
+// Fiducials given as vertices must be on a skin part; free positions snap to
+// the nearest skin vertex, which then carries the exactness guarantee.
+void FaceRig::resolveFiducials(const Landmarks& lm) {
+  const LandmarkPoint* points[kRigFiducialCount] = {&lm.p1, &lm.p2, &lm.p2Mirror, &lm.p3, &lm.p4};
+  for (int f = 0; f < kRigFiducialCount; ++f) {
+    const LandmarkPoint& lp = *points[f];
+    const SourceLocation at{options_.sourceName, 0, kFiducialKeys[f]};
+    if (lp.part >= 0) {
+      if (lp.part >= static_cast<int>(rest_.parts.size()) || lp.vertex < 0 ||
+          lp.vertex >= static_cast<int>(rest_.parts[lp.part].positions.size()))
+        throw InputError(at, "vertex reference out of range");
+      if (rest_.parts[lp.part].role != JawRole::Skin)
+        throw InputError(at, "the fiducial must be a vertex of a skin mesh, not of a jaw or rigid mesh");
+      fiducials_[f] = {lp.part, lp.vertex};
+      continue;
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t p = 0; p < rest_.parts.size(); ++p) {
+      if (rest_.parts[p].role != JawRole::Skin) continue;
+      const auto& pos = rest_.parts[p].positions;
+      for (size_t v = 0; v < pos.size(); ++v) {
+        const double d = glm::length(glm::dvec3(pos[v]) - glm::dvec3(lp.position));
+        if (d < best) best = d, fiducials_[f] = {static_cast<int>(p), static_cast<int>(v)};
+      }
+    }
+    if (fiducials_[f].part < 0) throw InputError(at, "the head has no skin mesh to put the fiducial on");
+  }
+}
+
+void FaceRig::buildFrame(const Landmarks& lm) {
+  const SourceLocation where{options_.sourceName, 0, ""};
+  const glm::dvec3 p1 = restPosition(fiducials_[kP1]), p2 = restPosition(fiducials_[kP2]);
+  const glm::dvec3 p2m = restPosition(fiducials_[kP2Mirror]), p3 = restPosition(fiducials_[kP3]);
+  const glm::dvec3 p4 = restPosition(fiducials_[kP4]);
+  if (!(glm::length(p2 - p2m) > 0)) throw InputError({where.file, 0, "p2"}, "the mouth corners coincide");
+  frame_.origin = glm::dvec3(lm.tmjCentre);
+  glm::dvec3 axis = glm::dvec3(lm.tmjAxis);
+  if (!(glm::length(axis) > 0)) throw InputError({where.file, 0, "tmj_axis"}, "expected a non-zero direction");
+  axis = glm::normalize(axis);
+  if (glm::dot(axis, p2 - p2m) < 0) axis = -axis;  // x toward the speaker's left corner
+  const glm::dvec3 up(0, 1, 0);
+  if (std::abs(glm::dot(up, axis)) > 0.9)
+    throw InputError({where.file, 0, "tmj_axis"}, "the TMJ axis must be lateral (nearly perpendicular to +y)");
+  frame_.ex = axis;
+  frame_.ey = glm::normalize(up - glm::dot(up, axis) * axis);
+  frame_.ez = glm::cross(frame_.ex, frame_.ey);
+  const glm::dvec3 p4Local = frame_.toLocal(p4);
+  if (!(p4Local.z > 0) || !(p4Local.y < 0))
+    throw InputError({where.file, 0, "tmj_centre"},
+                     "the chin tip p4 must be below and in front of the TMJ centre (head frame: y up, z forward, "
+                     "p2 the speaker's left corner)");
+  tmj_ = TmjModel(p4Local);
+
+  setMouthAxes(upper_, p2, p2m, frame_.ey);
+  setMouthAxes(lower_, p2, p2m, frame_.ey);
+  if (!(glm::dot(p1 - upper_.centre, upper_.ey) > 0))
+    throw InputError({where.file, 0, "p1"}, "the upper-lip point p1 must be above the mouth corners' line");
+  if (!(glm::dot(p3 - lower_.centre, lower_.ey) < 0))
+    throw InputError({where.file, 0, "p3"}, "the lower-lip point p3 must be below the mouth corners' line");
+  upper_.b = distanceToAxis(upper_, p1);
+  lower_.b = distanceToAxis(lower_, p3);
+  // F_i is the scale at which the outer spheroid reaches F1 (columella-labial
+  // junction) or F3 (halfway between the mouth cleft and the chin tip).
+  upper_.f = std::sqrt(upper_.s(glm::dvec3(lm.f1)));
+  lower_.f = std::sqrt(lower_.s(glm::dvec3(lm.f3)));
+  if (!(upper_.f > 1.0))
+    throw InputError({where.file, 0, "f1"}, "the columella-labial junction f1 lies inside the upper inner spheroid");
+  if (!(lower_.f > 1.0))
+    throw InputError({where.file, 0, "f3"}, "the chin limit f3 lies inside the lower inner spheroid");
+
+  // Boundary planes of the mandible region, negative side = jaw side.
+  const glm::dvec3 mouth = upper_.centre;
+  auto orient = [](Plane plane, const glm::dvec3& inside) {
+    if (plane.signedDistance(inside) > 0) plane.normal = -plane.normal;
+    return plane;
+  };
+  auto plane = [&](const glm::dvec3& point, const glm::dvec3& a, const glm::dvec3& b, const char* key) {
+    const glm::dvec3 n = glm::cross(a, b);
+    if (!(glm::length(n) > 1e-12 * glm::length(a) * glm::length(b)))
+      throw InputError({where.file, 0, key}, "landmarks are collinear: the mandible region's planes are undefined");
+    return Plane{point, glm::normalize(n)};
+  };
+  mandible_ = orient(plane(frame_.origin, frame_.ex, mouth - frame_.origin, "tmj_centre"), p4);
+  neck_ = orient(plane(frame_.origin, frame_.ex, glm::dvec3(lm.neck) - frame_.origin, "neck"), p4);
+  upperLipPlane_ = orient(plane(mouth, p2 - p2m, p1 - mouth, "p1"), p3);
+  lowerLipPlane_ = orient(plane(mouth, p2 - p2m, p3 - mouth, "p3"), p4);
+  if (lowerLipPlane_.signedDistance(p1) <= 0) lowerLipPlane_.normal = -lowerLipPlane_.normal;
+  blendHalfWidth_ = std::max(0.0, options_.blendHalfWidth_mm) * unitsPerMm_;
+}
+
+namespace {
+
+// The skin as one graph over all skin parts: triangle edges plus zero-length
+// links between coincident vertices (UV seams, separate lip meshes).
+struct SkinGraph {
+  std::vector<size_t> offset;  // first node of each part
+  std::vector<std::vector<std::pair<uint32_t, double>>> edges;
+};
+
+SkinGraph buildSkinGraph(const HeadMesh& mesh) {
+  SkinGraph g;
+  size_t n = 0;
+  double extent = 0;
+  for (const MeshPart& part : mesh.parts) {
+    g.offset.push_back(n);
+    if (part.role == JawRole::Skin) n += part.positions.size();
+    for (const auto& p : part.positions) extent = std::max(extent, static_cast<double>(glm::length(p)));
+  }
+  g.edges.resize(n);
+  std::vector<glm::dvec3> pos(n);
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    const MeshPart& part = mesh.parts[p];
+    if (part.role != JawRole::Skin) continue;
+    for (size_t v = 0; v < part.positions.size(); ++v) pos[g.offset[p] + v] = glm::dvec3(part.positions[v]);
+    for (const Primitive& prim : part.primitives) {
+      for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
+        for (int e = 0; e < 3; ++e) {
+          const uint32_t a = static_cast<uint32_t>(g.offset[p] + prim.indices[t + e]);
+          const uint32_t b = static_cast<uint32_t>(g.offset[p] + prim.indices[t + (e + 1) % 3]);
+          const double len = glm::length(pos[a] - pos[b]);
+          g.edges[a].push_back({b, len});
+          g.edges[b].push_back({a, len});
+        }
+      }
+    }
+  }
+  // Weld coincident vertices: same cell of a grid much finer than any edge.
+  const double cell = std::max(extent, 1e-30) * 1e-6;
+  std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
+  auto key = [&](const glm::dvec3& p) {
+    const auto q = [&](double c) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(c / cell)) & 0x1FFFFF); };
+    return (q(p.x) << 42) | (q(p.y) << 21) | q(p.z);
+  };
+  for (uint32_t i = 0; i < n; ++i) {
+    auto& bucket = grid[key(pos[i])];
+    for (uint32_t j : bucket)
+      if (pos[j] == pos[i]) {
+        g.edges[i].push_back({j, 0.0});
+        g.edges[j].push_back({i, 0.0});
+      }
+    bucket.push_back(i);
+  }
+  return g;
+}
+
+std::vector<double> dijkstra(const SkinGraph& g, uint32_t source) {
+  std::vector<double> dist(g.edges.size(), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, uint32_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  dist[source] = 0;
+  queue.push({0, source});
+  while (!queue.empty()) {
+    const auto [d, u] = queue.top();
+    queue.pop();
+    if (d > dist[u]) continue;
+    for (const auto& [v, len] : g.edges[u])
+      if (d + len < dist[v]) dist[v] = d + len, queue.push({dist[v], v});
+  }
+  return dist;
+}
+
+}  // namespace
+
+// The upper/lower split of §V.B ("divided into two regions"): a skin vertex
+// belongs to the upper side when it is nearer P1 than P3 along the skin
+// surface. Away from the mouth this is close to the paper's horizontal plane;
+// at a mouth slit it puts each lip with its own fiducial even where the lower
+// lip rises above the corners. Vertices not connected to the lips (e.g. teeth
+// modelled inside the skin mesh) use the mouth's horizontal plane and get no
+// lip displacement, only the jaw.
+void FaceRig::buildRegions() {
+  const SkinGraph g = buildSkinGraph(rest_);
+  auto node = [&](VertexRef v) { return static_cast<uint32_t>(g.offset[v.part] + v.vertex); };
+  const std::vector<double> d1 = dijkstra(g, node(fiducials_[kP1]));
+  const std::vector<double> d3 = dijkstra(g, node(fiducials_[kP3]));
+  std::vector<int> side(g.edges.size());
+  std::vector<bool> reachable(g.edges.size());
+  for (size_t p = 0; p < rest_.parts.size(); ++p) {
+    if (rest_.parts[p].role != JawRole::Skin) continue;
+    for (size_t v = 0; v < rest_.parts[p].positions.size(); ++v) {
+      const size_t i = g.offset[p] + v;
+      const double height = glm::dot(glm::dvec3(rest_.parts[p].positions[v]) - upper_.centre, upper_.ey);
+      reachable[i] = std::isfinite(d1[i]) || std::isfinite(d3[i]);
+      side[i] = (reachable[i] && d1[i] != d3[i]) ? (d1[i] < d3[i] ? 0 : 1) : (height >= 0 ? 0 : 1);
+    }
+  }
+  for (int c = 0; c < 2; ++c) {
+    const VertexRef corner = fiducials_[c == 0 ? kP2 : kP2Mirror];
+    cornerJawUpper_[c] = jawWeightAt(restPosition(corner), false);
+    cornerJawLower_[c] = jawWeightAt(restPosition(corner), true);
+  }
+  for (int f = 0; f < kRigFiducialCount; ++f) fiducialSide_[f] = side[node(fiducials_[f])];
+  buildLipWeights(side, reachable);
+}
+
+void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bool>& reachable) {
+  const glm::dvec3 corners[2] = {restPosition(fiducials_[kP2]), restPosition(fiducials_[kP2Mirror])};
+  const glm::dvec3 p1 = restPosition(fiducials_[kP1]), p3 = restPosition(fiducials_[kP3]);
+  parts_.resize(rest_.parts.size());
+  size_t offset = 0;
+  for (size_t p = 0; p < rest_.parts.size(); ++p) {
+    const MeshPart& part = rest_.parts[p];
+    PartRig& rig = parts_[p];
+    rig.role = part.role;
+    rig.restPositions.assign(part.positions.begin(), part.positions.end());
+    if (part.role != JawRole::Skin) continue;
+    MeshPart computed = part;
+    recomputeNormals(computed);
+    rig.restComputedNormals = std::move(computed.normals);
+    rig.weights.resize(part.positions.size());
+    for (size_t v = 0; v < part.positions.size(); ++v) {
+      const glm::dvec3 pos = rig.restPositions[v];
+      const size_t i = offset + v;
+      const bool lowerSide = side[i] == 1;
+      VertexWeights& w = rig.weights[v];
+      w.jaw = jawWeightAt(pos, lowerSide);
+      if (reachable[i]) {
+        const LipSpheroid& sph = lowerSide ? lower_ : upper_;
+        w.r = lipFalloffR(sph.s(pos), sph.f);
+        if (w.r > 0) {
+          w.region = lowerSide ? 3 : 1;
+          w.corner = glm::dot(pos - sph.centre, sph.ex) >= 0 ? 0 : 1;
+          w.d = lipInterpolationD(glm::length(pos - corners[w.corner]), glm::length(pos - (lowerSide ? p3 : p1)));
+        }
+      }
+    }
+    offset += part.positions.size();
+  }
+  // Exactness (docs/face.md): the fiducial vertices take the limits that eq.
+  // 6–8 give on the inner spheroid (R = 1; D = 0 at P_i, D = 1 at a corner),
+  // so with the voluntary displacements of deform() they land on their targets.
+  auto at = [&](RigFiducial f) -> VertexWeights& { return parts_[fiducials_[f].part].weights[fiducials_[f].vertex]; };
+  at(kP1) = {at(kP1).jaw, 1, 0, 1.0, 0.0};
+  at(kP3) = {at(kP3).jaw, 3, 0, 1.0, 0.0};
+  for (int c = 0; c < 2; ++c) {
+    const RigFiducial f = c == 0 ? kP2 : kP2Mirror;
+    at(f) = {at(f).jaw, fiducialSide_[f] == 1 ? 3 : 1, c, 1.0, 1.0};
+  }
+  at(kP4) = {1.0, 0, 0, 0.0, 0.0};  // the chin follows the mandible only (eq. 2–3 place it exactly)
+  for (PartRig& rig : parts_)
+    for (uint32_t v = 0; v < rig.weights.size(); ++v)
+      if (rig.weights[v].jaw > 0 || rig.weights[v].r > 0) rig.active.push_back(v);
+}
+
+VertexWeights FaceRig::weights(VertexRef v) const {
+  if (v.part < 0 || v.part >= static_cast<int>(parts_.size())) return {};
+  const PartRig& rig = parts_[v.part];
+  if (rig.role == JawRole::Jaw) return {1.0, 0, 0, 0.0, 0.0};
+  if (rig.role == JawRole::Rigid || v.vertex < 0 || v.vertex >= static_cast<int>(rig.weights.size())) return {};
+  return rig.weights[v.vertex];
+}
+
+glm::dvec3 FaceRig::displacementModel(RigFiducial f, const visemes::Posture& posture) const {
+  glm::dvec3 mm;
+  switch (f) {
+    case kP1: mm = posture.p[visemes::P1]; break;
+    case kP2: mm = posture.p[visemes::P2]; break;
+    case kP2Mirror: mm = posture.p[visemes::P2] * glm::dvec3(-1, 1, 1); break;  // the right corner mirrors P2
+    case kP3: mm = posture.p[visemes::P3]; break;
+    case kP4: mm = posture.p[visemes::P4]; break;
+  }
+  return frame_.vectorToModel(mm * unitsPerMm_);
+}
+
+glm::dvec3 FaceRig::fiducialTarget(RigFiducial f, const visemes::Posture& posture) const {
+  return restPosition(fiducials_[f]) + displacementModel(f, posture);
+}
+
+TmjPose FaceRig::tmjPose(const visemes::Posture& posture) const {
+  return tmj_.pose(posture.p[visemes::P4] * static_cast<double>(unitsPerMm_));
+}
+
+void FaceRig::deform(const visemes::Posture& posture, HeadMesh& out) const {
+  bool sameShape = out.parts.size() == rest_.parts.size();
+  for (size_t p = 0; sameShape && p < rest_.parts.size(); ++p)
+    sameShape = out.parts[p].positions.size() == rest_.parts[p].positions.size() &&
+                out.parts[p].normals.size() == rest_.parts[p].normals.size();
+  if (!sameShape) out = rest_;
+
+  // The mandible (eq. 2–3): rotation about the TMJ axis through C(t0), then translation.
+  const TmjPose pose = tmjPose(posture);
+  const glm::dmat3 rotMinusI = rotationMinusIdentity(frame_.ex, pose.deltaTheta_rad);
+  const glm::dvec3 translation = frame_.vectorToModel(pose.translation);
+  const glm::dvec3 c = frame_.origin;
+  auto jawDisp = [&](const glm::dvec3& p) { return rotMinusI * (p - c) + translation; };
+
+  // Voluntary lip components (§V.B): each fiducial's displacement less what the
+  // jaw already does to its vertex. P1's jaw share is normally 0 ("P1 alone").
+  auto jawShare = [&](RigFiducial f) { return weights(fiducials_[f]).jaw * jawDisp(restPosition(fiducials_[f])); };
+  const glm::dvec3 middleVol[4] = {{}, displacementModel(kP1, posture) - jawShare(kP1), {},
+                                   displacementModel(kP3, posture) - jawShare(kP3)};
+  glm::dvec3 cornerVol[4][2];
+  for (int ci = 0; ci < 2; ++ci) {
+    const RigFiducial f = ci == 0 ? kP2 : kP2Mirror;
+    const glm::dvec3 target = displacementModel(f, posture), jd = jawDisp(restPosition(fiducials_[f]));
+    cornerVol[1][ci] = target - cornerJawUpper_[ci] * jd;
+    cornerVol[3][ci] = target - cornerJawLower_[ci] * jd;
+  }
+
+  const glm::dmat3 rotation = rotMinusI + glm::dmat3(1.0);
+  for (size_t p = 0; p < rest_.parts.size(); ++p) {
+    const PartRig& rig = parts_[p];
+    MeshPart& dst = out.parts[p];
+    const MeshPart& src = rest_.parts[p];
+    std::copy(src.positions.begin(), src.positions.end(), dst.positions.begin());
+    std::copy(src.normals.begin(), src.normals.end(), dst.normals.begin());
+    if (rig.role == JawRole::Rigid) continue;
+    if (rig.role == JawRole::Jaw) {
+      for (size_t v = 0; v < src.positions.size(); ++v) {
+        dst.positions[v] = glm::vec3(rig.restPositions[v] + jawDisp(rig.restPositions[v]));
+        dst.normals[v] = glm::vec3(glm::normalize(rotation * glm::dvec3(src.normals[v])));
+      }
+      continue;
+    }
+    bool moved = false;
+    for (uint32_t v : rig.active) {
+      const VertexWeights& w = rig.weights[v];
+      const glm::dvec3 rest = rig.restPositions[v];
+      glm::dvec3 disp = w.jaw * jawDisp(rest);
+      if (w.region != 0)  // eq. 6
+        disp += w.r * (w.d * cornerVol[w.region][w.corner] + (1.0 - w.d) * middleVol[w.region]);
+      if (disp != glm::dvec3(0.0)) {
+        dst.positions[v] = glm::vec3(rest + disp);
+        moved = true;
+      }
+    }
+    if (!moved) continue;
+    // Normals: the authored normal turned by the change of the area-weighted
+    // normal, so seams and hand-made normals survive and rest stays exact.
+    recomputeNormals(dst);
+    for (size_t v = 0; v < dst.normals.size(); ++v) {
+      const glm::vec3 delta = dst.normals[v] - rig.restComputedNormals[v];
+      if (delta == glm::vec3(0.0f)) {
+        dst.normals[v] = src.normals[v];
+        continue;
+      }
+      const glm::vec3 n = src.normals[v] + delta;
+      const float len = glm::length(n);
+      dst.normals[v] = len > 1e-6f ? n / len : dst.normals[v];
+    }
+  }
+}
+
+}  // namespace fala::face
