@@ -32,18 +32,18 @@ double itemOffset(const std::string& id, double sd) {
 
 SimulatedObserver::SimulatedObserver(ObserverParams params, std::vector<ItemInfo> items,
                                      std::map<std::string, std::string> conditionKinds, uint64_t seed)
-    : params_(std::move(params)), items_(std::move(items)), kinds_(std::move(conditionKinds)), state_(seed) {
+    : params_(std::move(params)), items_(std::move(items)), kinds_(std::move(conditionKinds)) {
   if (items_.empty()) throw Error("simulated observer: no items");
   detail::SplitMix64 rng(seed);
   subjectOffset_ = params_.subjectSd_db * normal(rng);
   visualOffset_ = params_.visualSubjectSd * normal(rng);
-  state_ = rng.next();
+  answerSeed_ = rng.next();
   for (const ItemInfo& i : items_) itemOffset_[i.id] = itemOffset(i.id, params_.itemSd_db);
 }
 
 double SimulatedObserver::uniform() {
   detail::SplitMix64 rng(state_);
-  state_ = rng.next();
+  answerSeed_ = rng.next();
   return static_cast<double>(rng.next() >> 11) * 0x1.0p-53;
 }
 
@@ -72,7 +72,9 @@ double SimulatedObserver::pCorrect(const Stimulus& s) const {
   return (1 - params_.lapse) * answered + params_.lapse / (n + 1);
 }
 
-std::string SimulatedObserver::answer(const Stimulus& s) {
+std::string SimulatedObserver::answer(const Stimulus& s, uint64_t trialKey) {
+  detail::SplitMix64 rng(answerSeed_ ^ (trialKey * 0xD1B54A32D192ED03ull));
+  auto uniform = [&rng] { return static_cast<double>(rng.next() >> 11) * 0x1.0p-53; };
   const size_t n = items_.size();
   if (uniform() < params_.lapse) {
     const size_t k = static_cast<size_t>(uniform() * static_cast<double>(n + 1));

@@ -40,11 +40,11 @@ SimulationSummary simulateSubjects(const StimulusSetInfo& set, Store& store, con
     // The observer's answers depend only on the seed and the trial, so a
     // resumed subject answers the remaining trials as it would have.
     const uint64_t observerSeed = detail::SplitMix64(o.seed * 0x9E3779B97F4A7C15ull + static_cast<uint64_t>(s)).next();
+    SimulatedObserver observer(o.observer, items, set.conditionKinds, observerSeed);
     while (!session.done()) {
       const ScheduledTrial& t = session.current();
-      SimulatedObserver observer(o.observer, items, set.conditionKinds, observerSeed ^ (static_cast<uint64_t>(t.index) << 20));
       Response r;
-      r.answer = observer.answer(t.stimulus);
+      r.answer = observer.answer(t.stimulus, static_cast<uint64_t>(t.index));
       r.rtFromEnd_ms = 600 + 40.0 * (t.index % 17);
       r.rtFromStart_ms = r.rtFromEnd_ms + 2500;
       r.clipStartUtc = r.clipEndUtc = utcNow();

@@ -18,7 +18,7 @@ const std::map<std::string, std::string> kKinds = {{"A", "audio-only"}, {"AV", "
 
 double empirical(SimulatedObserver& o, const Stimulus& s, int n) {
   int right = 0;
-  for (int i = 0; i < n; ++i) right += o.answer(s) == s.item;
+  for (int i = 0; i < n; ++i) right += o.answer(s, static_cast<uint64_t>(i)) == s.item;
   return static_cast<double>(right) / n;
 }
 
@@ -49,8 +49,8 @@ TEST(SimulatedObserver, SameSeedSameAnswersAndWrongAnswersStayInClass) {
   int wrong = 0, inClass = 0;
   for (int i = 0; i < 3000; ++i) {
     const Stimulus s{"x", "fafa", "A", -24, ""};
-    const std::string x = a.answer(s);
-    ASSERT_EQ(x, b.answer(s));
+    const std::string x = a.answer(s, static_cast<uint64_t>(i));
+    ASSERT_EQ(x, b.answer(s, static_cast<uint64_t>(i)));
     if (x != s.item && x != "none") {
       ++wrong;
       inClass += x.rfind("f", 0) == 0;

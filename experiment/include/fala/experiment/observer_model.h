@@ -49,22 +49,22 @@ class SimulatedObserver {
                     std::map<std::string, std::string> conditionKinds, uint64_t seed);
 
   /// The answer to one stimulus: an item id or "none". Deterministic given
-  /// the seed and the sequence of calls.
-  std::string answer(const Stimulus& s);
+  /// the observer's seed and `trialKey` (e.g. the trial index), so a resumed
+  /// session answers its remaining trials exactly as an unbroken one would.
+  std::string answer(const Stimulus& s, uint64_t trialKey);
 
   /// The model's probability that the answer is correct (for tests and power analysis).
   double pCorrect(const Stimulus& s) const;
 
  private:
   double pIdentified(const Stimulus& s) const;
-  double uniform();
   ObserverParams params_;
   std::vector<ItemInfo> items_;
   std::map<std::string, std::string> kinds_;
   std::map<std::string, double> itemOffset_;
   double subjectOffset_ = 0;
   double visualOffset_ = 0;
-  uint64_t state_;
+  uint64_t answerSeed_ = 0;
 };
 
 }  // namespace fala::experiment
