@@ -41,12 +41,6 @@ SimulatedObserver::SimulatedObserver(ObserverParams params, std::vector<ItemInfo
   for (const ItemInfo& i : items_) itemOffset_[i.id] = itemOffset(i.id, params_.itemSd_db);
 }
 
-double SimulatedObserver::uniform() {
-  detail::SplitMix64 rng(state_);
-  answerSeed_ = rng.next();
-  return static_cast<double>(rng.next() >> 11) * 0x1.0p-53;
-}
-
 double SimulatedObserver::pIdentified(const Stimulus& s) const {
   const auto off = itemOffset_.find(s.item);
   const double w = off == itemOffset_.end() ? 0.0 : off->second;
