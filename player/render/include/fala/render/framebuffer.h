@@ -1,0 +1,43 @@
+// An offscreen render target: a framebuffer object with an RGBA8 colour and a
+// 24-bit depth renderbuffer, optionally multisampled (resolved by a blit before
+// readback). Needs a current GL context for its whole life.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+namespace fala::render {
+
+class Framebuffer {
+ public:
+  /// width x height pixels; samples 0 or 1 = no multisampling, else MSAA with
+  /// that many samples (clamped to GL_MAX_SAMPLES). Throws SystemError when
+  /// the FBO is incomplete.
+  Framebuffer(int width, int height, int samples = 0);
+  ~Framebuffer();
+  Framebuffer(const Framebuffer&) = delete;
+  Framebuffer& operator=(const Framebuffer&) = delete;
+
+  /// Binds the FBO as the draw target and sets the viewport to its size.
+  void bind();
+  /// Reads the colour into `rgba` (width*height*4 bytes, resized), resolving
+  /// MSAA first; rows are flipped so row 0 is the TOP of the image.
+  void readPixels(std::vector<uint8_t>& rgba);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int samples() const { return samples_; }
+
+ private:
+  int width_ = 0;
+  int height_ = 0;
+  int samples_ = 0;
+  unsigned drawFbo_ = 0;  // what draws go into (multisampled when samples_ > 1)
+  unsigned drawColor_ = 0;
+  unsigned drawDepth_ = 0;
+  unsigned resolveFbo_ = 0;  // single-sample copy read back (only with MSAA)
+  unsigned resolveColor_ = 0;
+  std::vector<uint8_t> scratch_;  // bottom-up rows from glReadPixels
+};
+
+}  // namespace fala::render

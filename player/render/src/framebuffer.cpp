@@ -1,0 +1,83 @@
+#include "fala/render/framebuffer.h"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "fala/core/error.h"
+
+#include "gl.h"
+
+namespace fala::render {
+namespace {
+
+void attachRenderbuffers(GLuint fbo, GLuint color, GLuint depth, int width, int height, int samples) {
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glBindRenderbuffer(GL_RENDERBUFFER, color);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  if (depth != 0) {
+    glBindRenderbuffer(GL_RENDERBUFFER, depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  }
+  const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+  if (status != GL_FRAMEBUFFER_COMPLETE) {
+    throw SystemError("offscreen framebuffer " + std::to_string(width) + "x" + std::to_string(height) +
+                      " with " + std::to_string(samples) + " samples is incomplete (status " +
+                      std::to_string(status) + ")");
+  }
+}
+
+}  // namespace
+
+Framebuffer::Framebuffer(int width, int height, int samples) : width_(width), height_(height) {
+  GLint maxSamples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
+  samples_ = samples <= 1 ? 0 : std::min(samples, static_cast<int>(maxSamples));
+  glGenFramebuffers(1, &drawFbo_);
+  glGenRenderbuffers(1, &drawColor_);
+  glGenRenderbuffers(1, &drawDepth_);
+  attachRenderbuffers(drawFbo_, drawColor_, drawDepth_, width, height, samples_);
+  if (samples_ > 1) {
+    glGenFramebuffers(1, &resolveFbo_);
+    glGenRenderbuffers(1, &resolveColor_);
+    attachRenderbuffers(resolveFbo_, resolveColor_, 0, width, height, 0);
+  }
+  detail::checkGl("creating the offscreen framebuffer");
+}
+
+Framebuffer::~Framebuffer() {
+  const GLuint fbos[] = {drawFbo_, resolveFbo_};
+  const GLuint rbs[] = {drawColor_, drawDepth_, resolveColor_};
+  glDeleteFramebuffers(2, fbos);
+  glDeleteRenderbuffers(3, rbs);
+}
+
+void Framebuffer::bind() {
+  glBindFramebuffer(GL_FRAMEBUFFER, drawFbo_);
+  glViewport(0, 0, width_, height_);
+}
+
+void Framebuffer::readPixels(std::vector<uint8_t>& rgba) {
+  GLuint source = drawFbo_;
+  if (samples_ > 1) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo_);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolveFbo_);
+    glBlitFramebuffer(0, 0, width_, height_, 0, 0, width_, height_, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    source = resolveFbo_;
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, source);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const size_t row = static_cast<size_t>(width_) * 4;
+  scratch_.resize(row * height_);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, scratch_.data());
+  detail::checkGl("reading back the offscreen framebuffer");
+  // GL's row 0 is the bottom; images here have row 0 at the top.
+  rgba.resize(scratch_.size());
+  for (int y = 0; y < height_; ++y) {
+    std::memcpy(rgba.data() + row * y, scratch_.data() + row * (height_ - 1 - y), row);
+  }
+}
+
+}  // namespace fala::render

@@ -1,0 +1,71 @@
+#include "fala/render/offscreen_renderer.h"
+
+#include <string>
+
+#include "fala/core/error.h"
+
+#include "gl.h"
+
+namespace fala::render {
+namespace {
+
+constexpr int kMaxSide_px = 8192;
+
+void checkSize(int width, int height) {
+  if (width <= 0 || height <= 0 || width > kMaxSide_px || height > kMaxSide_px) {
+    throw InputError({"", 0, "size"}, "a frame size between 1x1 and " + std::to_string(kMaxSide_px) + "x" +
+                                          std::to_string(kMaxSide_px) + " pixels, not " +
+                                          std::to_string(width) + "x" + std::to_string(height));
+  }
+}
+
+}  // namespace
+
+OffscreenRenderer::OffscreenRenderer(const OffscreenOptions& options) : options_(options) {
+  checkSize(options.width, options.height);
+  context_ = std::make_unique<EglContext>();
+  target_ = std::make_unique<Framebuffer>(options.width, options.height, options.samples);
+  renderer_ = std::make_unique<HeadRenderer>(options.lighting);
+}
+
+OffscreenRenderer::~OffscreenRenderer() {
+  // GL objects die with the context current; then the context itself.
+  context_->makeCurrent();
+  renderer_.reset();
+  target_.reset();
+}
+
+void OffscreenRenderer::setMesh(const face::HeadMesh& mesh) {
+  context_->makeCurrent();
+  renderer_->upload(mesh);
+}
+
+size_t OffscreenRenderer::updateMesh(const face::HeadMesh& mesh) {
+  context_->makeCurrent();
+  return renderer_->update(mesh);
+}
+
+void OffscreenRenderer::render(const Camera& camera, Image& out) {
+  context_->makeCurrent();
+  target_->bind();
+  renderer_->draw(camera, options_.width, options_.height);
+  out.width = options_.width;
+  out.height = options_.height;
+  target_->readPixels(out.rgba);
+}
+
+Image OffscreenRenderer::render(const Camera& camera) {
+  Image image;
+  render(camera, image);
+  return image;
+}
+
+void OffscreenRenderer::resize(int width, int height) {
+  checkSize(width, height);
+  context_->makeCurrent();
+  target_ = std::make_unique<Framebuffer>(width, height, options_.samples);
+  options_.width = width;
+  options_.height = height;
+}
+
+}  // namespace fala::render
