@@ -1,0 +1,179 @@
+// A study protocol: the TOML file that says what stimuli to build and how
+// subjects will see them (§VI). Every key, type and default is documented in
+// protocols/README.md; loadProtocol() validates everything on load and throws
+// fala::InputError naming file:line:key and what was expected.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fala/core/error.h"
+#include "fala/phonetics/phone.h"
+
+namespace fala::stimuli {
+
+/// One phone of a written transcription, in canonical IPA.
+struct PhonemicPhone {
+  std::string ipa;
+  bool stressed = false;  ///< the syllable it belongs to carries ˈ (marked on its first phone)
+};
+
+/// A phonemic transcription split into words of canonical IPA phones.
+struct PhonemicWord {
+  std::vector<PhonemicPhone> phones;
+};
+
+/// A parsed transcription such as "ew ˈfalʊ" (words separated by spaces).
+struct Phonemic {
+  std::string text;  ///< as written in the protocol
+  std::vector<PhonemicWord> words;
+  /// All phones of all words, in order.
+  std::vector<std::string> phoneSequence() const;
+};
+
+/// Parses an IPA transcription (stress marks ˈ ˌ, syllable dots allowed; no
+/// aliases) with the Brazilian Portuguese inventory. InputError at `where`
+/// naming the unknown symbol and its close matches.
+Phonemic parsePhonemic(std::string_view ipa, const SourceLocation& where);
+
+struct Study {
+  std::string id;
+  std::string title;
+  uint64_t seed = 0;  ///< root of every noise seed (docs/stimuli.md "Seeding")
+};
+
+struct Carrier {
+  std::string text;  ///< orthography, e.g. "Eu falo"
+  Phonemic transcription;
+  /// The orthographic words (text split on spaces); as many as transcription words.
+  std::vector<std::string> words;
+};
+
+struct Item {
+  std::string id;           ///< [A-Za-z0-9-]+ (used in file names; no '_')
+  std::string orthography;  ///< shown to subjects on the response buttons
+  Phonemic transcription;   ///< one word, e.g. "ˈpapɐ"
+  int line = 0;             ///< line of the [[items]] entry, for later messages
+};
+
+enum class SpeechSource { Tts, Recordings };
+/// Which word of an item's words tier is the logatome.
+enum class LogatomeWordRule { Last, Match };
+
+struct TtsSettings {
+  std::string voice = "pt-br";
+  int rate_wpm = 175;  ///< espeak-ng's default speaking rate
+  int pitch = 50;      ///< espeak-ng 0–100, default 50
+};
+
+struct RecordingsSettings {
+  std::string folder;                ///< as written (relative to the protocol's folder)
+  std::filesystem::path folderPath;  ///< resolved against the protocol's folder
+  std::string audio = "{item}.wav";
+  std::string textgrid = "{item}.TextGrid";
+  std::string video = "{item}.mkv";  ///< used by `video` conditions only
+  int line = 0;                      ///< line of [speech.recordings]
+};
+
+struct SpeechSettings {
+  SpeechSource source = SpeechSource::Tts;
+  LogatomeWordRule logatomeWord = LogatomeWordRule::Last;
+  TtsSettings tts;
+  RecordingsSettings recordings;
+};
+
+struct NoiseSettings {
+  std::string type = "uniform-white";
+  std::vector<double> snrs_db;  ///< targets, measured over the logatome (§VI)
+  double leadIn_s = 0.5;        ///< noise before the phrase starts
+  double leadOut_s = 0.5;       ///< noise after the phrase ends
+  double ramp_s = 0.05;         ///< raised-cosine fade of the noise only, at both ends
+};
+
+enum class LevelPolicy { FixedNoise, FixedSpeech };
+enum class MasterEncoding { Pcm24, Float32 };
+
+struct LevelSettings {
+  LevelPolicy policy = LevelPolicy::FixedNoise;
+  double noiseRms_dbfs = -30;   ///< fixed-noise: noise RMS over the logatome
+  double speechRms_dbfs = -30;  ///< fixed-speech: speech RMS over the logatome
+  double peakLimit_dbfs = -1;   ///< no sample of any file above this
+  MasterEncoding master = MasterEncoding::Pcm24;
+};
+
+enum class ConditionKind { AudioOnly, Video, TalkingHead };
+enum class StillFrame { NeutralFace, Blank };
+
+struct Condition {
+  std::string id;  ///< [A-Za-z0-9-]+, used in file names
+  ConditionKind kind = ConditionKind::AudioOnly;
+  StillFrame still = StillFrame::NeutralFace;  ///< audio-only
+  std::string model = "cdv";                   ///< talking-head: cdv | civ
+  std::string head = "default";                ///< talking-head: glTF path or "default"
+  double fps = 30;                             ///< video and talking-head
+  int width = 640, height = 480;               ///< video and talking-head frame size
+  int line = 0;
+};
+
+struct ScheduleSettings {
+  int maxRunCondition = 0;  ///< longest run of trials in one condition (0 = no limit)
+  int maxRunSnr = 0;        ///< longest run of trials at one SNR (0 = no limit)
+  bool blockedByCondition = false;
+  bool latinSquare = false;
+};
+
+struct SessionSettings {
+  std::vector<std::string> practiceItems;  ///< item ids, shown before the test trials
+  int breakEvery = 0;                      ///< trials between breaks (0 = none)
+  double interTrialInterval_s = 1.0;
+  int replayLimit = 0;  ///< extra plays allowed per trial
+  std::string noneLabel = "Nenhuma das anteriores";
+  bool allowUndo = false;
+  ScheduleSettings schedule;
+};
+
+struct OutputSettings {
+  std::string container = "mkv";
+  std::string naming = "{item}_{snr}_{condition}.mkv";
+};
+
+struct Protocol {
+  std::filesystem::path path;  ///< as loaded
+  std::string hash;            ///< sha256 of the file's bytes (lowercase hex)
+  Study study;
+  Carrier carrier;
+  std::vector<Item> items;
+  SpeechSettings speech;
+  NoiseSettings noise;
+  LevelSettings levels;
+  std::vector<Condition> conditions;
+  SessionSettings session;
+  OutputSettings output;
+
+  const Item* findItem(std::string_view id) const;
+  const Condition* findCondition(std::string_view id) const;
+};
+
+/// Reads and validates a protocol file. InputError (file:line:key) on any problem.
+Protocol loadProtocol(const std::filesystem::path& path);
+
+/// Validates protocol text already in memory; `name` is used in messages and
+/// relative folders resolve against `baseDir`.
+Protocol parseProtocol(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir);
+
+/// How an SNR is written in file names: the value in dB, "m" for the minus
+/// sign, no plus sign, shortest decimal form: −12 → "m12", 0 → "0", 6 → "6", −4.5 → "m4.5".
+std::string snrLabel(double snr_db);
+
+/// The output file name of one stimulus (protocol's [output] naming pattern).
+std::string stimulusFileName(const Protocol& protocol, const Item& item, double snr_db,
+                             const Condition& condition);
+
+/// A naming pattern with {item} replaced.
+std::string expandItemPattern(std::string_view pattern, std::string_view itemId);
+
+}  // namespace fala::stimuli

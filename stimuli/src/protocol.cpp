@@ -1,0 +1,412 @@
+// Loading and validating study protocols (protocols/README.md documents every key).
+#include "fala/stimuli/protocol.h"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "fala/core/files.h"
+#include "fala/core/text.h"
+#include "fala/phonetics/inventory.h"
+
+#include "toml_reader.h"
+
+namespace fala::stimuli {
+
+using detail::TableReader;
+
+std::vector<std::string> Phonemic::phoneSequence() const {
+  std::vector<std::string> out;
+  for (const PhonemicWord& w : words)
+    for (const PhonemicPhone& p : w.phones) out.push_back(p.ipa);
+  return out;
+}
+
+namespace {
+
+// Longest IPA spelling tried when splitting a word into phones: the longest
+// inventory spellings ("t͡ʃ", "w̃") are three code points.
+constexpr size_t kMaxPhoneCodePoints = 3;
+
+PhonemicWord parsePhonemicWord(const std::u32string& word, const SourceLocation& where) {
+  const auto& inventory = phonetics::Inventory::brazilianPortuguese();
+  PhonemicWord out;
+  bool stressNext = false;
+  for (size_t i = 0; i < word.size();) {
+    const char32_t c = word[i];
+    if (c == U'ˈ' || c == U'ˌ' || c == U'\'') {
+      stressNext = stressNext || c != U'ˌ';
+      ++i;
+      continue;
+    }
+    if (c == U'.') {
+      ++i;
+      continue;
+    }
+    const phonetics::PhoneInfo* phone = nullptr;
+    size_t length = std::min(kMaxPhoneCodePoints, word.size() - i);
+    for (; length > 0 && !phone; --length) {
+      phone = inventory.lookup(text::encodeUtf8(word.substr(i, length)), phonetics::AliasScheme::Ipa);
+      if (phone && !phone->ipa.empty() && phone->ipa == phonetics::kPause) phone = nullptr;
+      if (phone) break;
+    }
+    if (!phone) {
+      const std::string symbol = text::encodeUtf8(word.substr(i, 1));
+      inventory.resolve(symbol, where, phonetics::AliasScheme::Ipa);  // throws with close matches
+      throw InputError(where, "\"" + symbol + "\" is not a Brazilian Portuguese phone");
+    }
+    out.phones.push_back({phone->ipa, stressNext});
+    stressNext = false;
+    i += length;
+  }
+  if (stressNext) throw InputError(where, "a stress mark must precede a syllable");
+  return out;
+}
+
+}  // namespace
+
+Phonemic parsePhonemic(std::string_view ipa, const SourceLocation& where) {
+  auto decoded = text::decodeUtf8(ipa);
+  if (!decoded) throw InputError(where, "transcription is not valid UTF-8");
+  Phonemic out;
+  out.text = std::string(ipa);
+  for (std::string_view word : text::splitWhitespace(ipa)) {
+    auto codePoints = text::decodeUtf8(word);
+    PhonemicWord parsed = parsePhonemicWord(*codePoints, where);
+    if (parsed.phones.empty()) throw InputError(where, "word \"" + std::string(word) + "\" has no phones");
+    out.words.push_back(std::move(parsed));
+  }
+  if (out.words.empty()) throw InputError(where, "expected a phonemic transcription (IPA), found nothing");
+  return out;
+}
+
+namespace {
+
+const std::regex kIdPattern("[A-Za-z0-9-]+");
+
+std::string readId(TableReader& t, std::string_view key) {
+  std::string id = t.requiredString(key);
+  if (!std::regex_match(id, kIdPattern))
+    t.fail(key, "\"" + id +
+                    "\" is not a valid id: expected letters, digits and '-' only (ids appear in file names)");
+  return id;
+}
+
+Study readStudy(TableReader& root) {
+  TableReader t(root.requiredTable("study"), root.where("study").file, "study");
+  Study s;
+  s.id = readId(t, "id");
+  s.title = t.requiredString("title");
+  const int64_t seed = t.requiredInteger("seed");
+  if (seed < 0) t.fail("seed", "expected a non-negative integer (0 … 2^63−1)");
+  s.seed = static_cast<uint64_t>(seed);
+  t.rejectUnknownKeys();
+  return s;
+}
+
+Carrier readCarrier(TableReader& root) {
+  TableReader t(root.requiredTable("carrier"), root.where("carrier").file, "carrier");
+  Carrier c;
+  c.text = t.requiredString("text");
+  const std::string transcription = t.requiredString("transcription");
+  c.transcription = parsePhonemic(transcription, t.where("transcription"));
+  for (std::string_view w : text::splitWhitespace(c.text)) c.words.emplace_back(w);
+  if (c.words.size() != c.transcription.words.size())
+    t.fail("transcription", "has " + std::to_string(c.transcription.words.size()) + " words but text \"" +
+                                c.text + "\" has " + std::to_string(c.words.size()) +
+                                "; expected one transcribed word per word");
+  t.rejectUnknownKeys();
+  return c;
+}
+
+std::vector<Item> readItems(TableReader& root) {
+  std::vector<Item> items;
+  std::map<std::string, int> seen;
+  const std::string file = root.where("items").file;
+  const auto tables = root.requiredTableArray("items");
+  for (size_t i = 0; i < tables.size(); ++i) {
+    TableReader t(*tables[i], file, "items[" + std::to_string(i) + "]");
+    Item item;
+    item.line = t.line();
+    item.id = readId(t, "id");
+    item.orthography = t.requiredString("orthography");
+    item.transcription = parsePhonemic(t.requiredString("transcription"), t.where("transcription"));
+    if (item.transcription.words.size() != 1) t.fail("transcription", "expected one word (the logatome)");
+    t.rejectUnknownKeys();
+    if (auto it = seen.find(item.id); it != seen.end())
+      t.fail("id",
+             "duplicate item id \"" + item.id + "\" (first at line " + std::to_string(it->second) + ")");
+    seen[item.id] = item.line;
+    items.push_back(std::move(item));
+  }
+  return items;
+}
+
+void requireItemPattern(TableReader& t, std::string_view key, const std::string& pattern) {
+  if (pattern.find("{item}") == std::string::npos)
+    t.fail(key, "naming pattern \"" + pattern + "\" must contain {item}");
+}
+
+SpeechSettings readSpeech(TableReader& root, const std::filesystem::path& baseDir) {
+  TableReader t(root.requiredTable("speech"), root.where("speech").file, "speech");
+  SpeechSettings s;
+  const std::string source = t.requiredChoice("source", {"tts", "recordings"});
+  s.source = source == "tts" ? SpeechSource::Tts : SpeechSource::Recordings;
+  s.logatomeWord = t.optionalChoice("logatome_word", {"last", "match"}, "last") == "last"
+                       ? LogatomeWordRule::Last
+                       : LogatomeWordRule::Match;
+  const toml::table* tts = t.optionalTable("tts");
+  const toml::table* recordings = t.optionalTable("recordings");
+  const std::string file = t.where("tts").file;
+  if (tts) {
+    TableReader r(*tts, file, "speech.tts");
+    s.tts.voice = r.optionalString("voice", s.tts.voice);
+    s.tts.rate_wpm = static_cast<int>(r.optionalInteger("rate_wpm", s.tts.rate_wpm, 80, 450));
+    s.tts.pitch = static_cast<int>(r.optionalInteger("pitch", s.tts.pitch, 0, 100));
+    r.rejectUnknownKeys();
+  }
+  if (s.source == SpeechSource::Recordings && !recordings)
+    t.fail("recordings", "source = \"recordings\" needs a [speech.recordings] table with folder = \"...\"");
+  if (recordings) {
+    TableReader r(*recordings, file, "speech.recordings");
+    s.recordings.line = r.line();
+    s.recordings.folder = r.requiredString("folder");
+    s.recordings.folderPath = baseDir / s.recordings.folder;
+    s.recordings.audio = r.optionalString("audio", s.recordings.audio);
+    s.recordings.textgrid = r.optionalString("textgrid", s.recordings.textgrid);
+    s.recordings.video = r.optionalString("video", s.recordings.video);
+    requireItemPattern(r, "audio", s.recordings.audio);
+    requireItemPattern(r, "textgrid", s.recordings.textgrid);
+    requireItemPattern(r, "video", s.recordings.video);
+    r.rejectUnknownKeys();
+  }
+  t.rejectUnknownKeys();
+  return s;
+}
+
+NoiseSettings readNoise(TableReader& root) {
+  TableReader t(root.requiredTable("noise"), root.where("noise").file, "noise");
+  NoiseSettings n;
+  n.type = t.optionalChoice("type", {"uniform-white"}, n.type);
+  n.snrs_db = t.requiredNumberArray("snrs_db");
+  if (n.snrs_db.empty()) t.fail("snrs_db", "expected at least one SNR in dB, e.g. [0, -6, -12]");
+  std::set<std::string> labels;
+  for (double snr : n.snrs_db) {
+    if (snr < -60 || snr > 60) t.fail("snrs_db", "SNR " + snrLabel(snr) + " dB is outside [-60, 60] dB");
+    if (!labels.insert(snrLabel(snr)).second)
+      t.fail("snrs_db", "SNR " + snrLabel(snr) + " dB is listed twice");
+  }
+  n.leadIn_s = t.optionalNumber("lead_in_s", n.leadIn_s, 0, 60);
+  n.leadOut_s = t.optionalNumber("lead_out_s", n.leadOut_s, 0, 60);
+  n.ramp_s = t.optionalNumber("ramp_s", n.ramp_s, 0, 10);
+  if (n.ramp_s > n.leadIn_s || n.ramp_s > n.leadOut_s)
+    t.fail("ramp_s", "the noise ramp must fit in the lead-in and the lead-out (it may not fade the speech)");
+  t.rejectUnknownKeys();
+  return n;
+}
+
+LevelSettings readLevels(TableReader& root) {
+  LevelSettings l;
+  const toml::table* table = root.optionalTable("levels");
+  if (!table) return l;
+  TableReader t(*table, root.where("levels").file, "levels");
+  l.policy = t.optionalChoice("policy", {"fixed-noise", "fixed-speech"}, "fixed-noise") == "fixed-noise"
+                 ? LevelPolicy::FixedNoise
+                 : LevelPolicy::FixedSpeech;
+  if (l.policy == LevelPolicy::FixedNoise)
+    l.noiseRms_dbfs = t.optionalNumber("noise_rms_dbfs", l.noiseRms_dbfs, -120, 0);
+  else
+    l.speechRms_dbfs = t.optionalNumber("speech_rms_dbfs", l.speechRms_dbfs, -120, 0);
+  l.peakLimit_dbfs = t.optionalNumber("peak_limit_dbfs", l.peakLimit_dbfs, -60, 0);
+  l.master = t.optionalChoice("master", {"pcm24", "float32"}, "pcm24") == "pcm24" ? MasterEncoding::Pcm24
+                                                                                  : MasterEncoding::Float32;
+  t.rejectUnknownKeys();
+  return l;
+}
+
+void readFrameSize(TableReader& t, Condition& c) {
+  const std::string size = t.optionalString("size", "640x480");
+  std::smatch m;
+  static const std::regex kSize("([1-9][0-9]{1,4})x([1-9][0-9]{1,4})");
+  if (!std::regex_match(size, m, kSize))
+    t.fail("size", "expected WIDTHxHEIGHT in pixels such as \"640x480\", found \"" + size + "\"");
+  c.width = std::stoi(m[1]);
+  c.height = std::stoi(m[2]);
+  if (c.width % 2 || c.height % 2 || c.width > 7680 || c.height > 4320)
+    t.fail("size",
+           "expected even dimensions of at most 7680x4320 (video encoders need even sizes), found \"" + size +
+               "\"");
+}
+
+Condition readCondition(TableReader& t) {
+  Condition c;
+  c.line = t.line();
+  c.id = readId(t, "id");
+  const std::string kind = t.requiredChoice("kind", {"audio-only", "video", "talking-head"});
+  if (kind == "audio-only") {
+    c.kind = ConditionKind::AudioOnly;
+    c.still = t.optionalChoice("still", {"neutral-face", "blank"}, "neutral-face") == "blank"
+                  ? StillFrame::Blank
+                  : StillFrame::NeutralFace;
+  } else if (kind == "video") {
+    c.kind = ConditionKind::Video;
+    c.fps = t.optionalNumber("fps", c.fps, 1, 240);
+    readFrameSize(t, c);
+  } else {
+    c.kind = ConditionKind::TalkingHead;
+    c.model = t.optionalChoice("model", {"cdv", "civ"}, "cdv");
+    c.head = t.optionalString("head", "default");
+    c.fps = t.optionalNumber("fps", c.fps, 1, 240);
+    readFrameSize(t, c);
+  }
+  t.rejectUnknownKeys();
+  return c;
+}
+
+std::vector<Condition> readConditions(TableReader& root) {
+  std::vector<Condition> out;
+  const std::string file = root.where("conditions").file;
+  const auto tables = root.requiredTableArray("conditions");
+  for (size_t i = 0; i < tables.size(); ++i) {
+    TableReader t(*tables[i], file, "conditions[" + std::to_string(i) + "]");
+    Condition c = readCondition(t);
+    for (const Condition& other : out)
+      if (other.id == c.id)
+        t.fail("id",
+               "duplicate condition id \"" + c.id + "\" (first at line " + std::to_string(other.line) + ")");
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+SessionSettings readSession(TableReader& root, const std::vector<Item>& items) {
+  SessionSettings s;
+  const toml::table* table = root.optionalTable("session");
+  if (!table) return s;
+  const std::string file = root.where("session").file;
+  TableReader t(*table, file, "session");
+  s.practiceItems = t.optionalStringArray("practice_items");
+  std::vector<std::string> ids;
+  for (const Item& item : items) ids.push_back(item.id);
+  for (const std::string& id : s.practiceItems)
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) {
+      auto close = text::closeMatches(id, ids, 1, 3);
+      t.fail("practice_items", "\"" + id + "\" is not an item id" +
+                                   (close.empty() ? std::string() : " (did you mean \"" + close[0] + "\"?)"));
+    }
+  s.breakEvery = static_cast<int>(t.optionalInteger("break_every", s.breakEvery, 0, 100000));
+  s.interTrialInterval_s = t.optionalNumber("inter_trial_interval_s", s.interTrialInterval_s, 0, 60);
+  s.replayLimit = static_cast<int>(t.optionalInteger("replay_limit", s.replayLimit, 0, 100));
+  s.noneLabel = t.optionalString("none_label", s.noneLabel);
+  s.allowUndo = t.optionalBool("allow_undo", s.allowUndo);
+  if (const toml::table* schedule = t.optionalTable("schedule")) {
+    TableReader r(*schedule, file, "session.schedule");
+    s.schedule.maxRunCondition = static_cast<int>(r.optionalInteger("max_run_condition", 0, 0, 100000));
+    s.schedule.maxRunSnr = static_cast<int>(r.optionalInteger("max_run_snr", 0, 0, 100000));
+    s.schedule.blockedByCondition = r.optionalBool("blocked_by_condition", false);
+    s.schedule.latinSquare = r.optionalBool("latin_square", false);
+    r.rejectUnknownKeys();
+  }
+  t.rejectUnknownKeys();
+  return s;
+}
+
+OutputSettings readOutput(TableReader& root) {
+  OutputSettings o;
+  const toml::table* table = root.optionalTable("output");
+  if (!table) return o;
+  TableReader t(*table, root.where("output").file, "output");
+  o.container = t.optionalChoice("container", {"mkv"}, o.container);
+  o.naming = t.optionalString("naming", o.naming);
+  for (const char* field : {"{item}", "{snr}", "{condition}"})
+    if (o.naming.find(field) == std::string::npos)
+      t.fail("naming",
+             "pattern \"" + o.naming + "\" must contain " + field + " so that every file has its own name");
+  if (!o.naming.ends_with("." + o.container))
+    t.fail("naming", "pattern \"" + o.naming + "\" must end with \"." + o.container + "\" (the container)");
+  if (o.naming.find('/') != std::string::npos || o.naming.find('\\') != std::string::npos)
+    t.fail("naming", "pattern must be a file name, without folders");
+  t.rejectUnknownKeys();
+  return o;
+}
+
+}  // namespace
+
+Protocol parseProtocol(std::string_view bytes, const std::string& name,
+                       const std::filesystem::path& baseDir) {
+  toml::table doc;
+  try {
+    doc = toml::parse(bytes, name);
+  } catch (const toml::parse_error& e) {
+    throw InputError({name, static_cast<int>(e.source().begin.line), ""},
+                     "not valid TOML: " + std::string(e.description()));
+  }
+  Protocol p;
+  p.path = name;
+  p.hash = sha256Hex(bytes);
+  TableReader root(doc, name, "");
+  p.study = readStudy(root);
+  p.carrier = readCarrier(root);
+  p.items = readItems(root);
+  p.speech = readSpeech(root, baseDir);
+  p.noise = readNoise(root);
+  p.levels = readLevels(root);
+  p.conditions = readConditions(root);
+  p.session = readSession(root, p.items);
+  p.output = readOutput(root);
+  root.rejectUnknownKeys();
+  return p;
+}
+
+Protocol loadProtocol(const std::filesystem::path& path) {
+  const std::string bytes = readFile(path);
+  return parseProtocol(bytes, path.string(), path.parent_path());
+}
+
+const Item* Protocol::findItem(std::string_view id) const {
+  for (const Item& item : items)
+    if (item.id == id) return &item;
+  return nullptr;
+}
+
+const Condition* Protocol::findCondition(std::string_view id) const {
+  for (const Condition& c : conditions)
+    if (c.id == id) return &c;
+  return nullptr;
+}
+
+std::string snrLabel(double snr_db) {
+  std::ostringstream s;
+  s.precision(6);
+  s << std::fabs(snr_db);
+  std::string magnitude = s.str();
+  if (magnitude == "0") return "0";
+  return (snr_db < 0 ? "m" : "") + magnitude;
+}
+
+std::string expandItemPattern(std::string_view pattern, std::string_view itemId) {
+  std::string out(pattern);
+  for (size_t at = out.find("{item}"); at != std::string::npos; at = out.find("{item}", at + itemId.size()))
+    out.replace(at, 6, itemId);
+  return out;
+}
+
+static void replaceAll(std::string& s, std::string_view field, std::string_view value) {
+  for (size_t at = s.find(field); at != std::string::npos; at = s.find(field, at + value.size()))
+    s.replace(at, field.size(), value);
+}
+
+std::string stimulusFileName(const Protocol& protocol, const Item& item, double snr_db,
+                             const Condition& condition) {
+  std::string name = protocol.output.naming;
+  replaceAll(name, "{item}", item.id);
+  replaceAll(name, "{snr}", snrLabel(snr_db));
+  replaceAll(name, "{condition}", condition.id);
+  return name;
+}
+
+}  // namespace fala::stimuli
