@@ -204,7 +204,19 @@ EglContext::~EglContext() {
 void EglContext::makeCurrent() {
   if (eglGetCurrentContext() == context_) return;
   if (eglMakeCurrent(shared().display, surface_, surface_, context_) != EGL_TRUE) {
-    throw SystemError("cannot make the EGL context current (" + eglErrorName(eglGetError()) + ")");
+    const EGLint code = eglGetError();
+    // glvnd allows one current context per thread across EGL and GLX.
+    const std::string hint =
+        code == EGL_BAD_ACCESS ? ": a context of another API (a GLFW/GLX window?) is current on this thread; "
+                                 "release it first (Window::releaseCurrent)"
+                               : "";
+    throw SystemError("cannot make the EGL context current (" + eglErrorName(code) + ")" + hint);
+  }
+}
+
+void EglContext::release() {
+  if (eglGetCurrentContext() == context_) {
+    eglMakeCurrent(shared().display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
 }
 

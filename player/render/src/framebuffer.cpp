@@ -48,10 +48,15 @@ Framebuffer::Framebuffer(int width, int height, int samples) : width_(width), he
 }
 
 Framebuffer::~Framebuffer() {
+  if (drawFbo_ == 0) return;
   const GLuint fbos[] = {drawFbo_, resolveFbo_};
   const GLuint rbs[] = {drawColor_, drawDepth_, resolveColor_};
   glDeleteFramebuffers(2, fbos);
   glDeleteRenderbuffers(3, rbs);
+}
+
+void Framebuffer::forgetGlObjects() {
+  drawFbo_ = drawColor_ = drawDepth_ = resolveFbo_ = resolveColor_ = 0;
 }
 
 void Framebuffer::bind() {

@@ -199,8 +199,15 @@ HeadRenderer::HeadRenderer(Lighting lighting) : lighting_(lighting), gpu_(std::m
 }
 
 HeadRenderer::~HeadRenderer() {
+  if (gpu_->program == 0) return;  // forgotten: the context took its objects with it
   gpu_->releaseMesh();
   glDeleteProgram(gpu_->program);
+}
+
+void HeadRenderer::forgetGlObjects() {
+  gpu_->parts.clear();
+  gpu_->textures.clear();
+  gpu_->program = 0;
 }
 
 size_t HeadRenderer::partCount() const {

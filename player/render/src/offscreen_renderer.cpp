@@ -29,8 +29,15 @@ OffscreenRenderer::OffscreenRenderer(const OffscreenOptions& options) : options_
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
-  // GL objects die with the context current; then the context itself.
-  context_->makeCurrent();
+  // GL objects are deleted with their context current. When it cannot be made
+  // current (a GLX window's context holds this thread), deleting would hit the
+  // wrong context: forget the names instead; destroying the context frees them.
+  try {
+    context_->makeCurrent();
+  } catch (const Error&) {
+    renderer_->forgetGlObjects();
+    target_->forgetGlObjects();
+  }
   renderer_.reset();
   target_.reset();
 }

@@ -77,6 +77,9 @@ Window::Window(const WindowOptions& options) {
 
 Window::~Window() {
   glfwMakeContextCurrent(window_);
+  // Fails while an EGL context holds this thread (glvnd): then the renderer's
+  // names must not be deleted in that other context; the window's context frees them.
+  if (glfwGetCurrentContext() != window_) renderer_->forgetGlObjects();
   renderer_.reset();
   glfwDestroyWindow(window_);
   releaseGlfw();
@@ -96,6 +99,9 @@ void Window::swapBuffers() {
 }
 void Window::makeCurrent() {
   glfwMakeContextCurrent(window_);
+}
+void Window::releaseCurrent() {
+  glfwMakeContextCurrent(nullptr);
 }
 
 int Window::framebufferWidth() const {
@@ -150,8 +156,9 @@ void Window::cursorCallback(GLFWwindow* w, double x, double y) {
 void Window::buttonCallback(GLFWwindow* w, int button, int action, int /*mods*/) {
   if (button != GLFW_MOUSE_BUTTON_LEFT) return;
   Window* win = self(w);
+  // The drag starts from the last cursor event, not from glfwGetCursorPos: that
+  // asks the X server for the pointer NOW, which may be ahead of the queued events.
   win->dragging_ = action == GLFW_PRESS;
-  glfwGetCursorPos(w, &win->lastX_, &win->lastY_);
 }
 
 void Window::scrollCallback(GLFWwindow* w, double /*dx*/, double dy) {

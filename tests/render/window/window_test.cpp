@@ -60,14 +60,19 @@ TEST(Window, DrawsTheSameFrameAsTheOffscreenPath) {
   EXPECT_NEAR(box->x + box->width / 2.0, 160.0, 2.0);
   EXPECT_NEAR(box->y + box->height / 2.0, 120.0, 2.0);
 
+  // One current context per thread across GLX and EGL (glvnd): hand over explicitly.
+  w.releaseCurrent();
   OffscreenOptions options;
   options.width = 320;
   options.height = 240;
   OffscreenRenderer offscreen(options);
   offscreen.setMesh(mesh);
   const Image offImage = offscreen.render(w.camera());
+  offscreen.context().release();
   // Same llvmpipe, same shader: at most a sliver of pixels may differ (window visuals carry no alpha).
-  EXPECT_LT(differingPixelCount(onScreen, offImage.rgba), 320u * 240u / 100u);
+  const size_t differing = differingPixelCount(onScreen, offImage.rgba);
+  std::cout << "pixels differing between the window and the offscreen frame: " << differing << "\n";
+  EXPECT_LT(differing, 320u * 240u / 100u);
   w.makeCurrent();
   EXPECT_EQ(drawAndRead(w), onScreen) << "window frames repeat byte for byte";
 }

@@ -36,7 +36,12 @@ class EglContext {
   EglContext& operator=(const EglContext&) = delete;
 
   /// Makes this context current on the calling thread (no-op if it is).
+  /// Throws SystemError when it cannot, e.g. while a GLX (GLFW window) context
+  /// is current on this thread: glvnd allows one current context per thread
+  /// across EGL and GLX, so release the window's context first.
   void makeCurrent();
+  /// Detaches this context from the calling thread if it is current.
+  void release();
 
   /// Which EGL platform gave the display: "surfaceless", "default" or "device".
   const std::string& platform() const;

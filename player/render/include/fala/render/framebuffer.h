@@ -24,6 +24,10 @@ class Framebuffer {
   /// MSAA first; rows are flipped so row 0 is the TOP of the image.
   void readPixels(std::vector<uint8_t>& rgba);
 
+  /// Drops the GL names without deleting them, for when the owning context
+  /// cannot be made current (its destruction frees them).
+  void forgetGlObjects();
+
   int width() const { return width_; }
   int height() const { return height_; }
   int samples() const { return samples_; }

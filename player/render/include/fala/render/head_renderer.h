@@ -72,6 +72,10 @@ class HeadRenderer {
   /// the bound framebuffer.
   void draw(const Camera& camera, int width, int height);
 
+  /// Drops the GL names without deleting them, for when the owning context
+  /// cannot be made current (its destruction frees them).
+  void forgetGlObjects();
+
   const Lighting& lighting() const { return lighting_; }
   void setLighting(const Lighting& lighting) { lighting_ = lighting; }
   size_t partCount() const;

@@ -40,7 +40,11 @@ class Window {
   void requestClose();
   void pollEvents();
   void swapBuffers();
+  /// Makes the window's context current; an EGL context current on this
+  /// thread must be released first (EglContext::release).
   void makeCurrent();
+  /// Detaches any GL context from this thread (before using an EglContext).
+  void releaseCurrent();
 
   /// Framebuffer size in pixels (may differ from the window size on HiDPI).
   int framebufferWidth() const;
