@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -41,7 +42,12 @@ struct Viseme {
   double instant = 0.5;             ///< target time as a fraction of the segment (may be < 0)
   bool provisional = true;          ///< true until measured values replace it
   std::string note;                 ///< provenance of the numbers
+  /// For a context-independent viseme: the context-dependent visemes (of
+  /// the cdv model) it averages, with their weights. Empty otherwise.
+  std::vector<std::pair<std::string, double>> derivedFrom;
 };
+
+struct VisemeSegment;
 
 /// A viseme set with its context rules, loaded from a TOML data file.
 class VisemeModel {
@@ -53,6 +59,9 @@ class VisemeModel {
   static VisemeModel builtin(std::string_view name);
 
   const std::string& name() const;
+  const std::string& title() const;
+  /// The file it was loaded from.
+  const std::filesystem::path& path() const;
   const std::vector<Viseme>& visemes() const;
   /// The viseme called `name`; throws fala::Error when the model lacks it.
   const Viseme& viseme(std::string_view name) const;
@@ -60,23 +69,38 @@ class VisemeModel {
   /// The viseme for phones[i] in its context, and the rule that chose it.
   struct Choice {
     std::string viseme;
-    std::string rule;  ///< human-readable reason, e.g. "context [a_ɐ] in Table I"
+    std::string rule;     ///< human-readable reason, e.g. "context [a_ɐ] in Table I"
+    std::string context;  ///< Table I context key used ("#_a", "a_ɐ" …); empty for vowels, rest
   };
+  /// Throws InputError (line = phones[i].sourceLine, key = the phone) when the
+  /// model has no viseme for the phone.
   Choice choose(const std::vector<phonetics::Phone>& phones, size_t i) const;
+
+  /// Every phone (IPA, and phonetics::kPause) the model maps to a viseme.
+  std::vector<std::string> phones() const;
+  /// The homophene group of a phone ("p", "ʃ", "i" …); empty when unknown.
+  std::string groupOf(std::string_view phone) const;
+
+  /// Vertical gap between the lips at rest, mm (0 for the closed-mouth rest).
+  double restLipGap_mm() const;
+  /// Lip aperture of a posture: restLipGap_mm() + P1y − P3y, mm. The lips
+  /// touch when it is 0 ("P1 meets P3"); [p b m] targets have exactly 0.
+  double lipAperture_mm(const Posture& posture) const;
 
   struct Impl;
   explicit VisemeModel(std::shared_ptr<const Impl> impl);
 
  private:
+  friend std::vector<VisemeSegment> assignVisemes(const phonetics::Transcription&, const VisemeModel&);
   std::shared_ptr<const Impl> impl_;
 };
 
 /// One phone with its viseme, timed.
 struct VisemeSegment {
   size_t phoneIndex = 0;
-  std::string phone;    ///< IPA, or phonetics::kPause
-  std::string viseme;   ///< viseme name
-  std::string rule;     ///< why this viseme
+  std::string phone;   ///< IPA, or phonetics::kPause
+  std::string viseme;  ///< viseme name
+  std::string rule;    ///< why this viseme
   double start_s = 0;
   double end_s = 0;
   double target_s = 0;  ///< start_s + instant × duration
@@ -85,6 +109,8 @@ struct VisemeSegment {
 using VisemeTrack = std::vector<VisemeSegment>;
 
 /// Maps every phone of a transcription to its viseme and target instant.
+/// Throws InputError naming transcription.sourceFile, the line and the phone
+/// when a phone has no viseme.
 VisemeTrack assignVisemes(const phonetics::Transcription& transcription, const VisemeModel& model);
 
 }  // namespace fala::visemes
