@@ -180,6 +180,27 @@ TEST(HeadRenderer, VertexColoursAndTexturesModulateTheAlbedo) {
   EXPECT_LT(grey.pixel(320, 240)[1] + 40, white.pixel(320, 240)[1]);
 }
 
+TEST(HeadRenderer, BackFaceCullingKeepsClosedMeshesAndDropsInvertedOnes) {
+  face::HeadMesh mesh = test::sphereMesh();  // counter-clockwise seen from outside
+  OffscreenRenderer plain;
+  plain.setMesh(mesh);
+  OffscreenOptions options;
+  options.cullBackFaces = true;
+  OffscreenRenderer culled(options);
+  culled.setMesh(mesh);
+  const Camera cam = frameBox(meshBounds(mesh), plain.aspect(), 0.8f);
+  EXPECT_EQ(plain.render(cam).rgba, culled.render(cam).rgba) << "a closed mesh looks the same";
+  // Reversed winding: every visible face is now a back face and vanishes.
+  for (uint32_t i = 0; i + 2 < mesh.parts[0].primitives[0].indices.size(); i += 3) {
+    std::swap(mesh.parts[0].primitives[0].indices[i + 1], mesh.parts[0].primitives[0].indices[i + 2]);
+  }
+  culled.setMesh(mesh);
+  const Image img = culled.render(cam);
+  EXPECT_FALSE(isBackground(img, 320, 240, culled.renderer().lighting())) << "the inside (far side) shows";
+  plain.setMesh(mesh);
+  EXPECT_NE(plain.render(cam).rgba, img.rgba);
+}
+
 TEST(HeadRenderer, MsaaSmoothsEdgesOnly) {
   const face::HeadMesh mesh = test::sphereMesh();
   OffscreenRenderer plain;

@@ -316,7 +316,14 @@ void HeadRenderer::draw(const Camera& camera, int width, int height) {
   glViewport(0, 0, width, height);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);  // foreign heads have mixed winding; the shader lights both sides
+  // Off by default: foreign heads have mixed winding; the shader lights both sides.
+  if (cullBackFaces_) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
+    glFrontFace(GL_CCW);
+  } else {
+    glDisable(GL_CULL_FACE);
+  }
   glDisable(GL_BLEND);
   glDisable(GL_FRAMEBUFFER_SRGB);  // the shader encodes sRGB itself
   glClearColor(lighting_.background[0] / 255.0f, lighting_.background[1] / 255.0f,

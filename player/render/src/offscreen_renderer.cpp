@@ -26,6 +26,7 @@ OffscreenRenderer::OffscreenRenderer(const OffscreenOptions& options) : options_
   context_ = std::make_unique<EglContext>();
   target_ = std::make_unique<Framebuffer>(options.width, options.height, options.samples);
   renderer_ = std::make_unique<HeadRenderer>(options.lighting);
+  renderer_->setCullBackFaces(options.cullBackFaces);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {

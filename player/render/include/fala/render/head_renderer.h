@@ -80,9 +80,17 @@ class HeadRenderer {
   void setLighting(const Lighting& lighting) { lighting_ = lighting; }
   size_t partCount() const;
 
+  /// Back-face culling (counter-clockwise = front, as glTF). Off by default:
+  /// foreign heads have mixed winding and a mouth cavity is seen from inside.
+  /// On for closed, consistently wound meshes it skips about half the
+  /// triangles' rasterization (docs/render.md "Speed").
+  void setCullBackFaces(bool cull) { cullBackFaces_ = cull; }
+  bool cullBackFaces() const { return cullBackFaces_; }
+
  private:
   struct Gpu;  // GL objects
   Lighting lighting_;
+  bool cullBackFaces_ = false;
   std::unique_ptr<Gpu> gpu_;
 };
 

@@ -21,6 +21,7 @@ struct OffscreenOptions {
   /// the frame budget of render+encode at 3x real time (docs/render.md).
   int samples = 0;
   Lighting lighting = studioLighting();
+  bool cullBackFaces = false;  ///< HeadRenderer::setCullBackFaces
 };
 
 class OffscreenRenderer {
