@@ -1,1 +1,1 @@
-fala_test(face DEPS fala_face)
+fala_test(face DEPS fala_face nlohmann_json::nlohmann_json)

@@ -20,7 +20,9 @@ glm::dvec3 RigFrame::toLocal(const glm::dvec3& p) const {
   return {glm::dot(d, ex), glm::dot(d, ey), glm::dot(d, ez)};
 }
 
-glm::dvec3 RigFrame::vectorToModel(const glm::dvec3& v) const { return v.x * ex + v.y * ey + v.z * ez; }
+glm::dvec3 RigFrame::vectorToModel(const glm::dvec3& v) const {
+  return v.x * ex + v.y * ey + v.z * ez;
+}
 
 namespace {
 
@@ -67,7 +69,9 @@ FaceRig::FaceRig(const HeadMesh& rest, const Landmarks& lm, RigOptions options)
   buildRegions();
 }
 
-glm::dvec3 FaceRig::restPosition(VertexRef v) const { return glm::dvec3(rest_.parts[v.part].positions[v.vertex]); }
+glm::dvec3 FaceRig::restPosition(VertexRef v) const {
+  return glm::dvec3(rest_.parts[v.part].positions[v.vertex]);
+}
 
 // Fiducials given as vertices must be on a skin part; free positions snap to
 // the nearest skin vertex, which then carries the exactness guarantee.
@@ -106,20 +110,23 @@ void FaceRig::buildFrame(const Landmarks& lm) {
   if (!(glm::length(p2 - p2m) > 0)) throw InputError({where.file, 0, "p2"}, "the mouth corners coincide");
   frame_.origin = glm::dvec3(lm.tmjCentre);
   glm::dvec3 axis = glm::dvec3(lm.tmjAxis);
-  if (!(glm::length(axis) > 0)) throw InputError({where.file, 0, "tmj_axis"}, "expected a non-zero direction");
+  if (!(glm::length(axis) > 0))
+    throw InputError({where.file, 0, "tmj_axis"}, "expected a non-zero direction");
   axis = glm::normalize(axis);
   if (glm::dot(axis, p2 - p2m) < 0) axis = -axis;  // x toward the speaker's left corner
   const glm::dvec3 up(0, 1, 0);
   if (std::abs(glm::dot(up, axis)) > 0.9)
-    throw InputError({where.file, 0, "tmj_axis"}, "the TMJ axis must be lateral (nearly perpendicular to +y)");
+    throw InputError({where.file, 0, "tmj_axis"},
+                     "the TMJ axis must be lateral (nearly perpendicular to +y)");
   frame_.ex = axis;
   frame_.ey = glm::normalize(up - glm::dot(up, axis) * axis);
   frame_.ez = glm::cross(frame_.ex, frame_.ey);
   const glm::dvec3 p4Local = frame_.toLocal(p4);
   if (!(p4Local.z > 0) || !(p4Local.y < 0))
-    throw InputError({where.file, 0, "tmj_centre"},
-                     "the chin tip p4 must be below and in front of the TMJ centre (head frame: y up, z forward, "
-                     "p2 the speaker's left corner)");
+    throw InputError(
+        {where.file, 0, "tmj_centre"},
+        "the chin tip p4 must be below and in front of the TMJ centre (head frame: y up, z forward, "
+        "p2 the speaker's left corner)");
   tmj_ = TmjModel(p4Local);
 
   setMouthAxes(upper_, p2, p2m, frame_.ey);
@@ -135,7 +142,8 @@ void FaceRig::buildFrame(const Landmarks& lm) {
   upper_.f = std::sqrt(upper_.s(glm::dvec3(lm.f1)));
   lower_.f = std::sqrt(lower_.s(glm::dvec3(lm.f3)));
   if (!(upper_.f > 1.0))
-    throw InputError({where.file, 0, "f1"}, "the columella-labial junction f1 lies inside the upper inner spheroid");
+    throw InputError({where.file, 0, "f1"},
+                     "the columella-labial junction f1 lies inside the upper inner spheroid");
   if (!(lower_.f > 1.0))
     throw InputError({where.file, 0, "f3"}, "the chin limit f3 lies inside the lower inner spheroid");
 
@@ -148,7 +156,8 @@ void FaceRig::buildFrame(const Landmarks& lm) {
   auto plane = [&](const glm::dvec3& point, const glm::dvec3& a, const glm::dvec3& b, const char* key) {
     const glm::dvec3 n = glm::cross(a, b);
     if (!(glm::length(n) > 1e-12 * glm::length(a) * glm::length(b)))
-      throw InputError({where.file, 0, key}, "landmarks are collinear: the mandible region's planes are undefined");
+      throw InputError({where.file, 0, key},
+                       "landmarks are collinear: the mandible region's planes are undefined");
     return Plane{point, glm::normalize(n)};
   };
   mandible_ = orient(plane(frame_.origin, frame_.ex, mouth - frame_.origin, "tmj_centre"), p4);
@@ -168,7 +177,7 @@ struct SkinGraph {
   std::vector<std::vector<std::pair<uint32_t, double>>> edges;
 };
 
-SkinGraph buildSkinGraph(const HeadMesh& mesh) {
+SkinGraph buildSkinGraph(const HeadMesh& mesh, const LipSpheroid& mouth) {
   SkinGraph g;
   size_t n = 0;
   double extent = 0;
@@ -195,17 +204,37 @@ SkinGraph buildSkinGraph(const HeadMesh& mesh) {
       }
     }
   }
+  // Mean height above the mouth's horizontal plane of each vertex's triangles:
+  // coincident vertices whose triangles lie on opposite sides of that plane,
+  // between the corners, are the two lips of a closed mouth slit, not a seam.
+  std::vector<double> height(n, 0.0);
+  for (size_t p = 0; p < mesh.parts.size(); ++p) {
+    const MeshPart& part = mesh.parts[p];
+    if (part.role != JawRole::Skin) continue;
+    for (const Primitive& prim : part.primitives)
+      for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
+        const size_t a = g.offset[p] + prim.indices[t], b = g.offset[p] + prim.indices[t + 1],
+                     c = g.offset[p] + prim.indices[t + 2];
+        const double h = glm::dot((pos[a] + pos[b] + pos[c]) / 3.0 - mouth.centre, mouth.ey);
+        height[a] += h, height[b] += h, height[c] += h;
+      }
+  }
+  auto slitPair = [&](uint32_t i, uint32_t j) {
+    return height[i] * height[j] < 0 && std::abs(glm::dot(pos[i] - mouth.centre, mouth.ex)) < mouth.a;
+  };
   // Weld coincident vertices: same cell of a grid much finer than any edge.
   const double cell = std::max(extent, 1e-30) * 1e-6;
   std::unordered_map<uint64_t, std::vector<uint32_t>> grid;
   auto key = [&](const glm::dvec3& p) {
-    const auto q = [&](double c) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(c / cell)) & 0x1FFFFF); };
+    const auto q = [&](double c) {
+      return static_cast<uint64_t>(static_cast<int64_t>(std::floor(c / cell)) & 0x1FFFFF);
+    };
     return (q(p.x) << 42) | (q(p.y) << 21) | q(p.z);
   };
   for (uint32_t i = 0; i < n; ++i) {
     auto& bucket = grid[key(pos[i])];
     for (uint32_t j : bucket)
-      if (pos[j] == pos[i]) {
+      if (pos[j] == pos[i] && !slitPair(i, j)) {
         g.edges[i].push_back({j, 0.0});
         g.edges[j].push_back({i, 0.0});
       }
@@ -236,11 +265,12 @@ std::vector<double> dijkstra(const SkinGraph& g, uint32_t source) {
 // belongs to the upper side when it is nearer P1 than P3 along the skin
 // surface. Away from the mouth this is close to the paper's horizontal plane;
 // at a mouth slit it puts each lip with its own fiducial even where the lower
-// lip rises above the corners. Vertices not connected to the lips (e.g. teeth
-// modelled inside the skin mesh) use the mouth's horizontal plane and get no
-// lip displacement, only the jaw.
+// lip rises above the corners (coincident lip vertices of a closed slit are
+// kept apart, other coincident vertices such as UV seams are joined). Vertices not connected to the lips
+// (e.g. teeth modelled inside the skin mesh) use the mouth's horizontal plane and get no lip displacement,
+// only the jaw.
 void FaceRig::buildRegions() {
-  const SkinGraph g = buildSkinGraph(rest_);
+  const SkinGraph g = buildSkinGraph(rest_, upper_);
   auto node = [&](VertexRef v) { return static_cast<uint32_t>(g.offset[v.part] + v.vertex); };
   const std::vector<double> d1 = dijkstra(g, node(fiducials_[kP1]));
   const std::vector<double> d3 = dijkstra(g, node(fiducials_[kP3]));
@@ -291,7 +321,8 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
         if (w.r > 0) {
           w.region = lowerSide ? 3 : 1;
           w.corner = glm::dot(pos - sph.centre, sph.ex) >= 0 ? 0 : 1;
-          w.d = lipInterpolationD(glm::length(pos - corners[w.corner]), glm::length(pos - (lowerSide ? p3 : p1)));
+          w.d = lipInterpolationD(glm::length(pos - corners[w.corner]),
+                                  glm::length(pos - (lowerSide ? p3 : p1)));
         }
       }
     }
@@ -300,7 +331,9 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
   // Exactness (docs/face.md): the fiducial vertices take the limits that eq.
   // 6–8 give on the inner spheroid (R = 1; D = 0 at P_i, D = 1 at a corner),
   // so with the voluntary displacements of deform() they land on their targets.
-  auto at = [&](RigFiducial f) -> VertexWeights& { return parts_[fiducials_[f].part].weights[fiducials_[f].vertex]; };
+  auto at = [&](RigFiducial f) -> VertexWeights& {
+    return parts_[fiducials_[f].part].weights[fiducials_[f].vertex];
+  };
   at(kP1) = {at(kP1).jaw, 1, 0, 1.0, 0.0};
   at(kP3) = {at(kP3).jaw, 3, 0, 1.0, 0.0};
   for (int c = 0; c < 2; ++c) {
@@ -317,18 +350,29 @@ VertexWeights FaceRig::weights(VertexRef v) const {
   if (v.part < 0 || v.part >= static_cast<int>(parts_.size())) return {};
   const PartRig& rig = parts_[v.part];
   if (rig.role == JawRole::Jaw) return {1.0, 0, 0, 0.0, 0.0};
-  if (rig.role == JawRole::Rigid || v.vertex < 0 || v.vertex >= static_cast<int>(rig.weights.size())) return {};
+  if (rig.role == JawRole::Rigid || v.vertex < 0 || v.vertex >= static_cast<int>(rig.weights.size()))
+    return {};
   return rig.weights[v.vertex];
 }
 
 glm::dvec3 FaceRig::displacementModel(RigFiducial f, const visemes::Posture& posture) const {
   glm::dvec3 mm;
   switch (f) {
-    case kP1: mm = posture.p[visemes::P1]; break;
-    case kP2: mm = posture.p[visemes::P2]; break;
-    case kP2Mirror: mm = posture.p[visemes::P2] * glm::dvec3(-1, 1, 1); break;  // the right corner mirrors P2
-    case kP3: mm = posture.p[visemes::P3]; break;
-    case kP4: mm = posture.p[visemes::P4]; break;
+    case kP1:
+      mm = posture.p[visemes::P1];
+      break;
+    case kP2:
+      mm = posture.p[visemes::P2];
+      break;
+    case kP2Mirror:
+      mm = posture.p[visemes::P2] * glm::dvec3(-1, 1, 1);
+      break;  // the right corner mirrors P2
+    case kP3:
+      mm = posture.p[visemes::P3];
+      break;
+    case kP4:
+      mm = posture.p[visemes::P4];
+      break;
   }
   return frame_.vectorToModel(mm * unitsPerMm_);
 }
@@ -357,8 +401,12 @@ void FaceRig::deform(const visemes::Posture& posture, HeadMesh& out) const {
 
   // Voluntary lip components (§V.B): each fiducial's displacement less what the
   // jaw already does to its vertex. P1's jaw share is normally 0 ("P1 alone").
-  auto jawShare = [&](RigFiducial f) { return weights(fiducials_[f]).jaw * jawDisp(restPosition(fiducials_[f])); };
-  const glm::dvec3 middleVol[4] = {{}, displacementModel(kP1, posture) - jawShare(kP1), {},
+  auto jawShare = [&](RigFiducial f) {
+    return weights(fiducials_[f]).jaw * jawDisp(restPosition(fiducials_[f]));
+  };
+  const glm::dvec3 middleVol[4] = {{},
+                                   displacementModel(kP1, posture) - jawShare(kP1),
+                                   {},
                                    displacementModel(kP3, posture) - jawShare(kP3)};
   glm::dvec3 cornerVol[4][2];
   for (int ci = 0; ci < 2; ++ci) {

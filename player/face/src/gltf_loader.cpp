@@ -1,5 +1,7 @@
 #include "fala/face/gltf_loader.h"
 
+#include <tiny_gltf.h>  // prebuilt libtinygltf: no TINYGLTF_IMPLEMENTATION here
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -11,7 +13,6 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
-#include <tiny_gltf.h>  // prebuilt libtinygltf: no TINYGLTF_IMPLEMENTATION here
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
@@ -40,7 +41,8 @@ double readComponent(const unsigned char* p, int componentType, bool normalized)
       std::memcpy(&f, p, 4);
       return f;
     }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? p[0] / 255.0 : p[0];
     case TINYGLTF_COMPONENT_TYPE_BYTE: {
       const auto v = static_cast<int8_t>(p[0]);
       return normalized ? std::max(v / 127.0, -1.0) : v;
@@ -60,7 +62,8 @@ double readComponent(const unsigned char* p, int componentType, bool normalized)
       std::memcpy(&v, p, 4);
       return v;
     }
-    default: return 0.0;
+    default:
+      return 0.0;
   }
 }
 
@@ -101,8 +104,9 @@ class Reader {
     if (acc.count > (SIZE_MAX / 2) / static_cast<size_t>(stride) || last > view.byteLength)
       fail(file_, key, "accessor reads past the end of its bufferView");
     if (view.byteOffset + view.byteLength > buffer.data.size())
-      fail(file_, key, "bufferView reaches past the end of buffer " + std::to_string(view.buffer) +
-                           " (" + std::to_string(buffer.data.size()) + " bytes loaded)");
+      fail(file_, key,
+           "bufferView reaches past the end of buffer " + std::to_string(view.buffer) + " (" +
+               std::to_string(buffer.data.size()) + " bytes loaded)");
     out.values.resize(acc.count * out.components);
     const unsigned char* base = buffer.data.data() + view.byteOffset + acc.byteOffset;
     for (size_t i = 0; i < acc.count; ++i) {
@@ -145,8 +149,10 @@ std::vector<uint32_t> triangulate(const std::vector<uint32_t>& idx, int mode) {
     out.assign(idx.begin(), idx.begin() + (idx.size() / 3) * 3);
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (size_t i = 2; i < idx.size(); ++i) {
-      if (i % 2 == 0) out.insert(out.end(), {idx[i - 2], idx[i - 1], idx[i]});
-      else out.insert(out.end(), {idx[i - 1], idx[i - 2], idx[i]});  // keep the winding
+      if (i % 2 == 0)
+        out.insert(out.end(), {idx[i - 2], idx[i - 1], idx[i]});
+      else
+        out.insert(out.end(), {idx[i - 1], idx[i - 2], idx[i]});  // keep the winding
     }
   } else if (mode == TINYGLTF_MODE_TRIANGLE_FAN) {
     for (size_t i = 2; i < idx.size(); ++i) out.insert(out.end(), {idx[0], idx[i - 1], idx[i]});
@@ -179,7 +185,8 @@ class Builder {
  private:
   std::vector<int> rootNodes() const {
     std::vector<int> roots;
-    for (const tinygltf::Scene& scene : model_.scenes) roots.insert(roots.end(), scene.nodes.begin(), scene.nodes.end());
+    for (const tinygltf::Scene& scene : model_.scenes)
+      roots.insert(roots.end(), scene.nodes.begin(), scene.nodes.end());
     if (!model_.scenes.empty()) return roots;
     // No scenes: every node that is nobody's child is a root.
     std::vector<bool> isChild(model_.nodes.size(), false);
@@ -202,7 +209,8 @@ class Builder {
         mat.baseColor = glm::vec4(pbr.baseColorFactor[0], pbr.baseColorFactor[1], pbr.baseColorFactor[2],
                                   pbr.baseColorFactor[3]);
       mat.roughness = static_cast<float>(std::clamp(pbr.roughnessFactor, 0.0, 1.0));
-      if (pbr.baseColorTexture.index >= 0) mat.texture = textureFor(pbr.baseColorTexture.index, m, imageToTexture);
+      if (pbr.baseColorTexture.index >= 0)
+        mat.texture = textureFor(pbr.baseColorTexture.index, m, imageToTexture);
       head_.mesh.materials.push_back(mat);
     }
     defaultMaterial_ = static_cast<int>(head_.mesh.materials.size());
@@ -219,7 +227,8 @@ class Builder {
     if (imageToTexture[source] >= 0) return imageToTexture[source];
     const tinygltf::Image& img = model_.images[source];
     if (img.width <= 0 || img.height <= 0 || img.image.empty())
-      fail(file_, "images[" + std::to_string(source) + "]", "image could not be decoded (uri '" + img.uri + "')");
+      fail(file_, "images[" + std::to_string(source) + "]",
+           "image could not be decoded (uri '" + img.uri + "')");
     Texture tex;
     tex.width = img.width;
     tex.height = img.height;
@@ -272,7 +281,8 @@ class Builder {
   void addPart(int nodeIndex, const glm::dmat4& world) {
     const tinygltf::Node& node = model_.nodes[nodeIndex];
     if (node.mesh >= static_cast<int>(model_.meshes.size()))
-      fail(file_, "nodes[" + std::to_string(nodeIndex) + "].mesh", "mesh " + std::to_string(node.mesh) + " does not exist");
+      fail(file_, "nodes[" + std::to_string(nodeIndex) + "].mesh",
+           "mesh " + std::to_string(node.mesh) + " does not exist");
     const tinygltf::Mesh& mesh = model_.meshes[node.mesh];
     MeshPart part;
     part.name = partName(nodeIndex);
@@ -281,26 +291,29 @@ class Builder {
     const glm::dmat3 normalMatrix = glm::transpose(glm::inverse(glm::dmat3(world)));
     const bool mirrored = glm::determinant(glm::dmat3(world)) < 0.0;
     for (size_t p = 0; p < mesh.primitives.size(); ++p) {
-      const std::string key = "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
+      const std::string key =
+          "meshes[" + std::to_string(node.mesh) + "].primitives[" + std::to_string(p) + "]";
       const tinygltf::Primitive& prim = mesh.primitives[p];
       const int mode = prim.mode < 0 ? TINYGLTF_MODE_TRIANGLES : prim.mode;
-      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+      if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+          mode != TINYGLTF_MODE_TRIANGLE_FAN) {
         head_.warnings.push_back(key + ": mode " + std::to_string(mode) + " (points/lines) skipped");
         origin.firstVertex.push_back(-1);
         continue;
       }
       const auto pos = prim.attributes.find("POSITION");
       if (pos == prim.attributes.end()) fail(file_, key, "primitive has no POSITION attribute");
-      const AccessorData positions =
-          reader_.read(pos->second, key + ".POSITION", {TINYGLTF_TYPE_VEC3},
-                       {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                        TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                       false);  // KHR_mesh_quantization allows non-normalized ints
+      const AccessorData positions = reader_.read(
+          pos->second, key + ".POSITION", {TINYGLTF_TYPE_VEC3},
+          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+           TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+          false);  // KHR_mesh_quantization allows non-normalized ints
       const size_t base = part.positions.size();
       const size_t n = positions.count;
       origin.firstVertex.push_back(static_cast<int>(base));
       for (size_t i = 0; i < n; ++i) {
-        const glm::dvec4 v(positions.values[3 * i], positions.values[3 * i + 1], positions.values[3 * i + 2], 1.0);
+        const glm::dvec4 v(positions.values[3 * i], positions.values[3 * i + 1], positions.values[3 * i + 2],
+                           1.0);
         part.positions.push_back(glm::vec3(world * v));
       }
       readNormals(prim, key, n, normalMatrix, part, missingNormals);
@@ -311,7 +324,8 @@ class Builder {
       out.indices = readIndices(prim, key, n, mode);
       for (uint32_t& i : out.indices) i += static_cast<uint32_t>(base);
       if (mirrored)
-        for (size_t t = 0; t + 2 < out.indices.size(); t += 3) std::swap(out.indices[t + 1], out.indices[t + 2]);
+        for (size_t t = 0; t + 2 < out.indices.size(); t += 3)
+          std::swap(out.indices[t + 1], out.indices[t + 2]);
       part.primitives.push_back(std::move(out));
     }
     if (!anyUv) part.uvs.clear();
@@ -322,53 +336,58 @@ class Builder {
     head_.origins.push_back(std::move(origin));
   }
 
-  void readNormals(const tinygltf::Primitive& prim, const std::string& key, size_t n, const glm::dmat3& normalMatrix,
-                   MeshPart& part, bool& missing) const {
+  void readNormals(const tinygltf::Primitive& prim, const std::string& key, size_t n,
+                   const glm::dmat3& normalMatrix, MeshPart& part, bool& missing) const {
     const auto it = prim.attributes.find("NORMAL");
     if (it == prim.attributes.end()) {
       missing = true;
       part.normals.resize(part.positions.size(), glm::vec3(0, 0, 1));
       return;
     }
-    const AccessorData normals = reader_.read(it->second, key + ".NORMAL", {TINYGLTF_TYPE_VEC3},
-                                              {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
-                                               TINYGLTF_COMPONENT_TYPE_SHORT},
-                                              true);
-    if (normals.count != n) fail(file_, key + ".NORMAL", "count differs from POSITION's " + std::to_string(n));
+    const AccessorData normals = reader_.read(
+        it->second, key + ".NORMAL", {TINYGLTF_TYPE_VEC3},
+        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT}, true);
+    if (normals.count != n)
+      fail(file_, key + ".NORMAL", "count differs from POSITION's " + std::to_string(n));
     for (size_t i = 0; i < n; ++i) {
-      glm::dvec3 v = normalMatrix * glm::dvec3(normals.values[3 * i], normals.values[3 * i + 1], normals.values[3 * i + 2]);
+      glm::dvec3 v = normalMatrix *
+                     glm::dvec3(normals.values[3 * i], normals.values[3 * i + 1], normals.values[3 * i + 2]);
       const double len = glm::length(v);
       part.normals.push_back(len > 0 ? glm::vec3(v / len) : glm::vec3(0, 0, 1));
     }
   }
 
-  bool readUvs(const tinygltf::Primitive& prim, const std::string& key, size_t n, size_t base, MeshPart& part) const {
+  bool readUvs(const tinygltf::Primitive& prim, const std::string& key, size_t n, size_t base,
+               MeshPart& part) const {
     const auto it = prim.attributes.find("TEXCOORD_0");
     part.uvs.resize(base, glm::vec2(0.0f));
     if (it == prim.attributes.end()) {
       part.uvs.resize(base + n, glm::vec2(0.0f));
       return false;
     }
-    const AccessorData uv = reader_.read(it->second, key + ".TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
-                                         {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                          TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                                         true);
+    const AccessorData uv =
+        reader_.read(it->second, key + ".TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
+                     {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                     true);
     if (uv.count != n) fail(file_, key + ".TEXCOORD_0", "count differs from POSITION's " + std::to_string(n));
     for (size_t i = 0; i < n; ++i) part.uvs.emplace_back(uv.values[2 * i], uv.values[2 * i + 1]);
     return true;
   }
 
-  bool readColors(const tinygltf::Primitive& prim, const std::string& key, size_t n, size_t base, MeshPart& part) const {
+  bool readColors(const tinygltf::Primitive& prim, const std::string& key, size_t n, size_t base,
+                  MeshPart& part) const {
     const auto it = prim.attributes.find("COLOR_0");
     part.colors.resize(base, glm::vec4(1.0f));
     if (it == prim.attributes.end()) {
       part.colors.resize(base + n, glm::vec4(1.0f));
       return false;
     }
-    const AccessorData col = reader_.read(it->second, key + ".COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
-                                          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                           TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                                          true);
+    const AccessorData col =
+        reader_.read(it->second, key + ".COLOR_0", {TINYGLTF_TYPE_VEC3, TINYGLTF_TYPE_VEC4},
+                     {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                     true);
     if (col.count != n) fail(file_, key + ".COLOR_0", "count differs from POSITION's " + std::to_string(n));
     const int c = col.components;
     for (size_t i = 0; i < n; ++i)
@@ -377,24 +396,25 @@ class Builder {
     return true;
   }
 
-  std::vector<uint32_t> readIndices(const tinygltf::Primitive& prim, const std::string& key, size_t n, int mode) const {
+  std::vector<uint32_t> readIndices(const tinygltf::Primitive& prim, const std::string& key, size_t n,
+                                    int mode) const {
     std::vector<uint32_t> idx;
     if (prim.indices < 0) {
       idx.resize(n);
       for (size_t i = 0; i < n; ++i) idx[i] = static_cast<uint32_t>(i);
     } else {
-      const AccessorData data = reader_.read(prim.indices, key + ".indices", {TINYGLTF_TYPE_SCALAR},
-                                             {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                              TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                                             false);
+      const AccessorData data =
+          reader_.read(prim.indices, key + ".indices", {TINYGLTF_TYPE_SCALAR},
+                       {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                        TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                       false);
       idx.reserve(data.count);
       for (size_t i = 0; i < data.count; ++i) {
         const double v = data.values[i];
         if (v >= static_cast<double>(n))
-          fail(file_, key + ".indices", "index " + std::to_string(static_cast<uint64_t>(v)) + " at position " +
-                                            std::to_string(i) + " is out of range (" + std::to_string(n) +
-                                            " vertices)");
+          fail(file_, key + ".indices",
+               "index " + std::to_string(static_cast<uint64_t>(v)) + " at position " + std::to_string(i) +
+                   " is out of range (" + std::to_string(n) + " vertices)");
         idx.push_back(static_cast<uint32_t>(v));
       }
     }
@@ -450,14 +470,18 @@ GltfHead loadGltf(const std::filesystem::path& file) {
     const auto first = bytes.find_first_not_of(" \t\r\n\xEF\xBB\xBF");
     if (first == std::string::npos || bytes[first] != '{')
       fail(name, "", "not a glTF file: neither the binary 'glTF' magic nor a JSON object");
-    ok = gltf.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), baseDir);
+    ok = gltf.LoadASCIIFromString(&model, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()),
+                                  baseDir);
   }
-  if (!ok) fail(name, "", std::string("not a loadable glTF 2.0 ") + (binary ? "binary (.glb)" : "JSON (.gltf)") + ": " + err);
+  if (!ok)
+    fail(name, "",
+         std::string("not a loadable glTF 2.0 ") + (binary ? "binary (.glb)" : "JSON (.gltf)") + ": " + err);
   GltfHead head;
   if (!warn.empty()) head.warnings.push_back(warn);
   for (size_t b = 0; b < model.buffers.size(); ++b)
     if (model.buffers[b].data.empty() && !model.buffers[b].uri.empty())
-      fail(name, "buffers[" + std::to_string(b) + "]", "buffer '" + model.buffers[b].uri + "' could not be loaded");
+      fail(name, "buffers[" + std::to_string(b) + "]",
+           "buffer '" + model.buffers[b].uri + "' could not be loaded");
   Builder(model, name, head).build();
   head.extrasJson = collectExtras(model);
   return head;

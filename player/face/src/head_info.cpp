@@ -18,11 +18,14 @@ std::string fmt(const glm::dvec3& v) {
   return buf;
 }
 
-const char* roleName(JawRole r) { return r == JawRole::Jaw ? "jaw" : r == JawRole::Rigid ? "rigid" : "skin"; }
+const char* roleName(JawRole r) {
+  return r == JawRole::Jaw ? "jaw" : r == JawRole::Rigid ? "rigid" : "skin";
+}
 
 }  // namespace
 
-std::string describeHead(const std::filesystem::path& file, const std::optional<std::filesystem::path>& landmarksFile) {
+std::string describeHead(const std::filesystem::path& file,
+                         const std::optional<std::filesystem::path>& landmarksFile) {
   std::ostringstream out;
   const GltfHead gltf = loadGltf(file);
   const HeadMesh& mesh = gltf.mesh;

@@ -80,7 +80,8 @@ class Parser {
     if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
       error(key, "expected [x, y, z] (head units, after node transforms)");
     const glm::vec3 p(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) error(key, "coordinates must be finite");
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      error(key, "coordinates must be finite");
     return p;
   }
 
@@ -120,14 +121,15 @@ class Parser {
       std::vector<int> hits;
       for (size_t i = 0; i < mesh_.parts.size(); ++i) {
         const bool hasOrigin = i < origins_.size();
-        const std::string& candidate = pass == 0   ? mesh_.parts[i].name
+        const std::string& candidate = pass == 0    ? mesh_.parts[i].name
                                        : !hasOrigin ? std::string()
                                        : pass == 1  ? origins_[i].meshName
                                                     : origins_[i].nodeName;
         if (!candidate.empty() && candidate == name) hits.push_back(static_cast<int>(i));
       }
       if (hits.size() == 1) return hits[0];
-      if (hits.size() > 1) error(key, "mesh name '" + name + "' is ambiguous (" + std::to_string(hits.size()) + " parts)");
+      if (hits.size() > 1)
+        error(key, "mesh name '" + name + "' is ambiguous (" + std::to_string(hits.size()) + " parts)");
     }
     std::string known;
     for (const auto& p : mesh_.parts) known += (known.empty() ? "" : ", ") + p.name;
@@ -160,7 +162,9 @@ Json pointJson(const LandmarkPoint& p, const HeadMesh& mesh) {
   return {p.position.x, p.position.y, p.position.z};
 }
 
-Json vecJson(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+Json vecJson(const glm::vec3& v) {
+  return {v.x, v.y, v.z};
+}
 
 // The first `fala_landmarks` in the extras: scenes, then nodes, then meshes.
 struct ExtrasHit {
@@ -177,7 +181,8 @@ std::optional<ExtrasHit> findInExtras(const GltfHead& head) {
     const Json& array = extras[level];
     for (size_t i = 0; i < array.size(); ++i) {
       if (!array[i].is_object() || !array[i].contains("fala_landmarks")) continue;
-      ExtrasHit hit{array[i]["fala_landmarks"], std::string(level) + "[" + std::to_string(i) + "].extras.fala_landmarks"};
+      ExtrasHit hit{array[i]["fala_landmarks"],
+                    std::string(level) + "[" + std::to_string(i) + "].extras.fala_landmarks"};
       // A vertex reference without "mesh" in a mesh's (or node's) extras means that mesh.
       for (size_t p = 0; p < head.origins.size(); ++p) {
         const bool mine = (std::string(level) == "meshes" && head.origins[p].mesh == static_cast<int>(i)) ||
@@ -231,7 +236,8 @@ std::string landmarksToJson(const Landmarks& lm, const HeadMesh& mesh) {
   return j.dump(2);
 }
 
-LoadedHead loadHead(const std::filesystem::path& file, const std::optional<std::filesystem::path>& landmarksFile) {
+LoadedHead loadHead(const std::filesystem::path& file,
+                    const std::optional<std::filesystem::path>& landmarksFile) {
   GltfHead gltf = loadGltf(file);
   LoadedHead out;
   out.warnings = gltf.warnings;
@@ -250,15 +256,16 @@ LoadedHead loadHead(const std::filesystem::path& file, const std::optional<std::
     out.landmarks = parseLandmarks(text, gltf.mesh, gltf.origins, {sidecar->string(), 0, ""});
     out.landmarksSource = sidecar->string();
   } else if (auto hit = findInExtras(gltf)) {
-    out.landmarks =
-        parseLandmarks(hit->landmarks.dump(), gltf.mesh, gltf.origins, {file.string(), 0, hit->where}, hit->defaultPart);
+    out.landmarks = parseLandmarks(hit->landmarks.dump(), gltf.mesh, gltf.origins,
+                                   {file.string(), 0, hit->where}, hit->defaultPart);
     out.landmarksSource = "extras " + hit->where;
   } else {
     const auto names = sidecarCandidates(file);
-    throw InputError({file.string(), 0, ""},
-                     "no landmarks: missing p1, p2, p2_mirror, p3, p4, tmj_centre, f1, f3, neck — the head has no "
-                     "extras.fala_landmarks and there is no sidecar " +
-                         names[0].filename().string() + " or " + names[1].filename().string() + " (docs/face.md)");
+    throw InputError(
+        {file.string(), 0, ""},
+        "no landmarks: missing p1, p2, p2_mirror, p3, p4, tmj_centre, f1, f3, neck — the head has no "
+        "extras.fala_landmarks and there is no sidecar " +
+            names[0].filename().string() + " or " + names[1].filename().string() + " (docs/face.md)");
   }
   out.mesh = std::move(gltf.mesh);
   return out;

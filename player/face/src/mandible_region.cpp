@@ -25,7 +25,9 @@ double bandWeight(double s, double h) {
 
 }  // namespace
 
-double FaceRig::Plane::signedDistance(const glm::dvec3& p) const { return glm::dot(p - point, normal); }
+double FaceRig::Plane::signedDistance(const glm::dvec3& p) const {
+  return glm::dot(p - point, normal);
+}
 
 // Upper-lip side: jaw only below the mandible plane AND below the lower lip's
 // plane (corners + P3), which keeps the upper lip out in front of the corners.

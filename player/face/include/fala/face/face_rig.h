@@ -46,7 +46,7 @@ class TmjModel {
   TmjModel() = default;
   /// p4Rest in rig coordinates (relative to C).
   explicit TmjModel(const glm::dvec3& p4Rest);
-  double r4() const { return r4_; }             ///< eq. 4
+  double r4() const { return r4_; }              ///< eq. 4
   double theta0_rad() const { return theta0_; }  ///< eq. 2 at t0
   /// Pose for P4 displaced by `p4Displacement` (rig axes, head units).
   TmjPose pose(const glm::dvec3& p4Displacement) const;
@@ -94,11 +94,11 @@ inline constexpr int kRigFiducialCount = 5;
 
 /// What the rig precomputed for one skin vertex (for tests and inspection).
 struct VertexWeights {
-  double jaw = 0;     ///< 0..1 share of the mandible transform
-  int region = 0;     ///< 0 none, 1 upper lip (P1), 3 lower lip (P3)
-  int corner = 0;     ///< 0: P2 (left, x ≥ 0), 1: P2' (right)
-  double r = 0;       ///< eq. 8
-  double d = 0;       ///< eq. 7
+  double jaw = 0;  ///< 0..1 share of the mandible transform
+  int region = 0;  ///< 0 none, 1 upper lip (P1), 3 lower lip (P3)
+  int corner = 0;  ///< 0: P2 (left, x ≥ 0), 1: P2' (right)
+  double r = 0;    ///< eq. 8
+  double d = 0;    ///< eq. 7
 };
 
 class FaceRig {

@@ -20,10 +20,10 @@ namespace fala::face {
 /// Where a MeshPart came from in the glTF file; used to resolve landmark
 /// references by name ("mesh": "<part, mesh or node name>").
 struct PartOrigin {
-  int node = -1;             ///< glTF node index
-  int mesh = -1;             ///< glTF mesh index
-  std::string nodeName;      ///< may be empty
-  std::string meshName;      ///< may be empty
+  int node = -1;                 ///< glTF node index
+  int mesh = -1;                 ///< glTF mesh index
+  std::string nodeName;          ///< may be empty
+  std::string meshName;          ///< may be empty
   std::vector<int> firstVertex;  ///< per glTF primitive: its first vertex in the part (-1 = skipped)
 };
 
