@@ -242,7 +242,7 @@ void readFrameSize(TableReader& t, Condition& c) {
                "\"");
 }
 
-Condition readCondition(TableReader& t) {
+Condition readCondition(TableReader& t, const std::filesystem::path& baseDir) {
   Condition c;
   c.line = t.line();
   c.id = readId(t, "id");
@@ -260,6 +260,7 @@ Condition readCondition(TableReader& t) {
     c.kind = ConditionKind::TalkingHead;
     c.model = t.optionalChoice("model", {"cdv", "civ"}, "cdv");
     c.head = t.optionalString("head", "default");
+    if (c.head != "default") c.headPath = baseDir / c.head;
     c.fps = t.optionalNumber("fps", c.fps, 1, 240);
     readFrameSize(t, c);
   }
@@ -267,13 +268,13 @@ Condition readCondition(TableReader& t) {
   return c;
 }
 
-std::vector<Condition> readConditions(TableReader& root) {
+std::vector<Condition> readConditions(TableReader& root, const std::filesystem::path& baseDir) {
   std::vector<Condition> out;
   const std::string file = root.where("conditions").file;
   const auto tables = root.requiredTableArray("conditions");
   for (size_t i = 0; i < tables.size(); ++i) {
     TableReader t(*tables[i], file, "conditions[" + std::to_string(i) + "]");
-    Condition c = readCondition(t);
+    Condition c = readCondition(t, baseDir);
     for (const Condition& other : out)
       if (other.id == c.id)
         t.fail("id",
@@ -355,7 +356,7 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.speech = readSpeech(root, baseDir);
   p.noise = readNoise(root);
   p.levels = readLevels(root);
-  p.conditions = readConditions(root);
+  p.conditions = readConditions(root, baseDir);
   p.session = readSession(root, p.items);
   p.output = readOutput(root);
   root.rejectUnknownKeys();

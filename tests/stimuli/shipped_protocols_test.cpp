@@ -91,5 +91,20 @@ TEST(Recordings, MissingFilesAreAllListedWithWhatToRecord) {
   }
 }
 
+TEST(ShippedProtocols, ReadmeExampleLoads) {
+  const std::string readme = readFile(test::sourceDir() / "protocols" / "README.md");
+  const size_t begin = readme.find("```toml\n");
+  ASSERT_NE(begin, std::string::npos);
+  const size_t end = readme.find("```", begin + 8);
+  const Protocol p = parseProtocol(readme.substr(begin + 8, end - begin - 8), "README.md", ".");
+  EXPECT_EQ(p.study.id, "mini");
+  EXPECT_EQ(p.levels.policy, LevelPolicy::FixedNoise);  // the documented defaults
+  EXPECT_EQ(p.noise.leadIn_s, 0.5);
+  EXPECT_EQ(p.noise.ramp_s, 0.05);
+  EXPECT_EQ(p.conditions[0].still, StillFrame::NeutralFace);
+  EXPECT_EQ(p.speech.tts.rate_wpm, 175);
+  EXPECT_EQ(p.output.naming, "{item}_{snr}_{condition}.mkv");
+}
+
 }  // namespace
 }  // namespace fala::stimuli
