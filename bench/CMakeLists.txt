@@ -1,8 +1,23 @@
 # Benchmarks print figures as ratios against a baseline measured in the same
-# run (never asserted as timed tests). Each bench/<name>_bench.cpp is one binary.
+# run (never asserted as timed tests). Each bench/<name>_bench.cpp is one
+# binary, linked only to the libraries it measures (so a benchmark builds even
+# when an unrelated module does not).
+set(_bench_deps_trajectory   fala_motion)
+set(_bench_deps_media        fala_media)
+set(_bench_deps_render       fala_render)
+set(_bench_deps_render_clip  fala_compose)
+set(_bench_deps_analysis     fala_analysis)
+set(_bench_deps_stimuli      fala_stimuli)
+set(_bench_deps_playback     fala_experiment)
 file(GLOB _bench CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(src ${_bench})
   get_filename_component(name ${src} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" key ${name})
+  if(DEFINED _bench_deps_${key})
+    set(deps ${_bench_deps_${key}})
+  else()
+    set(deps fala_player fala_stimuli fala_experiment fala_analysis)
+  endif()
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE fala_player fala_stimuli fala_experiment fala_analysis benchmark::benchmark fala_warnings)
+  target_link_libraries(${name} PRIVATE ${deps} Threads::Threads fala_warnings)
 endforeach()
