@@ -1,0 +1,96 @@
+#include "fala/stimuli/audio_set.h"
+
+#include "fala/core/error.h"
+#include "fala/phonetics/transcription_io.h"
+#include "fala/stimuli/noise.h"
+#include "fala/stimuli/recordings.h"
+#include "fala/stimuli/tts.h"
+
+namespace fala::stimuli {
+namespace {
+
+CleanSpeech fromAudio(const Protocol& protocol, size_t index, const media::AudioBuffer& audio,
+                      phonetics::Transcription transcription) {
+  CleanSpeech s;
+  s.itemIndex = index;
+  s.sampleRate = audio.sampleRate;
+  s.mono = audio.mono();
+  s.segments = findPhraseSegments(transcription, protocol.items[index], protocol.speech.logatomeWord,
+                                  audio.sampleRate, audio.frames());
+  s.transcription = std::move(transcription);
+  return s;
+}
+
+CleanSpeech spoken(const Protocol& protocol, size_t index, const std::filesystem::path& dir) {
+  const Item& item = protocol.items[index];
+  SpokenPhrase phrase = speakPhrase(protocol.carrier, item, protocol.speech.tts);
+  writeSpokenPhrase(phrase, dir, item.id);
+  CleanSpeech s = fromAudio(protocol, index, phrase.audio, std::move(phrase.transcription));
+  s.wav = dir / (item.id + ".wav");
+  s.textgrid = dir / (item.id + ".TextGrid");
+  return s;
+}
+
+CleanSpeech recorded(const Protocol& protocol, size_t index) {
+  const RecordingFiles files = recordingFiles(protocol, protocol.items[index]);
+  const media::AudioBuffer audio = media::readAudio(files.audio);
+  CleanSpeech s = fromAudio(protocol, index, audio, phonetics::readTranscription(files.textgrid));
+  s.wav = files.audio;
+  s.textgrid = files.textgrid;
+  return s;
+}
+
+}  // namespace
+
+std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::filesystem::path& speechDir) {
+  checkRecordings(protocol);
+  std::vector<CleanSpeech> out;
+  for (size_t i = 0; i < protocol.items.size(); ++i)
+    out.push_back(protocol.speech.source == SpeechSource::Tts ? spoken(protocol, i, speechDir)
+                                                              : recorded(protocol, i));
+  return out;
+}
+
+MixInput mixInputFor(const Protocol& protocol, const CleanSpeech& speech, size_t snrIndex) {
+  MixInput in;
+  in.speech = speech.mono;
+  in.sampleRate = speech.sampleRate;
+  in.segments = speech.segments;
+  in.targetSnr_db = protocol.noise.snrs_db.at(snrIndex);
+  in.seed = noiseSeed(protocol.study.seed, speech.itemIndex, snrIndex);
+  in.noise = protocol.noise;
+  in.levels = protocol.levels;
+  return in;
+}
+
+AudioSet::AudioSet(const Protocol& protocol, std::vector<CleanSpeech> speech)
+    : protocol_(protocol), speech_(std::move(speech)) {
+  std::vector<MixInput> inputs;
+  for (const CleanSpeech& s : speech_)
+    if (!(meanPower(s.mono, s.segments.logatome) > 0))
+      throw InputError({s.textgrid.string(), 0, "words"},
+                       "the logatome of item \"" + protocol_.items[s.itemIndex].id + "\" is silent in " +
+                           s.wav.string() + ": an SNR over it is undefined");
+  for (const CleanSpeech& s : speech_)
+    for (size_t j = 0; j < protocol_.noise.snrs_db.size(); ++j)
+      inputs.push_back(mixInputFor(protocol_, s, j));
+  gain_ = computeSetGain(inputs, protocol_.levels);
+}
+
+AudioStimulus AudioSet::render(size_t itemIndex, size_t snrIndex) const {
+  const CleanSpeech& s = speech_.at(itemIndex);
+  Mix mix;
+  try {
+    mix = mixAtSnr(mixInputFor(protocol_, s, snrIndex), gain_.globalGain);
+  } catch (const InputError& e) {
+    throw InputError({s.wav.string(), 0, e.where().key}, e.message());
+  }
+  AudioStimulus out;
+  out.itemIndex = itemIndex;
+  out.snrIndex = snrIndex;
+  out.master = toMaster(mix, s.mono, protocol_.levels.master);
+  out.record = mix.record;
+  return out;
+}
+
+}  // namespace fala::stimuli
