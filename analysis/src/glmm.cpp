@@ -437,8 +437,46 @@ std::vector<GlmmContrast> factorContrasts(const Design& d, const GlmmFit& fit) {
 
 }  // namespace
 
+namespace {
+
+// Cells (or whole conditions) answered all right or all wrong make the logit
+// coefficients unidentified: the deviance keeps falling as they grow.
+std::vector<std::string> separationWarnings(const Design& d) {
+  std::vector<std::string> out;
+  const auto cells = d.cellCounts();
+  for (size_t c = 0; c < d.conditions.size(); ++c) {
+    Count total;
+    std::vector<std::string> extreme;
+    for (size_t s = 0; s < d.snrs_db.size(); ++s) {
+      const Count n = cells[c * d.snrs_db.size() + s];
+      total.correct += n.correct, total.n += n.n;
+      if (n.n > 0 && (n.correct == 0 || n.correct == n.n))
+        extreme.push_back(std::to_string(static_cast<int>(d.snrs_db[s])) + " dB (" +
+                          (n.correct ? "all correct" : "none correct") + ")");
+    }
+    if (total.n > 0 && (total.correct == 0 || total.correct == total.n))
+      out.push_back("complete separation: every " + d.conditions[c] + " trial is " +
+                    (total.correct ? "correct" : "wrong") +
+                    "; its GLMM coefficients are not identified (estimates drift to large values, huge SEs)");
+    else if (!extreme.empty()) {
+      std::string cellsText;
+      for (const auto& e : extreme) cellsText += (cellsText.empty() ? "" : ", ") + e;
+      out.push_back("quasi-complete separation in the factor-SNR model: " + d.conditions[c] + " at " +
+                    cellsText);
+    }
+  }
+  return out;
+}
+
+void collectWarnings(const char* model, const GlmmFit& fit, std::vector<std::string>& out) {
+  for (const auto& w : fit.warnings) out.push_back(std::string(model) + ": " + w);
+}
+
+}  // namespace
+
 GlmmAnalysis analyseGlmm(const Design& d) {
   GlmmAnalysis a;
+  a.warnings = separationWarnings(d);
   // The three fits are independent: the linear pair runs beside the factor model.
   auto factorFit = std::async(std::launch::async, [&d] { return fitGlmm(factorSnrProblem(d)); });
   a.linear = fitGlmm(linearSnrProblem(d, true));
@@ -452,9 +490,12 @@ GlmmAnalysis analyseGlmm(const Design& d) {
   try {
     a.factor = factorFit.get();
     a.contrasts = factorContrasts(d, *a.factor);
+    collectWarnings("condition*snr_f", *a.factor, a.warnings);
   } catch (const InputError& e) {
     a.warnings.push_back(std::string("factor-SNR model skipped: ") + e.message());
   }
+  collectWarnings("condition*snr_c", a.linear, a.warnings);
+  collectWarnings("condition+snr_c", a.additive, a.warnings);
   return a;
 }
 

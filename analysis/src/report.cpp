@@ -1,5 +1,6 @@
 #include "fala/analysis/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -120,6 +121,161 @@ json pairedJson(const PairedTests& p) {
   return a;
 }
 
+// The GLMM needs two levels of every random factor and of the SNR; a failed fit is reported, not fatal.
+void runGlmmStage(Analysis& a) {
+  const Design& d = a.design;
+  if (d.subjects.size() < 2 || d.items.size() < 2 || d.snrs_db.size() < 2) {
+    a.skipped.push_back("glmm skipped: needs at least 2 subjects, 2 items and 2 SNRs");
+    return;
+  }
+  try {
+    a.glmm = analyseGlmm(d);
+    for (const auto& w : a.glmm->warnings) a.skipped.push_back(w);
+  } catch (const std::exception& e) {
+    a.skipped.push_back(std::string("glmm skipped: ") + e.what());
+  }
+}
+
+json glmmFitJson(const GlmmFit& f) {
+  json fe = json::array();
+  for (const auto& e : f.fixed_effects)
+    fe.push_back({{"term", e.term},
+                  {"estimate", e.estimate},
+                  {"se", jnum(e.se)},
+                  {"se_rx", jnum(e.se_rx)},
+                  {"z", jnum(e.z)},
+                  {"p", jnum(e.p)}});
+  return {{"fixed_effects", fe},
+          {"random_sd", {{"subject", f.sd_subject}, {"item", f.sd_item}}},
+          {"minus2loglik", f.minus2loglik},
+          {"aic", f.aic},
+          {"se_method", f.se_method},
+          {"convergence",
+           {{"optimizer", f.optimizer},
+            {"status", f.status},
+            {"converged", f.converged},
+            {"evaluations", f.evaluations},
+            {"max_abs_gradient", f.max_abs_gradient}}},
+          {"warnings", f.warnings}};
+}
+
+json glmmJson(const GlmmAnalysis& g) {
+  json j = glmmFitJson(g.linear);
+  j["formula"] = "correct ~ condition * snr_c + (1|subject) + (1|item)";
+  j["snr_c"] = {{"center_db", g.snr_center_db}, {"scale_db", g.snr_scale_db}};
+  j["additive"] = glmmFitJson(g.additive);
+  j["additive"]["formula"] = "correct ~ condition + snr_c + (1|subject) + (1|item)";
+  j["interaction_lrt"] = {{"chisq", g.interaction.chisq}, {"df", g.interaction.df}, {"p", g.interaction.p}};
+  if (g.factor) {
+    j["factor_snr"] = glmmFitJson(*g.factor);
+    j["factor_snr"]["formula"] = "correct ~ condition * snr_f + (1|subject) + (1|item)";
+    json c = json::array();
+    for (const auto& k : g.contrasts)
+      c.push_back({{"snr_db", k.snr_db},
+                   {"condition", k.condition},
+                   {"reference", k.reference},
+                   {"log_odds_ratio", k.estimate},
+                   {"se", k.se},
+                   {"z", k.z},
+                   {"p", k.p}});
+    j["factor_snr"]["contrasts"] = c;
+  }
+  j["warnings"] = g.warnings;
+  return j;
+}
+
+std::string glmmCsv(const GlmmAnalysis& g) {
+  std::string out = csvLine({"model", "term", "estimate", "se", "se_rx", "z", "p"});
+  auto add = [&](const char* model, const GlmmFit& f) {
+    for (const auto& e : f.fixed_effects)
+      out += csvLine({model, e.term, num(e.estimate), num(e.se), num(e.se_rx), num(e.z), num(e.p)});
+  };
+  add("condition*snr_c", g.linear);
+  add("condition+snr_c", g.additive);
+  if (g.factor) add("condition*snr_f", *g.factor);
+  return out;
+}
+
+json psychometricJson(const std::vector<PsychometricFit>& fits) {
+  json a = json::array();
+  for (const auto& f : fits) {
+    json j = {{"condition", f.condition},
+              {"threshold_db", f.params.threshold_db},
+              {"threshold_ci", {f.threshold_lo, f.threshold_hi}},
+              {"slope_per_db", f.params.slope_per_db},
+              {"slope_ci", {f.slope_lo, f.slope_hi}},
+              {"guess", f.params.guess},
+              {"guess_fixed", f.guess_fixed},
+              {"lapse", f.params.lapse},
+              {"nll", f.nll},
+              {"bootstrap_resamples", f.bootstrap_resamples}};
+    j["benefit_db"] = jopt(f.benefit_db);
+    if (f.benefit_db) j["benefit_ci"] = {f.benefit_lo, f.benefit_hi};
+    a.push_back(j);
+  }
+  return a;
+}
+
+std::string psychometricCsv(const std::vector<PsychometricFit>& fits) {
+  std::string out =
+      csvLine({"condition", "threshold_db", "threshold_lo", "threshold_hi", "slope_per_db", "slope_lo",
+               "slope_hi", "guess", "guess_fixed", "lapse", "nll", "benefit_db", "benefit_lo", "benefit_hi"});
+  for (const auto& f : fits)
+    out += csvLine({f.condition, num(f.params.threshold_db), num(f.threshold_lo), num(f.threshold_hi),
+                    num(f.params.slope_per_db), num(f.slope_lo), num(f.slope_hi), num(f.params.guess),
+                    f.guess_fixed ? "1" : "0", num(f.params.lapse), num(f.nll), optNum(f.benefit_db),
+                    f.benefit_db ? num(f.benefit_lo) : "NA", f.benefit_db ? num(f.benefit_hi) : "NA"});
+  return out;
+}
+
+std::string confusionsCsv(const ConfusionAnalysis& c) {
+  std::string out = csvLine({"condition", "snr_db", "item", "response", "count"});
+  for (const auto& m : c.matrices)
+    for (size_t i = 0; i < m.stimuli.size(); ++i)
+      for (size_t j = 0; j < m.responses.size(); ++j)
+        if (m.counts[i][j] > 0)
+          out += csvLine(
+              {m.condition, num(m.snr_db), m.stimuli[i], m.responses[j], std::to_string(m.counts[i][j])});
+  return out;
+}
+
+std::string transferCsv(const ConfusionAnalysis& c) {
+  std::string out = csvLine({"condition", "snr_db", "feature", "transmitted_bits", "input_bits", "relative"});
+  for (const auto& t : c.transfer)
+    out += csvLine(
+        {t.condition, num(t.snr_db), t.feature, num(t.transmitted_bits), num(t.input_bits), num(t.relative)});
+  return out;
+}
+
+std::string accuracyCsv(const ConfusionAnalysis& c) {
+  std::string out = csvLine({"condition", "snr_db", "n", "item", "viseme", "consonant", "vowel", "none"});
+  for (const auto& a : c.accuracy)
+    out += csvLine({a.condition, num(a.snr_db), std::to_string(a.n), num(a.item), num(a.viseme),
+                    num(a.consonant), num(a.vowel), num(a.none)});
+  return out;
+}
+
+json confusionsJson(const ConfusionAnalysis& c) {
+  json acc = json::array(), tr = json::array();
+  for (const auto& a : c.accuracy)
+    acc.push_back({{"condition", a.condition},
+                   {"snr_db", a.snr_db},
+                   {"n", a.n},
+                   {"item", a.item},
+                   {"viseme", a.viseme},
+                   {"consonant", a.consonant},
+                   {"vowel", a.vowel},
+                   {"none", a.none}});
+  for (const auto& t : c.transfer)
+    tr.push_back({{"condition", t.condition},
+                  {"snr_db", t.snr_db},
+                  {"feature", t.feature},
+                  {"transmitted_bits", t.transmitted_bits},
+                  {"input_bits", t.input_bits},
+                  {"relative", t.relative}});
+  return {{"matrices_csv", "confusions.csv"}, {"accuracy", acc}, {"information_transfer", tr}};
+}
+
 }  // namespace
 
 Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options) {
@@ -139,6 +295,20 @@ Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options) {
   }
   a.paired = runPairedTests(a.design);
   for (const auto& n : a.paired.notes) a.skipped.push_back(n);
+  if (options.glmm) runGlmmStage(a);
+  PsychometricOptions po;
+  po.bootstrap_resamples = options.bootstrap_resamples;
+  po.seed = options.seed;
+  a.psychometric = fitPsychometrics(a.design, po);
+  if (a.psychometric.size() < a.design.conditions.size())
+    a.skipped.push_back("psychometric fit skipped for conditions with fewer than 2 SNRs");
+  const bool responses = std::none_of(a.design.response.begin(), a.design.response.end(),
+                                      [](const std::string& r) { return r.empty(); });
+  if (responses)
+    a.confusions = analyseConfusions(a.design);
+  else
+    a.skipped.push_back(
+        "confusions skipped: the input has no response for every trial (column \"response\")");
   return a;
 }
 
@@ -160,6 +330,9 @@ std::string resultsJson(const Analysis& a) {
   j["percent_correct"] = t["percent_correct"];
   j["gains"] = t["gains"];
   if (!a.options.tables_only) j["paired_tests"] = pairedJson(a.paired);
+  j["glmm"] = a.glmm ? glmmJson(*a.glmm) : json(nullptr);
+  if (!a.options.tables_only) j["psychometric"] = psychometricJson(a.psychometric);
+  j["confusions"] = a.confusions ? confusionsJson(*a.confusions) : json(nullptr);
   j["skipped"] = a.skipped;
   return j.dump(2) + "\n";
 }
@@ -171,6 +344,13 @@ void writeReport(const Analysis& a, const std::filesystem::path& dir) {
   writeFileAtomic(dir / "per_item.csv", perItemCsv(a.tables));
   writeFileAtomic(dir / "gains.csv", gainsCsv(a.tables));
   if (!a.options.tables_only) writeFileAtomic(dir / "paired_tests.csv", pairedCsv(a.paired));
+  if (a.glmm) writeFileAtomic(dir / "glmm.csv", glmmCsv(*a.glmm));
+  if (!a.options.tables_only) writeFileAtomic(dir / "psychometric.csv", psychometricCsv(a.psychometric));
+  if (a.confusions) {
+    writeFileAtomic(dir / "confusions.csv", confusionsCsv(*a.confusions));
+    writeFileAtomic(dir / "information_transfer.csv", transferCsv(*a.confusions));
+    writeFileAtomic(dir / "viseme_accuracy.csv", accuracyCsv(*a.confusions));
+  }
   writeFileAtomic(dir / "results.json", resultsJson(a));
 }
 

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "fala/analysis/design.h"
+#include "fala/analysis/psychometric.h"
 #include "fala/analysis/significance.h"
 #include "fala/analysis/simulate.h"
 #include "fala/analysis/tables.h"
@@ -147,6 +148,28 @@ TEST_P(AnalysisOracle, WilcoxonBranchesAndBinomialOnVectors) {
       EXPECT_TRUE(nearP(*b.p, r(key + "p"))) << id;
     }
   }
+}
+
+TEST_P(AnalysisOracle, PsychometricFitsNoWorseThanR) {
+  ASSERT_TRUE(data().ok);
+  PsychometricOptions o;
+  o.bootstrap_resamples = 50;
+  const auto fits = fitPsychometrics(data().design, o);
+  ASSERT_EQ(fits.size(), 3u);
+  for (const auto& f : fits) {
+    EXPECT_LE(f.nll, r("psy:" + f.condition + ":nll") + 1e-6) << f.condition;
+    EXPECT_EQ(f.guess_fixed, f.condition == "A");
+    if (f.guess_fixed) {
+      EXPECT_DOUBLE_EQ(f.params.guess, 1.0 / 28.0);
+    }
+    EXPECT_GE(f.params.lapse, 0.0);
+    EXPECT_LE(f.params.lapse, 0.1);
+    EXPECT_LE(f.threshold_lo, f.params.threshold_db);
+    EXPECT_GE(f.threshold_hi, f.params.threshold_db);
+    EXPECT_EQ(f.benefit_db.has_value(), f.condition != "A");
+  }
+  // The simulated real video helps most: its threshold is the lowest.
+  EXPECT_GT(*fits[1].benefit_db, 0.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, AnalysisOracle, ::testing::Values(11, 23));

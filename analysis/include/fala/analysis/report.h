@@ -5,10 +5,14 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "fala/analysis/confusions.h"
 #include "fala/analysis/design.h"
+#include "fala/analysis/glmm.h"
+#include "fala/analysis/psychometric.h"
 #include "fala/analysis/significance.h"
 #include "fala/analysis/tables.h"
 #include "fala/analysis/trials.h"
@@ -21,6 +25,7 @@ struct AnalysisOptions {
   int bootstrap_resamples = 2000;
   uint64_t seed = 1;         ///< bootstrap seeds derive from it
   bool tables_only = false;  ///< only the descriptive tables (the benchmark's baseline)
+  bool glmm = true;          ///< fit the GLMMs (the slowest part)
 };
 
 struct Analysis {
@@ -29,7 +34,10 @@ struct Analysis {
   Design design;
   Tables tables;
   PairedTests paired;
-  std::vector<std::string> skipped;  ///< analyses or parts not run, with the reason
+  std::optional<GlmmAnalysis> glmm;
+  std::vector<PsychometricFit> psychometric;
+  std::optional<ConfusionAnalysis> confusions;  ///< when every trial has a response
+  std::vector<std::string> skipped;             ///< analyses or parts not run, with the reason
 };
 
 /// Runs every analysis on the trials. Throws InputError only when nothing can be

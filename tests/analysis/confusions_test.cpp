@@ -1,0 +1,74 @@
+#include "fala/analysis/confusions.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "fala/analysis/logatomes.h"
+#include "fala/analysis/simulate.h"
+
+namespace fala::analysis {
+namespace {
+
+TEST(AnalysisConfusions, InformationTransferLimits) {
+  // A perfect 4-way channel transmits H(x) = 2 bits; an independent one transmits 0.
+  const InformationTransfer perfect =
+      transmittedInformation({{5, 0, 0, 0}, {0, 5, 0, 0}, {0, 0, 5, 0}, {0, 0, 0, 5}});
+  EXPECT_NEAR(perfect.transmitted_bits, 2.0, 1e-12);
+  EXPECT_NEAR(perfect.relative, 1.0, 1e-12);
+  const InformationTransfer none = transmittedInformation({{2, 4}, {3, 6}});
+  EXPECT_NEAR(none.transmitted_bits, 0.0, 1e-12);
+  // Hand-computed 2 × 2: p = [[.4 .1] [.1 .4]]: T = 2·.4·log2(.4/.25) + 2·.1·log2(.1/.25).
+  const InformationTransfer two = transmittedInformation({{4, 1}, {1, 4}});
+  EXPECT_NEAR(two.transmitted_bits, 0.8 * std::log2(1.6) + 0.2 * std::log2(0.4), 1e-12);
+  EXPECT_NEAR(two.input_bits, 1.0, 1e-12);
+}
+
+TEST(AnalysisConfusions, FeatureTableCoversThePaperConsonants) {
+  for (const auto& l : paperLogatomes()) {
+    for (const char* f : {"place", "manner", "voicing", "viseme"})
+      EXPECT_NE(featureValue(l.name, f), "other") << l.name;
+    EXPECT_EQ(featureValue(l.name, "vowel"), l.vowel);
+    EXPECT_EQ(featureValue(l.name, "consonant"), l.consonant);
+  }
+  EXPECT_EQ(featureValue("none", "place"), "none");
+  EXPECT_EQ(featureValue("xyz", "place"), "other");
+  EXPECT_EQ(featureValue("ʃaʃɐ", "manner"), "fricative");
+  EXPECT_EQ(featureValue("ʎiʎɪ", "place"), "palatal");
+}
+
+TEST(AnalysisConfusions, MatricesCountEveryTrialAndDiagonalIsCorrect) {
+  SimulationModel m;
+  m.subjects = 5;
+  m.seed = 8;
+  const Design d = buildDesign(simulateTrials(m), "A");
+  const ConfusionAnalysis c = analyseConfusions(d);
+  ASSERT_EQ(c.matrices.size(), 15u);
+  const auto cells = d.cellCounts();
+  for (size_t k = 0; k < c.matrices.size(); ++k) {
+    const auto& mat = c.matrices[k];
+    EXPECT_EQ(mat.responses.back(), "none");
+    int total = 0, diagonal = 0;
+    for (size_t i = 0; i < mat.stimuli.size(); ++i)
+      for (size_t j = 0; j < mat.responses.size(); ++j) {
+        total += mat.counts[i][j];
+        if (mat.responses[j] == mat.stimuli[i]) diagonal += mat.counts[i][j];
+      }
+    EXPECT_EQ(total, cells[k].n);
+    EXPECT_EQ(diagonal, cells[k].correct);
+    EXPECT_NEAR(c.accuracy[k].item, cells[k].proportion(), 1e-12);
+    // Every consonant is its own viseme class in this test set: viseme accuracy ≥ item accuracy.
+    EXPECT_GE(c.accuracy[k].viseme, c.accuracy[k].item);
+  }
+  // Relative transmitted information grows with SNR for the audio-only condition.
+  double low = 0, high = 0;
+  for (const auto& t : c.transfer) {
+    if (t.condition != "A" || t.feature != std::string("item")) continue;
+    if (t.snr_db == -24) low = t.relative;
+    if (t.snr_db == 0) high = t.relative;
+  }
+  EXPECT_GT(high, low + 0.2);
+}
+
+}  // namespace
+}  // namespace fala::analysis

@@ -1,0 +1,110 @@
+// The whole analysis on small simulated studies, and what it does with bad input.
+#include "fala/analysis/report.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "fala/analysis/simulate.h"
+#include "fala/core/error.h"
+#include "fala/core/files.h"
+
+#include "support/test_support.h"
+
+namespace fala::analysis {
+namespace {
+namespace fs = std::filesystem;
+
+SimulationModel smallModel(uint64_t seed) {
+  SimulationModel m;
+  m.subjects = 6;
+  m.items = 9;
+  m.seed = seed;
+  return m;
+}
+
+AnalysisOptions quick() {
+  AnalysisOptions o;
+  o.reference = "A";
+  o.bootstrap_resamples = 100;
+  return o;
+}
+
+bool anyContains(const std::vector<std::string>& v, const std::string& needle) {
+  return std::any_of(v.begin(), v.end(),
+                     [&](const std::string& s) { return s.find(needle) != std::string::npos; });
+}
+
+TEST(AnalysisReport, WritesEveryTableAndDocumentedJsonKeys) {
+  const Analysis a = runAnalysis(simulateTrials(smallModel(3)), quick());
+  const fs::path dir = fala::test::scratchDir("report") / "out";
+  writeReport(a, dir);
+  for (const char* f :
+       {"percent_correct.csv", "per_subject.csv", "per_item.csv", "gains.csv", "paired_tests.csv", "glmm.csv",
+        "psychometric.csv", "confusions.csv", "information_transfer.csv", "results.json"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto j = nlohmann::json::parse(readFile(dir / "results.json"));
+  for (const char* key :
+       {"fala_version", "source", "reference", "conditions", "snrs_db", "seed", "percent_correct", "gains",
+        "paired_tests", "glmm", "psychometric", "confusions", "skipped"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["percent_correct"].size(), 15u);
+  EXPECT_EQ(j["reference"], "A");
+  ASSERT_TRUE(j["glmm"].is_object());
+  EXPECT_EQ(j["glmm"]["fixed_effects"][0]["term"], "(Intercept)");
+  EXPECT_EQ(j["glmm"]["se_method"], "hessian");
+  EXPECT_EQ(j["paired_tests"].size(), 2u * 5u * 4u);
+  // per_subject.csv: a header and one row per subject × condition × SNR.
+  const std::string per = readFile(dir / "per_subject.csv");
+  EXPECT_EQ(std::count(per.begin(), per.end(), '\n'), 1 + 6 * 15);
+}
+
+TEST(AnalysisReport, MissingCellsAreReportedAndTheRestRuns) {
+  TrialSet set = simulateTrials(smallModel(4));
+  // Subject S02 lost every TH trial at −24 dB.
+  std::erase_if(set.trials,
+                [](const Trial& t) { return t.subject == "S02" && t.condition == "TH" && t.snr_db == -24; });
+  const Analysis a = runAnalysis(set, quick());
+  EXPECT_TRUE(anyContains(a.skipped, "1 subject(s) without both cells left out")) << a.skipped.size();
+  EXPECT_TRUE(a.glmm.has_value());
+  for (const auto& e : a.paired.entries) {
+    if (e.condition == "TH" && e.snr_db == -24 && e.test == kTTestRau) {
+      EXPECT_EQ(e.result.n, 5);  // 6 subjects, one without the cell
+    }
+  }
+}
+
+TEST(AnalysisReport, CompleteSeparationIsFlaggedAndOtherAnalysesRun) {
+  SimulationModel m = smallModel(5);
+  m.conditions = {{"A", -0.2, 1.7}, {"AV", 60.0, 0.0}};  // AV always identified: separated
+  m.chance = 0.0;
+  const Analysis a = runAnalysis(simulateTrials(m), quick());
+  ASSERT_TRUE(a.glmm.has_value());
+  EXPECT_TRUE(anyContains(a.skipped, "complete separation: every AV trial is correct"))
+      << "no separation warning";
+  EXPECT_TRUE(anyContains(a.glmm->warnings, "possible complete or quasi-complete separation: conditionAV"));
+  EXPECT_FALSE(a.paired.entries.empty());
+  EXPECT_EQ(a.psychometric.size(), 2u);
+}
+
+TEST(AnalysisReport, OnlyTheReferenceConditionStillGivesTables) {
+  SimulationModel m = smallModel(6);
+  m.conditions = {{"A", 0.0, 1.5}};
+  const Analysis a = runAnalysis(simulateTrials(m), quick());
+  EXPECT_EQ(a.tables.percent_correct.size(), 5u);
+  EXPECT_TRUE(a.paired.entries.empty());
+  EXPECT_TRUE(anyContains(a.skipped, "only the reference condition"));
+}
+
+TEST(AnalysisReport, EmptyDataAndAbsentReferenceAreInputErrors) {
+  EXPECT_THROW(runAnalysis(parseTrialsCsv("subject,condition,snr_db,item,correct\n", "e.csv"), quick()),
+               InputError);
+  AnalysisOptions o = quick();
+  o.reference = "audio";
+  EXPECT_THROW(runAnalysis(simulateTrials(smallModel(7)), o), InputError);
+}
+
+}  // namespace
+}  // namespace fala::analysis
