@@ -1,0 +1,71 @@
+// The voting window (§VI, Fig. 13): the clip on the left, the voting panel on
+// the right — one button per protocol logatome, written as the protocol's
+// orthography, and "none of the above" — in a GLFW window (OpenGL 3.3 core)
+// drawn with Dear ImGui. Screens, keys, operator controls, logging and the
+// test hooks: docs/session-gui.md.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fala/experiment/playback.h"
+#include "fala/experiment/study_loader.h"
+
+namespace fala::experiment {
+
+struct VotingWindowOptions {
+  int width = 1280;  ///< window size in screen pixels (ignored with fullscreen)
+  int height = 800;
+  bool fullscreen = false;
+  /// Print screen changes and button rectangles to stderr (env FALA_TEST_HOOKS=1).
+  bool testHooks = false;
+  /// Write a PNG of the window when the first test trial's panel opens (env FALA_SCREENSHOT).
+  std::string screenshotPath;
+  /// Benchmarks only: pass every screen and answer the right item as soon as
+  /// the panel opens, so a whole schedule plays unattended.
+  bool autoAnswer = false;
+};
+
+/// Options with the test hooks taken from the environment.
+VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base);
+
+struct VotingRunSummary {
+  bool completed = false;  ///< the schedule was finished (else aborted)
+  int answered = 0;        ///< test answers committed in this run
+  std::vector<double> commit_ms;           ///< Session::answer durations
+  std::vector<PlaybackReport> reports;     ///< one per committed answer
+  std::vector<double> drawSwap_ms;         ///< draw + swap time of each frame shown
+  std::vector<double> sleepOvershoot_ms;   ///< how late sleeps woke (same-run baseline)
+};
+
+/// Runs one subject's session (or resumes it) in a window until it ends or is aborted.
+VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
+                                 const VotingWindowOptions& options);
+
+// ---- layout (pure; deterministic for a given framebuffer size) ----
+
+struct Rect {
+  float x = 0, y = 0, w = 0, h = 0;  ///< top-left corner and size, framebuffer pixels, y down
+  bool contains(float px, float py) const { return px >= x && px < x + w && py >= y && py < y + h; }
+};
+
+struct PanelLayout {
+  Rect clipArea;  ///< left part of the window
+  Rect clip;      ///< the clip inside clipArea, aspect preserved
+  Rect panel;     ///< right part: progress, buttons
+  Rect progress;  ///< "Trial i of N" and its bar
+  std::vector<Rect> items;  ///< one per logatome, protocol order
+  Rect none;
+  Rect replay;
+  int columns = 1;
+};
+
+/// The layout of a window of fbWidth × fbHeight pixels with `itemCount`
+/// buttons and a clip of clipWidth × clipHeight.
+PanelLayout layoutPanel(int itemCount, int fbWidth, int fbHeight, int clipWidth, int clipHeight);
+
+/// The keyboard shortcut of button `index`: "1"…"9", then "A"…"Z" (US key
+/// positions); "" beyond 35 buttons. "none of the above" is "0".
+std::string shortcutKey(int index);
+
+}  // namespace fala::experiment

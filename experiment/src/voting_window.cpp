@@ -1,0 +1,470 @@
+// The voting window: GLFW + Dear ImGui around TrialFlow and AvClipPlayer.
+// Screens and keys: docs/session-gui.md.
+#include "fala/experiment/voting_window.h"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <filesystem>
+#include <thread>
+
+#include "fala/core/error.h"
+#include "fala/experiment/trial_flow.h"
+#include "fala/render/image.h"
+
+namespace fala::experiment {
+namespace {
+using SteadyClock = std::chrono::steady_clock;
+
+double steadyMs() {
+  return std::chrono::duration<double, std::milli>(SteadyClock::now().time_since_epoch()).count();
+}
+
+// Keys pressed since the last tick (GLFW key codes with modifiers).
+struct KeyPress {
+  int key = 0, mods = 0;
+};
+std::deque<KeyPress> gKeys;
+
+void keyCallback(GLFWwindow*, int key, int, int action, int mods) {
+  if (action == GLFW_PRESS) gKeys.push_back({key, mods});
+}
+
+std::string glfwErrorText() {
+  const char* d = nullptr;
+  glfwGetError(&d);
+  return d ? d : "no description";
+}
+
+// ---- the window and the GUI library ----
+
+class Gui {
+ public:
+  Gui(const VotingWindowOptions& o, const std::string& title) {
+    if (glfwInit() != GLFW_TRUE)
+      throw SystemError("no display: cannot open the voting window (" + glfwErrorText() +
+                        "); run under xvfb-run, or set DISPLAY to a running X server");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);  // the layout is fixed for the session
+    GLFWmonitor* monitor = o.fullscreen ? glfwGetPrimaryMonitor() : nullptr;
+    int w = o.width, h = o.height;
+    if (monitor) {
+      const GLFWvidmode* mode = glfwGetVideoMode(monitor);
+      w = mode->width;
+      h = mode->height;
+    }
+    window_ = glfwCreateWindow(w, h, title.c_str(), monitor, nullptr);
+    if (!window_) {
+      const std::string why = glfwErrorText();
+      glfwTerminate();
+      throw SystemError("cannot open a " + std::to_string(w) + "x" + std::to_string(h) +
+                        " window with an OpenGL 3.3 core context: " + why);
+    }
+    glfwMakeContextCurrent(window_);
+    // No vsync: frames are paced by the audio clock, and Xvfb has no vblank.
+    glfwSwapInterval(0);
+    glfwSetKeyCallback(window_, keyCallback);  // before ImGui, which chains to it
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // never write imgui.ini next to the study
+    loadFont(io);
+    ImGui::StyleColorsDark();
+    ImGui::GetStyle().FrameRounding = 4;
+    ImGui_ImplGlfw_InitForOpenGL(window_, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    glGenTextures(1, &texture_);
+  }
+  ~Gui() {
+    glDeleteTextures(1, &texture_);
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(window_);
+    glfwTerminate();
+  }
+  Gui(const Gui&) = delete;
+  Gui& operator=(const Gui&) = delete;
+
+  GLFWwindow* window() const { return window_; }
+  ImTextureID texture() const { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)); }
+  int textureWidth() const { return texW_; }
+  int textureHeight() const { return texH_; }
+  bool hasFrame() const { return hasFrame_; }
+  void clearFrame() { hasFrame_ = false; }
+
+  /// One upload per new frame: glTexSubImage2D into a texture of the clip's size.
+  void upload(const media::VideoFrame& f) {
+    glBindTexture(GL_TEXTURE_2D, texture_);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    if (f.width != texW_ || f.height != texH_) {
+      texW_ = f.width;
+      texH_ = f.height;
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, texW_, texH_, 0, GL_RGBA, GL_UNSIGNED_BYTE, f.rgba.data());
+    } else {
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, texW_, texH_, GL_RGBA, GL_UNSIGNED_BYTE, f.rgba.data());
+    }
+    hasFrame_ = true;
+  }
+
+  void beginFrame() {
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+  }
+  void endFrame() {
+    ImGui::Render();
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    glViewport(0, 0, w, h);
+    glClearColor(0.10f, 0.10f, 0.12f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
+  /// The back buffer as RGBA8, row 0 at the top (call before swapping).
+  void screenshot(const std::string& path) {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    std::vector<uint8_t> rows(static_cast<size_t>(w) * h * 4), flipped(rows.size());
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadBuffer(GL_BACK);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rows.data());
+    const size_t stride = static_cast<size_t>(w) * 4;
+    for (int y = 0; y < h; ++y)  // GL's row 0 is the bottom
+      std::copy_n(rows.data() + (h - 1 - y) * stride, stride, flipped.data() + y * stride);
+    render::writePng(path, flipped, w, h);
+  }
+
+ private:
+  static void loadFont(ImGuiIO& io) {
+    // Latin-1 + Latin Extended-A/B: every accented letter of Portuguese orthography.
+    static const ImWchar ranges[] = {0x0020, 0x024F, 0};
+    std::string path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
+    if (const char* env = std::getenv("FALA_GUI_FONT"); env && *env) path = env;
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(path, ec) && io.Fonts->AddFontFromFileTTF(path.c_str(), 22.0f, nullptr, ranges))
+      return;
+    std::fprintf(stderr,
+                 "warning: font %s not found (install fonts-dejavu-core or set FALA_GUI_FONT); using ImGui's "
+                 "default font, which lacks letters beyond Latin-1\n",
+                 path.c_str());
+    io.Fonts->AddFontDefault();
+  }
+
+  GLFWwindow* window_ = nullptr;
+  GLuint texture_ = 0;
+  int texW_ = 0, texH_ = 0;
+  bool hasFrame_ = false;
+};
+
+// ---- texts (pt-BR for the subject, English for the operator) ----
+
+std::string instructionsText(const stimuli::Protocol& p) {
+  return "Você vai ouvir a frase \"" + p.carrier.text +
+         " ...\" seguida de uma palavra sem sentido.\n\n"
+         "Depois de cada frase, escolha no painel à direita a palavra que você ouviu\n"
+         "(clique no botão ou pressione a tecla indicada nele).\n\n"
+         "Se estiver em dúvida, arrisque. Escolha \"" +
+         p.session.noneLabel +
+         "\" somente se não tiver\nnenhuma ideia ou se ouviu algo que não está na lista.\n\n"
+         "Pressione Enter para começar.";
+}
+
+constexpr const char* kOperatorNote =
+    "Operator: F9 pause/resume   F10 abort (F10 or Y confirms, Esc cancels)   Ctrl+Z undo the last answer "
+    "(when the protocol allows it)";
+
+// ---- drawing ----
+
+struct Drawer {
+  const StimulusSetInfo& set;
+  TrialFlow& flow;
+  Gui& gui;
+  const VotingWindowOptions& opt;
+
+  PanelLayout layout() const {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(gui.window(), &w, &h);
+    return layoutPanel(static_cast<int>(set.spec.itemIds.size()), w, h, gui.textureWidth(), gui.textureHeight());
+  }
+
+  void message(const std::string& title, const std::string& body, bool operatorNote) {
+    const ImVec2 size = ImGui::GetIO().DisplaySize;
+    ImGui::SetCursorPos(ImVec2(size.x * 0.12f, size.y * 0.18f));
+    ImGui::BeginGroup();
+    ImGui::TextUnformatted(title.c_str());
+    ImGui::Dummy(ImVec2(0, 16));
+    ImGui::TextUnformatted(body.c_str());
+    ImGui::EndGroup();
+    if (operatorNote) {
+      ImGui::SetCursorPos(ImVec2(16, size.y - 40));
+      ImGui::TextDisabled("%s", kOperatorNote);
+    }
+  }
+
+  void progressBar(const PanelLayout& l) {
+    const FlowProgress p = flow.progress();
+    ImGui::SetCursorScreenPos(ImVec2(l.progress.x, l.progress.y));
+    if (p.practice) ImGui::Text("Treino %d de %d", p.index + 1, p.total);
+    else ImGui::Text("Estímulo %d de %d", std::min(p.index + 1, p.total), p.total);
+    ImGui::SetCursorScreenPos(ImVec2(l.progress.x, l.progress.y + 30));
+    const float done = p.total > 0 ? static_cast<float>(p.index) / p.total : 0.0f;
+    ImGui::ProgressBar(done, ImVec2(l.progress.w, 18), "");
+  }
+
+  /// Returns the answer clicked this frame ("" for none clicked).
+  std::string trialScreen(bool& replayClicked) {
+    const PanelLayout l = layout();
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->AddRectFilled(ImVec2(l.clipArea.x, l.clipArea.y), ImVec2(l.clipArea.x + l.clipArea.w, l.clipArea.y + l.clipArea.h),
+                      IM_COL32(0, 0, 0, 255));
+    const bool showFrame = gui.hasFrame() && flow.screen() != Screen::InterTrial;
+    if (showFrame)
+      dl->AddImage(gui.texture(), ImVec2(l.clip.x, l.clip.y), ImVec2(l.clip.x + l.clip.w, l.clip.y + l.clip.h));
+    progressBar(l);
+    const bool open = flow.screen() == Screen::Answering;
+    std::string clicked;
+    ImGui::BeginDisabled(!open);
+    for (size_t i = 0; i < l.items.size(); ++i) {
+      const Rect& r = l.items[i];
+      ImGui::SetCursorScreenPos(ImVec2(r.x, r.y));
+      const std::string key = shortcutKey(static_cast<int>(i));
+      const std::string label = (key.empty() ? "" : key + "   ") + set.spec.itemLabels[i] + "##" + set.spec.itemIds[i];
+      if (ImGui::Button(label.c_str(), ImVec2(r.w, r.h))) clicked = set.spec.itemIds[i];
+    }
+    ImGui::SetCursorScreenPos(ImVec2(l.none.x, l.none.y));
+    if (ImGui::Button(("0   " + set.spec.noneLabel + "##none").c_str(), ImVec2(l.none.w, l.none.h))) clicked = kNoneAnswer;
+    ImGui::EndDisabled();
+    if (set.spec.replayLimit > 0) {
+      ImGui::BeginDisabled(!flow.canReplay());
+      ImGui::SetCursorScreenPos(ImVec2(l.replay.x, l.replay.y));
+      replayClicked = ImGui::Button("Espaço   Ouvir de novo##replay", ImVec2(l.replay.w, l.replay.h));
+      ImGui::EndDisabled();
+    }
+    return clicked;
+  }
+
+  /// Draws the current screen; returns an answer or replay clicked with the mouse.
+  void draw(std::string& clicked, bool& replay) {
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
+    ImGui::Begin("##voting", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse);
+    switch (flow.screen()) {
+      case Screen::Instructions: message("Instruções", instructionsText(set.protocol), true); break;
+      case Screen::PracticeDone:
+        message("Fim do treino", "O teste vai começar. As respostas agora contam.\n\nPressione Enter para continuar.",
+                true);
+        break;
+      case Screen::Break:
+        message("Pausa", "Descanse um pouco.\n\nPressione Enter quando quiser continuar.", true);
+        break;
+      case Screen::Paused: message("Pausado", "Aguarde o responsável pelo teste.\n\n(Operator: F9 resumes.)", true); break;
+      case Screen::ConfirmAbort:
+        message("Abort the session?", "Every answer given so far is kept.\n\nF10 or Y: abort    Esc or N: go back",
+                false);
+        break;
+      case Screen::End: message("Fim", "Obrigado pela sua participação!\n\nPressione Enter para fechar.", false); break;
+      case Screen::Aborted: message("Session aborted", "All answers are saved.", false); break;
+      default: clicked = trialScreen(replay); break;
+    }
+    ImGui::End();
+  }
+};
+
+// ---- keys ----
+
+void handleKey(const KeyPress& k, TrialFlow& flow, const StudySpec& spec) {
+  const Screen s = flow.screen();
+  if (k.key == GLFW_KEY_F9) return flow.togglePause();
+  if (k.key == GLFW_KEY_F10) return s == Screen::ConfirmAbort ? flow.confirmAbort() : flow.requestAbort();
+  if (k.key == GLFW_KEY_Z && (k.mods & GLFW_MOD_CONTROL)) {
+    flow.undo();
+    return;
+  }
+  if (s == Screen::ConfirmAbort) {
+    if (k.key == GLFW_KEY_Y) flow.confirmAbort();
+    if (k.key == GLFW_KEY_ESCAPE || k.key == GLFW_KEY_N) flow.cancelAbort();
+    return;
+  }
+  if (k.key == GLFW_KEY_ENTER || k.key == GLFW_KEY_KP_ENTER) return flow.proceed();
+  if (s == Screen::End && k.key == GLFW_KEY_ESCAPE) return flow.proceed();
+  if (s != Screen::Answering) return;
+  if (k.key == GLFW_KEY_SPACE) {
+    flow.replay();
+    return;
+  }
+  int index = -1;
+  if (k.key >= GLFW_KEY_1 && k.key <= GLFW_KEY_9) index = k.key - GLFW_KEY_1;
+  else if (k.key >= GLFW_KEY_KP_1 && k.key <= GLFW_KEY_KP_9) index = k.key - GLFW_KEY_KP_1;
+  else if (k.key >= GLFW_KEY_A && k.key <= GLFW_KEY_Z) index = 9 + k.key - GLFW_KEY_A;
+  if (k.key == GLFW_KEY_0 || k.key == GLFW_KEY_KP_0) flow.answer(kNoneAnswer);
+  else if (index >= 0 && index < static_cast<int>(spec.itemIds.size())) flow.answer(spec.itemIds[static_cast<size_t>(index)]);
+}
+
+// ---- test hooks ----
+
+void hookScreen(const TrialFlow& flow) {
+  const FlowProgress p = flow.progress();
+  std::fprintf(stderr, "fala-hook screen=%s practice=%d index=%d total=%d\n", screenName(flow.screen()),
+               p.practice ? 1 : 0, p.index, p.total);
+}
+
+void hookButtons(const PanelLayout& l, const StudySpec& spec) {
+  auto line = [](const std::string& id, const Rect& r) {
+    std::fprintf(stderr, "fala-hook button id=%s x=%.0f y=%.0f w=%.0f h=%.0f\n", id.c_str(), r.x, r.y, r.w, r.h);
+  };
+  for (size_t i = 0; i < l.items.size(); ++i) line(spec.itemIds[i], l.items[i]);
+  line(kNoneAnswer, l.none);
+  if (spec.replayLimit > 0) line("replay", l.replay);
+}
+
+// ---- pacing ----
+
+/// Sleeps until the audio clock reaches `due_s`: long sleeps while far, short
+/// yields in the last millisecond (never a spin of the whole frame).
+void waitForClock(const AvClipPlayer& player, double due_s, std::vector<double>& overshoot_ms) {
+  for (;;) {
+    const double left = due_s - player.clock_s();
+    if (left <= 0) return;
+    if (left > 0.0015) {
+      const auto wake = SteadyClock::now() + std::chrono::duration<double>(left - 0.001);
+      std::this_thread::sleep_until(wake);
+      overshoot_ms.push_back(std::chrono::duration<double, std::milli>(SteadyClock::now() - wake).count());
+    } else {
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace
+
+VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base) {
+  if (const char* h = std::getenv("FALA_TEST_HOOKS"); h && *h && std::string(h) != "0") base.testHooks = true;
+  if (const char* s = std::getenv("FALA_SCREENSHOT"); s && *s) base.screenshotPath = s;
+  return base;
+}
+
+VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
+                                 const VotingWindowOptions& opt) {
+  Session session(store, set.spec, subjectCode, opt.autoAnswer ? "window-auto" : "window");
+  AvClipPlayer player(set.dir);
+  const std::string firstCondition = set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
+  TrialFlow flow(session, set.spec, practiceStimuli(set.spec, firstCondition), player, steadyMs);
+  Gui gui(opt, "fala session - " + set.protocol.study.id + " - " + subjectCode);
+  Drawer drawer{set, flow, gui, opt};
+  VotingRunSummary sum;
+  gKeys.clear();
+
+  Screen shown = Screen::Aborted;  // forces the first hook line
+  bool shotTaken = false;
+  double drawEstimate_s = 0.004;  // draw + swap time, learnt as frames are shown
+  media::VideoFrame frame;
+  while (!flow.finished()) {
+    const bool playing = flow.screen() == Screen::Playing;
+    if (playing) glfwPollEvents();
+    else glfwWaitEventsTimeout(0.01);  // idle screens: wake on input or every 10 ms
+    if (glfwWindowShouldClose(gui.window())) {
+      flow.windowClosed();
+      break;
+    }
+    while (!gKeys.empty()) {
+      handleKey(gKeys.front(), flow, set.spec);
+      gKeys.pop_front();
+    }
+    flow.tick();
+    if (opt.autoAnswer) {
+      const Screen s = flow.screen();
+      if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End) flow.proceed();
+      else if (s == Screen::Answering) flow.answer(flow.currentStimulus().item);
+      if (flow.finished()) break;
+    }
+    if (flow.screen() != shown) {
+      if (flow.screen() == Screen::Playing && shown != Screen::Paused && shown != Screen::ConfirmAbort) gui.clearFrame();
+      if (opt.testHooks) {
+        hookScreen(flow);
+        if (flow.screen() == Screen::Answering) hookButtons(drawer.layout(), set.spec);
+      }
+      shown = flow.screen();
+    }
+
+    // Frame pacing (playback.h): the next frame is fetched and uploaded just
+    // before it is due, drawn, and swapped when the audio clock reaches it.
+    int64_t frameK = -1;
+    bool startAudio = false;
+    if (flow.screen() == Screen::Playing) {
+      if (player.armed()) {
+        if (player.firstFrame(frame)) {
+          gui.upload(frame);
+          frameK = 0;
+        }
+        startAudio = true;
+      } else {
+        const double due = player.nextDue_s();
+        const double ahead = due - player.clock_s();
+        if (due >= 0 && ahead > drawEstimate_s + 0.002) {
+          // Not yet: sleep towards the moment to prepare the frame (≤ 5 ms, to keep polling input).
+          std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead - drawEstimate_s - 0.002, 0.005)));
+          continue;
+        }
+        if (due >= 0 && player.nextFrame(frame)) {
+          gui.upload(frame);
+          frameK = frame.index;
+        } else if (due < 0) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));  // last frame shown; audio tail playing
+          continue;
+        } else {
+          continue;  // decoder behind: try again (the frame will be late or dropped)
+        }
+      }
+    }
+
+    const auto drawStart = SteadyClock::now();
+    gui.beginFrame();
+    std::string clicked;
+    bool replay = false;
+    drawer.draw(clicked, replay);
+    gui.endFrame();
+    if (!shotTaken && !opt.screenshotPath.empty() && flow.screen() == Screen::Answering && !flow.progress().practice) {
+      gui.screenshot(opt.screenshotPath);
+      shotTaken = true;
+      if (opt.testHooks) std::fprintf(stderr, "fala-hook screenshot=%s\n", opt.screenshotPath.c_str());
+    }
+    const double draw_s = std::chrono::duration<double>(SteadyClock::now() - drawStart).count();
+    if (startAudio) player.startAudio();
+    else if (frameK >= 0) waitForClock(player, player.framePeriod_s() * static_cast<double>(frameK), sum.sleepOvershoot_ms);
+    const auto swapStart = SteadyClock::now();
+    glfwSwapBuffers(gui.window());
+    if (frameK >= 0) {
+      player.presented(frameK, player.clock_s());
+      const double took_s = draw_s + std::chrono::duration<double>(SteadyClock::now() - swapStart).count();
+      sum.drawSwap_ms.push_back(took_s * 1000.0);
+      drawEstimate_s = 0.9 * drawEstimate_s + 0.1 * took_s;
+    }
+    if (!clicked.empty()) flow.answer(clicked);
+    if (replay) flow.replay();
+  }
+  sum.completed = session.done();
+  sum.commit_ms = flow.commitLatencies_ms();
+  sum.reports = flow.reports();
+  sum.answered = static_cast<int>(sum.commit_ms.size());
+  return sum;
+}
+
+}  // namespace fala::experiment
