@@ -3,6 +3,8 @@
 // the stomion (docs/default-head.md).
 #include "fala/face/default_head.h"
 
+#include <algorithm>
+
 #include <glm/geometric.hpp>
 
 #include "default_head_internal.h"
@@ -23,6 +25,22 @@ std::vector<Material> makeMaterials() {
   return m;
 }
 
+/// One primitive per material: the part builders add one per small surface
+/// (each tooth, each eye); the merged order keeps every vertex range in place.
+void mergeByMaterial(MeshPart& part) {
+  std::vector<Primitive> merged;
+  for (Primitive& prim : part.primitives) {
+    auto it = std::find_if(merged.begin(), merged.end(),
+                           [&](const Primitive& m) { return m.material == prim.material; });
+    if (it == merged.end()) {
+      merged.push_back(std::move(prim));
+    } else {
+      it->indices.insert(it->indices.end(), prim.indices.begin(), prim.indices.end());
+    }
+  }
+  part.primitives = std::move(merged);
+}
+
 LandmarkPoint skinVertex(const MeshPart& skin, int vertex) {
   return {0, vertex, skin.positions.at(static_cast<size_t>(vertex))};
 }
@@ -41,6 +59,8 @@ DefaultHead makeDefaultHead() {
   mesh.parts.push_back(detail::buildTongue());       // 4
   mesh.parts.push_back(detail::buildMouthCavity());  // 5
   mesh.parts.push_back(detail::buildEars());         // 6
+
+  for (MeshPart& part : mesh.parts) mergeByMaterial(part);
 
   const MeshPart& skin = mesh.parts[0];
   Landmarks& lm = head.landmarks;

@@ -132,7 +132,7 @@ void addGum(MeshPart& part, const Arch& arch, float length, float neckY, float s
       tangent.x = -tangent.x;
     }
     const vec3 across = glm::normalize(glm::cross(tangent, vec3(0.0f, 1.0f, 0.0f)));
-    const float end = std::pow(std::sin(kPi * v), 0.25f);
+    const float end = std::pow(std::max(0.0f, std::sin(kPi * v)), 0.25f);  // sin(π) < 0 in float
     const float a = 2.0f * kPi * u;
     return p + vec3(0.0f, neckY, 0.0f) +
            end * (6.0f * std::cos(a) * across + 4.0f * side * std::sin(a) * vec3(0, 1, 0));

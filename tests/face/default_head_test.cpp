@@ -1,0 +1,212 @@
+// The generated default head: size, parts, normals, landmarks, the closed but
+// separable mouth cleft, the vermilion, the cavity, determinism.
+#include "fala/face/default_head.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <glm/geometric.hpp>
+
+namespace fala::face {
+namespace {
+
+const DefaultHead& head() {
+  static const DefaultHead h = makeDefaultHead();
+  return h;
+}
+
+const MeshPart& part(const std::string& name) {
+  for (const MeshPart& p : head().mesh.parts)
+    if (p.name == name) return p;
+  throw std::runtime_error("no part " + name);
+}
+
+size_t triangles(const MeshPart& p) {
+  size_t n = 0;
+  for (const Primitive& prim : p.primitives) n += prim.indices.size() / 3;
+  return n;
+}
+
+TEST(DefaultHead, HasAllPartsAndAtLeast10kTriangles) {
+  const HeadMesh& m = head().mesh;
+  EXPECT_GE(m.triangleCount(), 10000u);
+  for (const char* name : {"skin", "eyes", "upper_teeth", "lower_teeth", "tongue", "mouth_cavity", "ears"})
+    EXPECT_GT(triangles(part(name)), 100u) << name;
+  EXPECT_EQ(part("skin").role, JawRole::Skin);
+  EXPECT_EQ(part("lower_teeth").role, JawRole::Jaw);
+  EXPECT_EQ(part("tongue").role, JawRole::Jaw);
+  EXPECT_EQ(part("upper_teeth").role, JawRole::Rigid);
+  EXPECT_EQ(part("eyes").role, JawRole::Rigid);
+}
+
+TEST(DefaultHead, RealisticScaleInMillimetres) {
+  glm::vec3 lo(1e9f), hi(-1e9f);
+  for (const glm::vec3& p : part("skin").positions) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
+  }
+  const Landmarks& lm = head().landmarks;
+  // Vertex to gnathion ≈ 230 mm (Farkas 1994): top of the head above the chin tip.
+  EXPECT_NEAR(hi.y - lm.p4.position.y, 225.0f, 15.0f);
+  EXPECT_NEAR(hi.x - lo.x, 155.0f, 15.0f);  // head width eu–eu ≈ 150 mm
+  EXPECT_FLOAT_EQ(lm.unitsPerMm, 1.0f);
+}
+
+TEST(DefaultHead, NormalsAreUnitAndSkinNormalsPointOutward) {
+  for (const MeshPart& p : head().mesh.parts) {
+    ASSERT_EQ(p.normals.size(), p.positions.size()) << p.name;
+    for (const glm::vec3& v : p.positions)  // caught a NaN gum end cap (pow of sin(π) < 0)
+      ASSERT_TRUE(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) << p.name;
+    for (const glm::vec3& n : p.normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f) << p.name;
+  }
+  // Outward-ish: from the head's centre (between the ears, at eye level).
+  const MeshPart& skin = part("skin");
+  const glm::vec3 centre(0.0f, 40.0f, -90.0f);
+  size_t outward = 0;
+  for (size_t i = 0; i < skin.positions.size(); ++i)
+    if (glm::dot(skin.normals[i], skin.positions[i] - centre) > 0.0f) ++outward;
+  EXPECT_GT(static_cast<double>(outward) / skin.positions.size(), 0.95);
+}
+
+TEST(DefaultHead, LandmarksAreSkinVerticesAtPlausiblePlaces) {
+  const Landmarks& lm = head().landmarks;
+  const MeshPart& skin = part("skin");
+  for (const LandmarkPoint* p : {&lm.p1, &lm.p2, &lm.p2Mirror, &lm.p3, &lm.p4}) {
+    ASSERT_EQ(p->part, 0);
+    ASSERT_GE(p->vertex, 0);
+    ASSERT_LT(p->vertex, static_cast<int>(skin.positions.size()));
+    EXPECT_EQ(skin.positions[p->vertex], p->position);
+  }
+  EXPECT_GT(lm.p2.position.x, 0.0f);
+  EXPECT_LT(lm.p2Mirror.position.x, 0.0f);
+  const float width = glm::length(lm.p2.position - lm.p2Mirror.position);
+  EXPECT_GE(width, 45.0f);
+  EXPECT_LE(width, 55.0f);
+  EXPECT_GE(lm.p1.position.y, lm.p3.position.y);
+  EXPECT_LT(lm.p4.position.y, lm.p3.position.y - 30.0f);  // chin tip ≈ 40 mm below the cleft
+  EXPECT_NEAR(lm.p1.position.x, 0.0f, 1e-4f);
+  EXPECT_NEAR(lm.p4.position.x, 0.0f, 1e-4f);
+  // TMJ: behind and above the mouth, in front of the ears; lateral axis.
+  EXPECT_LT(lm.tmjCentre.z, lm.p2.position.z - 50.0f);
+  EXPECT_GT(lm.tmjCentre.y, lm.p1.position.y + 20.0f);
+  EXPECT_NEAR(glm::dot(lm.tmjAxis, glm::vec3(1, 0, 0)), 1.0f, 1e-6f);
+  // F1 under the nose above the lips; F3 between the cleft and the chin tip.
+  EXPECT_GT(lm.f1.y, lm.p1.position.y + 10.0f);
+  EXPECT_LT(lm.f1.y, lm.p1.position.y + 25.0f);
+  EXPECT_LT(lm.f3.y, lm.p3.position.y);
+  EXPECT_GT(lm.f3.y, lm.p4.position.y);
+  EXPECT_LT(lm.neck.y, lm.p4.position.y);  // under the chin
+  EXPECT_LT(lm.neck.z, lm.p4.position.z);
+}
+
+TEST(DefaultHead, JawAndRigidPartsAreNamedByIndex) {
+  const Landmarks& lm = head().landmarks;
+  std::set<std::string> jaw, rigid;
+  for (int i : lm.jawParts) jaw.insert(head().mesh.parts.at(i).name);
+  for (int i : lm.rigidParts) rigid.insert(head().mesh.parts.at(i).name);
+  EXPECT_EQ(jaw, (std::set<std::string>{"lower_teeth", "tongue"}));
+  EXPECT_TRUE(rigid.count("upper_teeth") && rigid.count("eyes"));
+}
+
+TEST(DefaultHead, MouthIsClosedAtRestButLipsAreNotConnected) {
+  const Landmarks& lm = head().landmarks;
+  EXPECT_LT(glm::length(lm.p1.position - lm.p3.position), 0.5f);
+  EXPECT_NE(lm.p1.vertex, lm.p3.vertex);
+  // Upper-lip cleft vertices: on the cleft, strictly between the corners,
+  // above P3's twin. Find them as vertices sharing P1's row: every vertex
+  // within 0.01 mm of another distinct vertex lies on the cleft.
+  const MeshPart& skin = part("skin");
+  std::vector<uint32_t> order(skin.positions.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](uint32_t a, uint32_t b) { return skin.positions[a].x < skin.positions[b].x; });
+  std::set<std::pair<uint32_t, uint32_t>> twins;
+  for (size_t i = 0; i < order.size(); ++i) {
+    for (size_t j = i + 1;
+         j < order.size() && skin.positions[order[j]].x - skin.positions[order[i]].x < 0.01f; ++j) {
+      if (glm::length(skin.positions[order[i]] - skin.positions[order[j]]) < 0.01f)
+        twins.insert({std::min(order[i], order[j]), std::max(order[i], order[j])});
+    }
+  }
+  EXPECT_GT(twins.size(), 20u);  // the cleft spans the mouth with ≈ 1 mm spacing
+  EXPECT_TRUE(twins.count(
+      {std::min<uint32_t>(lm.p1.vertex, lm.p3.vertex), std::max<uint32_t>(lm.p1.vertex, lm.p3.vertex)}));
+  std::set<uint32_t> upper, lower;
+  for (auto [a, b] : twins) {
+    EXPECT_LT(std::abs(skin.positions[a].x), std::abs(lm.p2.position.x));
+    upper.insert(a);  // the originals have the lower indices
+    lower.insert(b);
+  }
+  size_t bridging = 0;
+  for (const Primitive& prim : skin.primitives) {
+    for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
+      bool hasUpper = false, hasLower = false;
+      for (int k = 0; k < 3; ++k) {
+        hasUpper |= upper.count(prim.indices[t + k]) > 0;
+        hasLower |= lower.count(prim.indices[t + k]) > 0;
+      }
+      if (hasUpper && hasLower) ++bridging;
+    }
+  }
+  EXPECT_EQ(bridging, 0u);
+}
+
+TEST(DefaultHead, VermilionIsDistinctlyRedderThanSkin) {
+  const Landmarks& lm = head().landmarks;
+  const MeshPart& skin = part("skin");
+  auto redness = [](const glm::vec4& c) { return c.r / std::max(1e-3f, 0.5f * (c.g + c.b)); };
+  // Vermilion: the lip vertex 4 mm below P3 on the midline; skin: the cheek.
+  const glm::vec3 lowerLip = lm.p3.position + glm::vec3(0, -4, 0);
+  const glm::vec3 cheek(40.0f, 30.0f, -20.0f);
+  auto nearest = [&](const glm::vec3& target) {
+    size_t best = 0;
+    float d = 1e9f;
+    for (size_t i = 0; i < skin.positions.size(); ++i) {
+      glm::vec2 dd(skin.positions[i].x - target.x, skin.positions[i].y - target.y);
+      if (skin.positions[i].z > target.z - 15.0f && glm::length(dd) < d) {
+        d = glm::length(dd);
+        best = i;
+      }
+    }
+    return best;
+  };
+  ASSERT_EQ(skin.colors.size(), skin.positions.size());
+  const float lip = redness(skin.colors[nearest(lowerLip)]);
+  const float face = redness(skin.colors[nearest(cheek)]);
+  EXPECT_GT(lip, 1.5f * face) << "lip " << lip << " skin " << face;
+}
+
+TEST(DefaultHead, CavityIsDarkAndBehindTheLips) {
+  const HeadMesh& m = head().mesh;
+  const MeshPart& cavity = part("mouth_cavity");
+  const Landmarks& lm = head().landmarks;
+  const glm::vec4 colour = m.materials.at(cavity.primitives.at(0).material).baseColor;
+  EXPECT_LT(colour.r + colour.g + colour.b, 0.15f);
+  float frontZ = -1e9f, minY = 1e9f, maxY = -1e9f;
+  for (const glm::vec3& p : cavity.positions) {
+    frontZ = std::max(frontZ, p.z);
+    minY = std::min(minY, p.y);
+    maxY = std::max(maxY, p.y);
+  }
+  EXPECT_LT(frontZ, lm.p1.position.z - 5.0f);  // behind the lips
+  EXPECT_GT(maxY, lm.p1.position.y + 5.0f);    // spans the cleft
+  EXPECT_LT(minY, lm.p3.position.y - 15.0f);   // room for the jaw to open
+}
+
+TEST(DefaultHead, IsDeterministic) {
+  const DefaultHead again = makeDefaultHead();
+  ASSERT_EQ(again.mesh.parts.size(), head().mesh.parts.size());
+  for (size_t i = 0; i < again.mesh.parts.size(); ++i) {
+    EXPECT_EQ(again.mesh.parts[i].positions, head().mesh.parts[i].positions);
+    ASSERT_EQ(again.mesh.parts[i].primitives.size(), head().mesh.parts[i].primitives.size());
+    for (size_t k = 0; k < again.mesh.parts[i].primitives.size(); ++k)
+      EXPECT_EQ(again.mesh.parts[i].primitives[k].indices, head().mesh.parts[i].primitives[k].indices);
+  }
+  EXPECT_EQ(again.landmarks.p4.vertex, head().landmarks.p4.vertex);
+}
+
+}  // namespace
+}  // namespace fala::face
