@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fala/core/error.h"
+#include "fala/phonetics/inventory.h"
 #include "fala/visemes/viseme.h"
 
 #include "support/test_support.h"
@@ -199,12 +200,11 @@ TEST(ModelFile, BundledModelsHaveThePapersVisemeNames) {
   EXPECT_EQ(VisemeModel::builtin("civ").name(), "civ");
 }
 
-// Every phone of fala's canonical inventory maps to a viseme in both models.
+// Every phone of fala's inventory (the phonetics module's, so a phone added
+// there without a viseme fails here) maps to a viseme in both models.
 TEST(ModelFile, EveryInventoryPhoneMapsInBothModels) {
-  const std::vector<std::string> inventory = {"i", "e", "ɛ", "a", "ɔ", "o", "u", "ɪ", "ɐ",  "ʊ",  "ĩ",  "ẽ",
-                                              "ɐ̃", "õ", "ũ", "j", "w", "j̃", "w̃", "p", "b",  "t",  "d",  "k",
-                                              "g", "f", "v", "s", "z", "ʃ", "ʒ", "m", "n",  "ɲ",  "l",  "ʎ",
-                                              "ɾ", "r", "ʁ", "x", "χ", "h", "ɣ", "ɫ", "tʃ", "dʒ", "sil"};
+  std::vector<std::string> inventory;
+  for (const auto& info : phonetics::Inventory::brazilianPortuguese().phones()) inventory.push_back(info.ipa);
   for (const char* name : {"cdv", "civ"}) {
     const VisemeModel m = VisemeModel::builtin(name);
     for (const std::string& p : inventory) {
