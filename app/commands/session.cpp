@@ -4,10 +4,12 @@
 
 #include "commands/progress.h"
 #include "commands/registry.h"
+#include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/experiment/simulate.h"
 #include "fala/experiment/store.h"
 #include "fala/experiment/study_loader.h"
+#include "fala/experiment/voting_window.h"
 
 namespace fala::cli {
 namespace {
@@ -42,6 +44,31 @@ void runSimulate(const SimulateOptions& o) {
               summary.answered ? 100.0 * summary.correct / summary.answered : 0.0, dbPath.c_str());
 }
 
+struct RunOptions {
+  std::string dir, subject, db, size = "1280x800";
+  bool fullscreen = false;
+};
+
+void parseSize(const std::string& size, int& w, int& h) {
+  char tail = 0;
+  if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 240 || w > 16384 || h > 16384)
+    throw InputError({"--size"}, "expected WIDTHxHEIGHT in pixels, at least 320x240 (e.g. 1280x800), got \"" + size + "\"");
+}
+
+void runSession(const RunOptions& o) {
+  experiment::VotingWindowOptions w;
+  parseSize(o.size, w.width, w.height);
+  w.fullscreen = o.fullscreen;
+  w = experiment::votingOptionsFromEnv(w);
+  // Every stimulus is checked against the manifest before the window opens.
+  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
+  const std::string dbPath = defaultDb(o.dir, o.db);
+  experiment::Store store(dbPath);
+  const experiment::VotingRunSummary sum = experiment::runVotingWindow(set, store, o.subject, w);
+  std::printf("subject %s: %d answer(s) recorded in this run; session %s; database %s\n", o.subject.c_str(),
+              sum.answered, sum.completed ? "completed" : "aborted (run the same command to resume)", dbPath.c_str());
+}
+
 struct ExportOptions {
   std::string db, out = "-";
 };
@@ -67,6 +94,16 @@ void setup(CLI::App& app) {
   s->add_option("--seed", sim->seed, "Seed of the observers")->capture_default_str();
   s->add_option("--prefix", sim->prefix, "Subject code prefix")->capture_default_str();
   s->callback([sim] { runSimulate(*sim); });
+
+  auto run = std::make_shared<RunOptions>();
+  CLI::App* r = session->add_subcommand(
+      "run", "Run one subject in the voting window (docs/session-gui.md); the same command resumes after a crash");
+  r->add_option("stimulus-dir", run->dir, "A built stimulus set (fala stimuli build)")->required()->check(CLI::ExistingDirectory);
+  r->add_option("--subject", run->subject, "Pseudonymous subject code (letters, digits, '-', '_')")->required();
+  r->add_option("--db", run->db, "Study database (default: <stimulus-dir>/study.db)");
+  r->add_flag("--fullscreen", run->fullscreen, "Full screen on the primary monitor");
+  r->add_option("--size", run->size, "Window size WIDTHxHEIGHT (pixels)")->capture_default_str();
+  r->callback([run] { runSession(*run); });
 
   auto ex = std::make_shared<ExportOptions>();
   CLI::App* e = session->add_subcommand("export", "Write the tidy trial table (one row per answered trial) as CSV");

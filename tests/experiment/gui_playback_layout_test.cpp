@@ -1,0 +1,73 @@
+// The A/V log of a play (summarizePlayback) and the voting window's layout.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "fala/experiment/playback.h"
+#include "fala/experiment/voting_window.h"
+
+namespace fala::experiment {
+namespace {
+
+TEST(PlaybackLog, OffsetsLateAndDroppedFramesAgainstKOverFps) {
+  const media::FrameRate fps{30, 1};
+  std::vector<FrameRecord> f;
+  // Frame k due at k/30 s; shown 1 ms late, 2 ms early, dropped, 40 ms late (> one period).
+  f.push_back({0, 0.001});
+  f.push_back({1, 1.0 / 30 - 0.002});
+  f.push_back({2, -1});
+  f.push_back({3, 3.0 / 30 + 0.040});
+  const PlaybackReport r = summarizePlayback(f, fps);
+  EXPECT_EQ(r.shownFrames, 3);
+  EXPECT_EQ(r.droppedFrames, 1);
+  EXPECT_EQ(r.lateFrames, 1);
+  EXPECT_NEAR(r.avOffsetMean_ms, (1 + 2 + 40) / 3.0, 1e-9);
+  EXPECT_NEAR(r.avOffsetMax_ms, 40, 1e-9);
+  const nlohmann::json log = nlohmann::json::parse(r.frameLog);
+  ASSERT_EQ(log.size(), 3u);  // dropped frames are absent
+  EXPECT_EQ(log[2][0], 3);
+  EXPECT_NEAR(log[2][1].get<double>(), 140.0, 0.01);  // ms of the audio clock
+}
+
+TEST(PlaybackLog, AFrameExactlyOnePeriodLateIsNotLate) {
+  const PlaybackReport r = summarizePlayback({{0, 1.0 / 30}}, {30, 1});
+  EXPECT_EQ(r.lateFrames, 0);
+  EXPECT_NEAR(r.avOffsetMax_ms, 1000.0 / 30, 1e-9);
+}
+
+TEST(VotingLayout, ClipLeftPanelRightButtonsInsideAndDisjoint) {
+  for (int n : {2, 3, 9, 27}) {
+    const PanelLayout l = layoutPanel(n, 1280, 800, 640, 480);
+    ASSERT_EQ(static_cast<int>(l.items.size()), n);
+    EXPECT_LT(l.clipArea.x + l.clipArea.w, l.panel.x);                    // clip on the left
+    EXPECT_NEAR(l.clip.w / l.clip.h, 640.0 / 480.0, 0.01);                // aspect preserved
+    EXPECT_LE(l.clip.x + l.clip.w, l.clipArea.x + l.clipArea.w + 0.5f);
+    std::vector<Rect> all = l.items;
+    all.push_back(l.none);
+    all.push_back(l.replay);
+    for (size_t i = 0; i < all.size(); ++i) {
+      const Rect& a = all[i];
+      EXPECT_GE(a.x, l.panel.x);
+      EXPECT_LE(a.x + a.w, l.panel.x + l.panel.w + 0.5f);
+      EXPECT_LE(a.y + a.h, 800.0f) << "n=" << n << " button " << i;
+      EXPECT_GE(a.h, 20.0f);
+      for (size_t j = i + 1; j < all.size(); ++j) {
+        const Rect& b = all[j];
+        const bool apart = a.x + a.w <= b.x || b.x + b.w <= a.x || a.y + a.h <= b.y || b.y + b.h <= a.y;
+        EXPECT_TRUE(apart) << "n=" << n << ": buttons " << i << " and " << j << " overlap";
+      }
+    }
+  }
+}
+
+TEST(VotingLayout, ShortcutsAreDigitsThenLetters) {
+  EXPECT_EQ(shortcutKey(0), "1");
+  EXPECT_EQ(shortcutKey(8), "9");
+  EXPECT_EQ(shortcutKey(9), "A");
+  EXPECT_EQ(shortcutKey(26), "R");  // the 27th logatome of §VI
+  EXPECT_EQ(shortcutKey(34), "Z");
+  EXPECT_EQ(shortcutKey(35), "");
+}
+
+}  // namespace
+}  // namespace fala::experiment
