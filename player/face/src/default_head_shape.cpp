@@ -58,13 +58,13 @@ float neck(const vec3& p) {
 /// Cranium, face masses, jaw and neck: the large forms.
 float largeForms(const vec3& q) {
   float d = ellipsoid(q, {0.0f, 95.0f, -100.0f}, {75.0f, 92.0f, 95.0f});                   // cranium
-  d = smoothUnion(d, ellipsoid(q, {0.0f, 32.0f, -47.0f}, {56.0f, 48.0f, 46.0f}), 14.0f);   // maxilla, cheeks
-  d = smoothUnion(d, ellipsoid(q, {0.0f, -12.0f, -45.0f}, {40.0f, 33.0f, 36.0f}), 14.0f);  // lower face
-  d = smoothUnion(d, ellipsoid(q, {0.0f, 4.0f, -30.0f}, {34.0f, 28.0f, 27.5f}),
+  d = smoothUnion(d, ellipsoid(q, {0.0f, 32.0f, -47.0f}, {54.0f, 48.0f, 46.0f}), 14.0f);   // maxilla, cheeks
+  d = smoothUnion(d, ellipsoid(q, {0.0f, -12.0f, -47.0f}, {36.0f, 32.0f, 36.0f}), 16.0f);  // lower face
+  d = smoothUnion(d, ellipsoid(q, {0.0f, 4.0f, -30.0f}, {31.0f, 28.0f, 27.5f}),
                   12.0f);  // muzzle over the teeth
   // Jaw line: mandible body from the gonion to the chin, one side (q.x = |x|).
-  d = smoothUnion(d, taperedCapsule(q, {43.0f, -20.0f, -80.0f}, {5.0f, -37.0f, -14.0f}, 10.0f, 9.0f), 14.0f);
-  d = smoothUnion(d, ellipsoid(q, {0.0f, -33.0f, -15.0f}, {18.0f, 13.0f, 11.0f}), 12.0f);  // chin
+  d = smoothUnion(d, taperedCapsule(q, {43.0f, -20.0f, -80.0f}, {5.0f, -37.0f, -16.0f}, 9.0f, 8.0f), 16.0f);
+  d = smoothUnion(d, ellipsoid(q, {0.0f, -32.0f, -16.0f}, {17.0f, 13.0f, 11.0f}), 16.0f);  // chin
   d = smoothUnion(d, neck(q), 22.0f);
   return d;
 }
@@ -74,7 +74,7 @@ float upperFace(float d, const vec3& q) {
   d = smoothUnion(d, ellipsoid(q, {19.0f, 79.0f, -12.0f}, {22.0f, 7.0f, 9.0f}), 8.0f);     // brow ridge
   d = smoothUnion(d, ellipsoid(q, {46.0f, 50.0f, -33.0f}, {15.0f, 10.0f, 14.0f}), 10.0f);  // cheekbone
   const vec3 eye{kEyeHalfSpacing, kEyeCentreY, kEyeCentreZ};
-  d = smoothCarve(d, ellipsoid(q, eye + vec3(1.0f, 1.0f, 12.0f), {17.0f, 12.0f, 12.0f}), 5.0f);  // orbit
+  d = smoothCarve(d, ellipsoid(q, eye + vec3(1.0f, 1.0f, 12.0f), {16.0f, 11.0f, 11.0f}), 7.0f);  // orbit
   // Eyelids: a ball slightly larger than the eyeball, minus an almond-shaped
   // fissure (outer corner 2 mm higher) through which the eyeball shows.
   const float ex = q.x - eye.x;
