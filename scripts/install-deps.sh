@@ -21,6 +21,8 @@ PACKAGES=(
   libsqlite3-dev sqlite3 libplplot-dev plplot-driver-cairo
   # GUI tests without a display; statistics oracle
   xvfb xauth xdotool x11-apps r-base-core r-cran-lme4
+  # the voting window's font (accented Latin letters of the protocols' orthography)
+  fonts-dejavu-core
 )
 
 missing=()

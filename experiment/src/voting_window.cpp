@@ -441,6 +441,9 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
     bool replay = false;
     drawer.draw(clicked, replay);
     gui.endFrame();
+    // Finish the rasterization now (llvmpipe renders at the flush), so that
+    // only the copy to the screen is left between the clock wait and the swap.
+    if (frameK >= 0) glFinish();
     if (!shotTaken && !opt.screenshotPath.empty() && flow.screen() == Screen::Answering && !flow.progress().practice) {
       gui.screenshot(opt.screenshotPath);
       shotTaken = true;
