@@ -226,8 +226,8 @@ nlopt_result bobyqa(Objective& obj, std::vector<double>& x, double step, double&
   nlopt_set_upper_bounds(opt, hi.data());
   nlopt_set_initial_step(opt, dx.data());
   nlopt_set_min_objective(opt, nloptObjective, &obj);
-  nlopt_set_ftol_abs(opt, 1e-11);
-  nlopt_set_xtol_rel(opt, 1e-10);
+  nlopt_set_ftol_abs(opt, 1e-9);
+  nlopt_set_xtol_rel(opt, 1e-8);
   nlopt_set_maxeval(opt, 100000);  // as glmerControl(optCtrl = list(maxfun = 1e5))
   const nlopt_result r = nlopt_optimize(opt, x.data(), &fmin);
   nlopt_destroy(opt);

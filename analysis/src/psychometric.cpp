@@ -56,15 +56,16 @@ Bounds bounds(const std::vector<PsychometricPoint>& data, bool guessFixed, const
   return b;
 }
 
-double minimise(Problem& prob, const Bounds& b, std::vector<double>& x) {
+// tight: the reported fit; else a bootstrap refit, whose percentiles need far less precision.
+double minimise(Problem& prob, const Bounds& b, std::vector<double>& x, bool tight = true) {
   const unsigned n = static_cast<unsigned>(x.size());
   nlopt_opt opt = nlopt_create(NLOPT_LN_BOBYQA, n);
   nlopt_set_lower_bounds(opt, b.lo.data());
   nlopt_set_upper_bounds(opt, b.hi.data());
   nlopt_set_min_objective(opt, objective, &prob);
-  nlopt_set_xtol_rel(opt, 1e-12);
-  nlopt_set_ftol_abs(opt, 1e-13);
-  nlopt_set_maxeval(opt, 20000);
+  nlopt_set_xtol_rel(opt, tight ? 1e-12 : 1e-7);
+  nlopt_set_ftol_abs(opt, tight ? 1e-13 : 1e-9);
+  nlopt_set_maxeval(opt, tight ? 20000 : 3000);
   for (unsigned i = 0; i < n; ++i) x[i] = std::clamp(x[i], b.lo[i], b.hi[i]);
   double f = std::numeric_limits<double>::infinity();
   if (nlopt_optimize(opt, x.data(), &f) < 0) f = objective(n, x.data(), nullptr, &prob);
@@ -126,7 +127,7 @@ void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed
     prob.data = &sim;
     std::vector<double> x = {fit.params.threshold_db, fit.params.slope_per_db, fit.params.lapse};
     if (!fit.guess_fixed) x.push_back(fit.params.guess);
-    minimise(prob, b, x);
+    minimise(prob, b, x, false);
     thresholds.push_back(x[0]);
     slopes.push_back(x[1]);
   }

@@ -7,8 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "fala/analysis/csv.h"
+#include "fala/analysis/plots.h"
 #include "fala/core/files.h"
 #include "fala/core/version.h"
+
+#include "report_html.h"
 
 namespace fala::analysis {
 
@@ -350,6 +353,10 @@ void writeReport(const Analysis& a, const std::filesystem::path& dir) {
     writeFileAtomic(dir / "confusions.csv", confusionsCsv(*a.confusions));
     writeFileAtomic(dir / "information_transfer.csv", transferCsv(*a.confusions));
     writeFileAtomic(dir / "viseme_accuracy.csv", accuracyCsv(*a.confusions));
+  }
+  if (a.options.plots) {
+    const std::vector<PlotFile> plots = writePlots(a, dir);
+    writeFileAtomic(dir / "index.html", reportHtml(a, plots));
   }
   writeFileAtomic(dir / "results.json", resultsJson(a));
 }

@@ -25,6 +25,7 @@ struct AnalysisOptions {
   int bootstrap_resamples = 2000;
   uint64_t seed = 1;         ///< bootstrap seeds derive from it
   bool tables_only = false;  ///< only the descriptive tables (the benchmark's baseline)
+  bool plots = true;         ///< PNG/SVG plots and index.html
   bool glmm = true;          ///< fit the GLMMs (the slowest part)
 };
 
