@@ -10,6 +10,8 @@
 
 #include <glm/geometric.hpp>
 
+#include "fala/face/face_rig.h"
+
 namespace fala::face {
 namespace {
 
@@ -113,8 +115,11 @@ TEST(DefaultHead, JawAndRigidPartsAreNamedByIndex) {
 
 TEST(DefaultHead, MouthIsClosedAtRestButLipsAreNotConnected) {
   const Landmarks& lm = head().landmarks;
-  EXPECT_LT(glm::length(lm.p1.position - lm.p3.position), 0.5f);
-  EXPECT_NE(lm.p1.vertex, lm.p3.vertex);
+  // P1 and P3 are the paper's lip markers on the vermilion middles: the rig
+  // needs P1 above and P3 below the corners' line (§V B, b_i > 0).
+  EXPECT_GT(lm.p1.position.y, lm.p2.position.y + 1.0f);
+  EXPECT_LT(lm.p3.position.y, lm.p2.position.y - 1.0f);
+  EXPECT_LT(glm::length(lm.p1.position - lm.p3.position), 15.0f);  // upper + lower vermilion ≈ 9 mm
   // Upper-lip cleft vertices: on the cleft, strictly between the corners,
   // above P3's twin. Find them as vertices sharing P1's row: every vertex
   // within 0.01 mm of another distinct vertex lies on the cleft.
@@ -132,8 +137,16 @@ TEST(DefaultHead, MouthIsClosedAtRestButLipsAreNotConnected) {
     }
   }
   EXPECT_GT(twins.size(), 20u);  // the cleft spans the mouth with ≈ 1 mm spacing
-  EXPECT_TRUE(twins.count(
-      {std::min<uint32_t>(lm.p1.vertex, lm.p3.vertex), std::max<uint32_t>(lm.p1.vertex, lm.p3.vertex)}));
+  // Closed at rest: the lips' midline cleft vertices touch (within 0.5 mm),
+  // between P1 and P3.
+  bool midline = false;
+  for (auto [a, b] : twins) {
+    const glm::vec3& pa = skin.positions[a];
+    if (std::abs(pa.x) < 1e-3f && glm::length(pa - skin.positions[b]) < 0.5f && pa.y < lm.p1.position.y &&
+        pa.y > lm.p3.position.y)
+      midline = true;
+  }
+  EXPECT_TRUE(midline);
   std::set<uint32_t> upper, lower;
   for (auto [a, b] : twins) {
     EXPECT_LT(std::abs(skin.positions[a].x), std::abs(lm.p2.position.x));
@@ -194,6 +207,10 @@ TEST(DefaultHead, CavityIsDarkAndBehindTheLips) {
   EXPECT_LT(frontZ, lm.p1.position.z - 5.0f);  // behind the lips
   EXPECT_GT(maxY, lm.p1.position.y + 5.0f);    // spans the cleft
   EXPECT_LT(minY, lm.p3.position.y - 15.0f);   // room for the jaw to open
+}
+
+TEST(DefaultHead, BuildsARig) {
+  EXPECT_NO_THROW(FaceRig(head().mesh, head().landmarks));
 }
 
 TEST(DefaultHead, IsDeterministic) {

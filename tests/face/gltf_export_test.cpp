@@ -12,6 +12,7 @@
 
 #include "fala/core/error.h"
 #include "fala/face/default_head.h"
+#include "fala/face/face_rig.h"
 #include "fala/face/landmarks_io.h"
 
 #include "support/test_support.h"
@@ -101,6 +102,7 @@ TEST(GltfExport, LoadsThroughTheRigLoaderWithTheSameLandmarks) {
   EXPECT_LT(glm::length(a.tmjCentre - b.tmjCentre), 1e-5f);
   EXPECT_FLOAT_EQ(a.unitsPerMm, 1.0f);
   EXPECT_EQ(a.jawParts.size(), 2u);
+  EXPECT_NO_THROW(FaceRig(loaded.mesh, loaded.landmarks));
 }
 
 TEST(GltfExport, SharedVerticesAreSplitAndLandmarksRemapped) {

@@ -74,7 +74,7 @@ DefaultHead makeDefaultHead() {
   lm.tmjCentre = {0.0f, detail::kTmjY, detail::kTragionZ + detail::kTmjForwardOfTragus};
   lm.tmjAxis = {1.0f, 0.0f, 0.0f};
   lm.f1 = skin.positions.at(static_cast<size_t>(marks.subnasale));  // columella-labial junction
-  const glm::vec3 cleft = 0.5f * (lm.p1.position + lm.p3.position);
+  const glm::vec3 cleft = skin.positions.at(static_cast<size_t>(marks.cleftUpper));  // the stomion
   lm.f3 = 0.5f * (cleft + lm.p4.position);  // halfway cleft – chin tip (§V B)
   lm.neck = skin.positions.at(static_cast<size_t>(marks.neck));
   lm.jawParts = {3, 4};          // lower teeth, tongue

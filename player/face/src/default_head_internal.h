@@ -79,10 +79,11 @@ glm::vec3 sphericalDir(float theta, float phi);
 // ---- skin mesh (default_head_skin.cpp) -----------------------------------
 struct SkinLandmarkVertices {
   int p1 = -1, p2 = -1, p2Mirror = -1, p3 = -1, p4 = -1;
-  int subnasale = -1;               ///< vertex nearest to F1
-  int neck = -1;                    ///< cervical point: where the underside of the chin meets the neck
-  std::vector<uint32_t> upperSlit;  ///< upper-lip slit vertices, corner to corner (corners excluded)
-  std::vector<uint32_t> lowerSlit;  ///< their lower-lip twins, same order
+  int cleftUpper = -1, cleftLower = -1;  ///< the midline cleft vertex and its lower-lip twin
+  int subnasale = -1;                    ///< vertex nearest to F1
+  int neck = -1;                         ///< cervical point: where the underside of the chin meets the neck
+  std::vector<uint32_t> upperSlit;       ///< upper-lip slit vertices, corner to corner (corners excluded)
+  std::vector<uint32_t> lowerSlit;       ///< their lower-lip twins, same order
 };
 MeshPart buildSkin(SkinLandmarkVertices& marks);
 

@@ -92,12 +92,13 @@ float nose(float d, const vec3& q) {
   return smoothCarve(d, ellipsoid(q, {6.0f, 22.5f, 4.0f}, {3.2f, 2.2f, 4.5f}), 1.2f);  // nostril
 }
 
-/// Lips: two vermilion rolls meeting in a crease at y = 0 (the cleft), with a
-/// slight downward turn towards the corners.
+/// Lips: two vermilion rolls meeting in a crease at y = 0 (the cleft).
 float lips(float d, const vec3& q) {
   const float corner = kMouthHalfWidth;
-  const float droop = -1.0f * (q.x / corner) * (q.x / corner);
-  const vec3 lq{q.x, q.y - droop, q.z};
+  // The crease is level (y = 0) from corner to corner: a neutral closed mouth,
+  // and the corners' line lies in the cleft's plane, so each lip's triangles
+  // are strictly on its own side of it (what rigs use to tell a slit from a seam).
+  const vec3 lq = q;
   const float upper = ellipsoid(lq, {0.0f, 3.8f, -8.0f}, {corner + 0.5f, 4.6f, 9.5f});
   const float lower = ellipsoid(lq, {0.0f, -5.0f, -9.0f}, {corner - 0.5f, 5.8f, 9.5f});
   return smoothUnion(d, smoothUnion(upper, lower, 1.0f), 6.0f);

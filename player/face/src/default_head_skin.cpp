@@ -28,9 +28,9 @@ vec3 skinPoint(float theta, float phi) {
 }
 
 /// Height of the cleft at lateral position x: the lips' crease (see lips() in
-/// default_head_shape.cpp) droops 1 mm at the corners.
-float cleftY(float x) {
-  return -1.0f * (x / kMouthHalfWidth) * (x / kMouthHalfWidth);
+/// default_head_shape.cpp) is level.
+float cleftY(float /*x*/) {
+  return 0.0f;
 }
 
 /// Polar angle at azimuth theta whose surface point lies on the cleft height.
@@ -338,15 +338,17 @@ MeshPart buildSkin(SkinLandmarkVertices& marks) {
   innerLip(b, marks.upperSlit, cornerL, cornerR, +1.0f);
   innerLip(b, marks.lowerSlit, cornerL, cornerR, -1.0f);
 
-  marks.p1 = static_cast<int>(cleft[g.midColumn]);
-  marks.p3 = static_cast<int>(lowerCleft[g.midColumn]);
+  marks.cleftUpper = static_cast<int>(cleft[g.midColumn]);
+  marks.cleftLower = static_cast<int>(lowerCleft[g.midColumn]);
   marks.p2 = static_cast<int>(cornerL);
   marks.p2Mirror = static_cast<int>(cornerR);
   // Chin tip: the midline vertex most prominent 30° below forward (gnathion
   // region), and the subnasale: the deepest midline point under the nose.
   // Neck: the cervical point, the corner between the underside of the chin and
   // the front of the neck (the extreme of y − z there).
-  float bestChin = -1e9f, bestSn = 1e9f, bestNeck = -1e9f;
+  // P1 and P3: the most forward midline points of the upper and lower
+  // vermilion (labrale superius / inferius), as the paper's lip markers.
+  float bestChin = -1e9f, bestSn = 1e9f, bestNeck = -1e9f, bestP1 = -1e9f, bestP3 = -1e9f;
   for (size_t j = 1; j < b.rows.size(); ++j) {
     const uint32_t v = b.rows[j][g.midColumn];
     const vec3 p = b.part.positions[v];
@@ -354,6 +356,14 @@ MeshPart buildSkin(SkinLandmarkVertices& marks) {
     if (p.y < -25.0f && p.y > -55.0f && p.z > -40.0f && chin > bestChin) {
       bestChin = chin;
       marks.p4 = static_cast<int>(v);
+    }
+    if (p.y > 0.5f && p.y < 8.0f && p.z > bestP1) {
+      bestP1 = p.z;
+      marks.p1 = static_cast<int>(v);
+    }
+    if (p.y < -0.5f && p.y > -10.0f && p.z > bestP3) {
+      bestP3 = p.z;
+      marks.p3 = static_cast<int>(v);
     }
     if (p.y < -40.0f && p.y > -100.0f && p.z < -15.0f && p.y - p.z > bestNeck) {
       bestNeck = p.y - p.z;
