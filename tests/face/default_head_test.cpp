@@ -213,6 +213,24 @@ TEST(DefaultHead, BuildsARig) {
   EXPECT_NO_THROW(FaceRig(head().mesh, head().landmarks));
 }
 
+TEST(DefaultHead, OpeningTheJawOpensTheMouth) {
+  // The midline cleft: exactly two coincident vertices at x = y = 0 (origin =
+  // stomion), one per lip. Lowering the chin 10 mm through the rig must part them.
+  const MeshPart& skin = part("skin");
+  std::vector<size_t> cleft;
+  for (size_t i = 0; i < skin.positions.size(); ++i)
+    if (std::abs(skin.positions[i].x) < 1e-4f && std::abs(skin.positions[i].y) < 1e-4f) cleft.push_back(i);
+  ASSERT_EQ(cleft.size(), 2u);
+  const FaceRig rig(head().mesh, head().landmarks);
+  visemes::Posture open;  // mm from rest: P1, P2, P3, P4
+  open.p[2] = {0.0, -9.0, -1.5};
+  open.p[3] = {0.0, -10.0, -2.5};
+  HeadMesh out;
+  rig.deform(open, out);
+  const glm::vec3 a = out.parts[0].positions[cleft[0]], b = out.parts[0].positions[cleft[1]];
+  EXPECT_GT(glm::length(a - b), 5.0f);
+}
+
 TEST(DefaultHead, IsDeterministic) {
   const DefaultHead again = makeDefaultHead();
   ASSERT_EQ(again.mesh.parts.size(), head().mesh.parts.size());
