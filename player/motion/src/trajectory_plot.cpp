@@ -27,7 +27,7 @@ struct Panel {
 const std::array<Panel, 3> kPanels = {{
     {"vertical (mm)", {{0, 1, "P1y upper lip", 9}, {2, 1, "P3y lower lip", 1}, {3, 1, "P4y chin", 3}}},
     {"protrusion (mm)", {{0, 2, "P1z upper lip", 9}, {2, 2, "P3z lower lip", 1}}},
-    {"spread (mm)", {{1, 0, "P2x mouth corner", 2}}},
+    {"spread (mm)", {{1, 0, "P2x mouth corner", 10}}},
 }};
 
 void markPhones(const visemes::VisemeTrack& track, double ymin, double ymax, bool labels) {
