@@ -1,5 +1,7 @@
 #include "fala/stimuli/audio_set.h"
 
+#include <exception>
+
 #include "fala/core/error.h"
 #include "fala/phonetics/transcription_io.h"
 #include "fala/stimuli/noise.h"
@@ -45,9 +47,26 @@ CleanSpeech recorded(const Protocol& protocol, size_t index) {
 std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::filesystem::path& speechDir) {
   checkRecordings(protocol);
   std::vector<CleanSpeech> out;
-  for (size_t i = 0; i < protocol.items.size(); ++i)
-    out.push_back(protocol.speech.source == SpeechSource::Tts ? spoken(protocol, i, speechDir)
-                                                              : recorded(protocol, i));
+  std::vector<std::string> problems;  // recordings: every unreadable or inconsistent file, listed at once
+  std::exception_ptr first;
+  for (size_t i = 0; i < protocol.items.size(); ++i) {
+    if (protocol.speech.source == SpeechSource::Tts) {
+      out.push_back(spoken(protocol, i, speechDir));
+      continue;
+    }
+    try {
+      out.push_back(recorded(protocol, i));
+    } catch (const InputError& e) {
+      problems.push_back(e.what());
+      if (!first) first = std::current_exception();
+    }
+  }
+  if (problems.size() == 1) std::rethrow_exception(first);  // keeps its own file:line:key
+  if (!problems.empty()) {
+    std::string message = std::to_string(problems.size()) + " recordings are unusable:";
+    for (const std::string& p : problems) message += "\n  " + p;
+    throw InputError({protocol.path.string(), protocol.speech.recordings.line, "speech.recordings"}, message);
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "fala/core/files.h"
+#include "fala/phonetics/transcription_io.h"
 #include "fala/stimuli/protocol.h"
 
 #include "support/test_support.h"
@@ -51,6 +52,34 @@ TEST(AudioSet, RecordingsGiveTheSameAudioAsTheSameSpeechFromTts) {
   AudioSet fromFiles(rec, prepareSpeech(rec, dir / "unused"));
   EXPECT_EQ(fromFiles.globalGain(), fromTts.globalGain());
   EXPECT_EQ(fromFiles.render(1, 1).master.pcm, fromTts.render(1, 1).master.pcm);
+}
+
+TEST(AudioSet, EveryInconsistentRecordingIsListedAtOnce) {
+  const auto dir = test::scratchDir("audioset-bad");
+  const Protocol tts = loadProtocol(test::fixture("protocols/minimal.toml"));
+  prepareSpeech(tts, dir / "recordings");
+  // Both TextGrids lose their words tier: the logatome cannot be found in either.
+  for (const char* id : {"papa", "lhalha"}) {
+    phonetics::Transcription t =
+        phonetics::readTranscription(dir / "recordings" / (std::string(id) + ".TextGrid"));
+    t.words.clear();
+    phonetics::writeTextGrid(t, dir / "recordings" / (std::string(id) + ".TextGrid"));
+  }
+  std::string text = readFile(test::fixture("protocols/minimal.toml"));
+  text.replace(text.find("source = \"tts\""), 14,
+               "source = \"recordings\"\n[speech.recordings]\nfolder = \"recordings\"");
+  test::writeText(dir / "rec.toml", text);
+  const Protocol rec = loadProtocol(dir / "rec.toml");
+  try {
+    prepareSpeech(rec, dir / "unused");
+    FAIL() << "expected the unusable recordings to be listed";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.where().key, "speech.recordings");
+    EXPECT_NE(m.find("2 recordings are unusable"), std::string::npos) << m;
+    EXPECT_NE(m.find("papa.TextGrid"), std::string::npos) << m;
+    EXPECT_NE(m.find("lhalha.TextGrid"), std::string::npos) << m;
+  }
 }
 
 }  // namespace
