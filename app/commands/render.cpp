@@ -1,18 +1,20 @@
 // `fala render`: a talking-head clip for an utterance (audio + timed phones).
 #include <cstdio>
 
-#include "commands/options.h"
-#include "commands/progress.h"
-#include "commands/registry.h"
 #include "fala/compose/talking_head.h"
 #include "fala/media/audio.h"
 #include "fala/phonetics/transcription_io.h"
+
+#include "commands/options.h"
+#include "commands/progress.h"
+#include "commands/registry.h"
 
 namespace fala::cli {
 namespace {
 
 struct Options {
-  std::string audio, phones, head = "default", landmarks, model = "cdv", fps = "30", size = "640x480", out, frames;
+  std::string audio, phones, head = "default", landmarks, model = "cdv", fps = "30", size = "640x480", out,
+                             frames;
   std::string phoneTier;
 };
 
@@ -30,9 +32,10 @@ void run(const Options& o) {
   if (!o.frames.empty()) clip.framesDir = o.frames;
   ProgressBar bar("render");
   clip.progress = [&](int64_t done, int64_t total) { bar.update(done, total); };
-  compose::TalkingHead head(compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt
-                                                                            : std::optional<std::filesystem::path>(o.landmarks)),
-                            size);
+  compose::TalkingHead head(
+      compose::loadHead(
+          o.head, o.landmarks.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.landmarks)),
+      size);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
   std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s\n", o.out.c_str(), audio.duration_s(),
@@ -45,10 +48,16 @@ void setup(CLI::App& app) {
       "render",
       "Render the talking head for an utterance: Matroska with lossless FFV1 video and the input's PCM\n"
       "audio, bit-identical. The video covers the audio rounded up to whole frames; frame k is at k / fps.");
-  cmd->add_option("--audio", o->audio, "The utterance's audio (any file libsndfile reads)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--phones", o->phones, "Its timed phones: TextGrid, .lab or phone-duration text")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--head", o->head, "A glTF head (.glb/.gltf) with landmarks, or 'default'")->capture_default_str();
-  cmd->add_option("--landmarks", o->landmarks, "Landmarks JSON for the head (default: sidecar or glTF extras)");
+  cmd->add_option("--audio", o->audio, "The utterance's audio (any file libsndfile reads)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--phones", o->phones, "Its timed phones: TextGrid, .lab or phone-duration text")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--head", o->head, "A glTF head (.glb/.gltf) with landmarks, or 'default'")
+      ->capture_default_str();
+  cmd->add_option("--landmarks", o->landmarks,
+                  "Landmarks JSON for the head (default: sidecar or glTF extras)");
   cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
   cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();

@@ -30,8 +30,8 @@ FrameSize parseSize(const std::string& text, const std::string& option) {
          std::from_chars(b + x + 1, b + text.size(), s.height).ptr == b + text.size();
   }
   if (!ok || s.width < 16 || s.height < 16 || s.width > 8192 || s.height > 8192) {
-    throw InputError({"", 0, option}, "expected a frame size WIDTHxHEIGHT between 16x16 and 8192x8192, got '" +
-                                          text + "'");
+    throw InputError({"", 0, option},
+                     "expected a frame size WIDTHxHEIGHT between 16x16 and 8192x8192, got '" + text + "'");
   }
   return s;
 }
@@ -49,10 +49,11 @@ void checkAudioCoversTranscription(const media::AudioBuffer& audio, const std::s
     throw InputError({audioName}, buf);
   }
   if (audio_s > phones_s + o.maxAudioExcess_s) {
-    std::snprintf(buf, sizeof buf,
-                  "the audio (%.3f s) is %.3f s longer than its transcription %s (%.3f s): transcribe the whole "
-                  "file (silence as a pause) or trim the audio",
-                  audio_s, audio_s - phones_s, t.sourceFile.c_str(), phones_s);
+    std::snprintf(
+        buf, sizeof buf,
+        "the audio (%.3f s) is %.3f s longer than its transcription %s (%.3f s): transcribe the whole "
+        "file (silence as a pause) or trim the audio",
+        audio_s, audio_s - phones_s, t.sourceFile.c_str(), phones_s);
     throw InputError({audioName}, buf);
   }
 }

@@ -72,8 +72,10 @@ class TalkingHead {
                   const phonetics::Transcription& transcription, const visemes::VisemeModel& model,
                   const std::filesystem::path& out, const ClipOptions& options = {});
 
+  const Head& head() const { return head_; }
   const face::FaceRig& rig() const { return rig_; }
   const render::Camera& camera() const { return camera_; }
+  render::OffscreenRenderer& renderer() { return renderer_; }
 
  private:
   Head head_;
