@@ -63,10 +63,15 @@ double minimise(Problem& prob, const Bounds& b, std::vector<double>& x, bool tig
   nlopt_set_lower_bounds(opt, b.lo.data());
   nlopt_set_upper_bounds(opt, b.hi.data());
   nlopt_set_min_objective(opt, objective, &prob);
-  nlopt_set_xtol_rel(opt, tight ? 1e-12 : 1e-7);
-  nlopt_set_ftol_abs(opt, tight ? 1e-13 : 1e-9);
-  nlopt_set_maxeval(opt, tight ? 20000 : 3000);
+  nlopt_set_xtol_rel(opt, tight ? 1e-12 : 1e-6);
+  nlopt_set_ftol_abs(opt, tight ? 1e-13 : 1e-7);
+  nlopt_set_maxeval(opt, tight ? 20000 : 800);
   for (unsigned i = 0; i < n; ++i) x[i] = std::clamp(x[i], b.lo[i], b.hi[i]);
+  // Initial trust region: a refit starts at the MLE and moves little (t in dB, s in 1/dB, λ, γ).
+  std::vector<double> step =
+      tight ? std::vector<double>{3.0, 0.05, 0.02, 0.05} : std::vector<double>{1.0, 0.02, 0.01, 0.02};
+  step.resize(n);
+  nlopt_set_initial_step(opt, step.data());
   double f = std::numeric_limits<double>::infinity();
   if (nlopt_optimize(opt, x.data(), &f) < 0) f = objective(n, x.data(), nullptr, &prob);
   nlopt_destroy(opt);
