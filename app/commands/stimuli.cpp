@@ -170,10 +170,10 @@ std::vector<FileRow> buildOne(const Protocol& p, const AudioSet& set, size_t i, 
 void runBuild(const BuildOptions& o) {
   const Protocol p = loadProtocol(o.protocol);
   const fs::path dir = o.outDir;
-  fs::create_directories(dir / "masters");
   std::fprintf(stderr, "fala stimuli build: %s (%zu items x %zu SNRs x %zu conditions)\n", p.study.id.c_str(),
                p.items.size(), p.noise.snrs_db.size(), p.conditions.size());
-  AudioSet set(p, prepareSpeech(p, dir / "speech"));
+  AudioSet set(p, prepareSpeech(p, dir / "speech"));  // recordings are checked before any output is made
+  fs::create_directories(dir / "masters");
   std::fprintf(stderr, "  clean speech ready; global gain %.6f (%.2f dB), set peak at unit gain %.2f dBFS\n",
                set.globalGain(), 20 * std::log10(set.globalGain()), 20 * std::log10(set.setPeakAtUnitGain()));
   const media::VideoFormat format = stillFormat(p);
