@@ -115,7 +115,9 @@ PlaybackReport AvClipPlayer::report() const {
   return summarizePlayback(impl_->frames, impl_->info.fps);
 }
 
-double AvClipPlayer::clock_s() const { return impl_ && impl_->audioStarted ? impl_->player->clock_s() : 0.0; }
+double AvClipPlayer::clock_s() const {
+  return impl_ && impl_->audioStarted ? impl_->player->clock_s() : 0.0;
+}
 
 double AvClipPlayer::nextDue_s() const {
   const int64_t k = impl_->lastHanded + 1;
@@ -134,11 +136,18 @@ bool AvClipPlayer::nextFrame(media::VideoFrame& out) {
 }
 
 void AvClipPlayer::presented(int64_t k, double clock) {
-  if (k >= 0 && k < static_cast<int64_t>(impl_->frames.size())) impl_->frames[static_cast<size_t>(k)].shown_s = clock;
+  if (k >= 0 && k < static_cast<int64_t>(impl_->frames.size()))
+    impl_->frames[static_cast<size_t>(k)].shown_s = clock;
 }
 
-double AvClipPlayer::framePeriod_s() const { return impl_->info.fps.frameTime_s(1); }
-int AvClipPlayer::width() const { return impl_->info.width; }
-int AvClipPlayer::height() const { return impl_->info.height; }
+double AvClipPlayer::framePeriod_s() const {
+  return impl_->info.fps.frameTime_s(1);
+}
+int AvClipPlayer::width() const {
+  return impl_->info.width;
+}
+int AvClipPlayer::height() const {
+  return impl_->info.height;
+}
 
 }  // namespace fala::experiment

@@ -10,16 +10,26 @@ namespace fala::experiment {
 
 const char* screenName(Screen s) {
   switch (s) {
-    case Screen::Instructions: return "instructions";
-    case Screen::Playing: return "playing";
-    case Screen::Answering: return "answering";
-    case Screen::InterTrial: return "inter-trial";
-    case Screen::PracticeDone: return "practice-done";
-    case Screen::Break: return "break";
-    case Screen::Paused: return "paused";
-    case Screen::ConfirmAbort: return "confirm-abort";
-    case Screen::End: return "end";
-    case Screen::Aborted: return "aborted";
+    case Screen::Instructions:
+      return "instructions";
+    case Screen::Playing:
+      return "playing";
+    case Screen::Answering:
+      return "answering";
+    case Screen::InterTrial:
+      return "inter-trial";
+    case Screen::PracticeDone:
+      return "practice-done";
+    case Screen::Break:
+      return "break";
+    case Screen::Paused:
+      return "paused";
+    case Screen::ConfirmAbort:
+      return "confirm-abort";
+    case Screen::End:
+      return "end";
+    case Screen::Aborted:
+      return "aborted";
   }
   return "?";
 }
@@ -35,8 +45,8 @@ std::vector<Stimulus> practiceStimuli(const StudySpec& spec, const std::string& 
   return out;
 }
 
-TrialFlow::TrialFlow(Session& session, const StudySpec& spec, std::vector<Stimulus> practice, ClipPlayer& player,
-                     std::function<double()> now_ms)
+TrialFlow::TrialFlow(Session& session, const StudySpec& spec, std::vector<Stimulus> practice,
+                     ClipPlayer& player, std::function<double()> now_ms)
     : session_(session), spec_(spec), player_(player), now_(std::move(now_ms)) {
   // Practice is for a subject who has not begun the test; a resumed subject
   // goes straight back to the first unanswered trial.
@@ -52,7 +62,9 @@ FlowProgress TrialFlow::progress() const {
   return {false, session_.position(), session_.total()};
 }
 
-void TrialFlow::enter(Screen s) { screen_ = s; }
+void TrialFlow::enter(Screen s) {
+  screen_ = s;
+}
 
 const Stimulus* TrialFlow::nextStimulus() const {
   if (inPractice_) return practicePhase() ? &practice_[static_cast<size_t>(practiceIndex_)] : nullptr;
@@ -91,8 +103,10 @@ void TrialFlow::tick() {
 
 void TrialFlow::nextTrial() {
   if (inPractice_) {
-    if (practicePhase()) startTrial();
-    else enter(Screen::PracticeDone);
+    if (practicePhase())
+      startTrial();
+    else
+      enter(Screen::PracticeDone);
     return;
   }
   if (session_.done()) return finishTest();
@@ -129,8 +143,11 @@ void TrialFlow::proceed() {
       session_.log("break-end", "");
       startTrial();
       break;
-    case Screen::End: finished_ = true; break;
-    default: break;
+    case Screen::End:
+      finished_ = true;
+      break;
+    default:
+      break;
   }
 }
 
@@ -142,9 +159,9 @@ bool TrialFlow::answer(const std::string& item) {
   const PlaybackReport rep = player_.report();
   if (inPractice_) {
     // Practice is never scored: the answer is kept as an event only.
-    const nlohmann::json detail = {{"stimulus", current_.file}, {"item", current_.item},
-                                   {"answer", item},            {"correct", item == current_.item},
-                                   {"rt_ms", fromEnd},          {"replays", replays_}};
+    const nlohmann::json detail = {
+        {"stimulus", current_.file},        {"item", current_.item}, {"answer", item},
+        {"correct", item == current_.item}, {"rt_ms", fromEnd},      {"replays", replays_}};
     session_.log("practice-answer", detail.dump());
     ++practiceIndex_;
   } else {
@@ -163,7 +180,8 @@ bool TrialFlow::answer(const std::string& item) {
     // Real steady time, not now_(): the latency is a property of the disk.
     const auto t0 = std::chrono::steady_clock::now();
     session_.answer(std::move(r));
-    commit_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    commit_ms_.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     reports_.push_back(rep);
   }
   itiStart_ms_ = now_();
@@ -176,7 +194,9 @@ bool TrialFlow::answer(const std::string& item) {
   return true;
 }
 
-bool TrialFlow::canReplay() const { return screen_ == Screen::Answering && replays_ < spec_.replayLimit; }
+bool TrialFlow::canReplay() const {
+  return screen_ == Screen::Answering && replays_ < spec_.replayLimit;
+}
 
 bool TrialFlow::replay() {
   if (!canReplay()) return false;
@@ -209,7 +229,9 @@ void TrialFlow::resumeFromSuspend() {
       itiStart_ms_ += away;
       enter(Screen::InterTrial);
       break;
-    default: enter(suspendedFrom_); break;
+    default:
+      enter(suspendedFrom_);
+      break;
   }
 }
 
@@ -261,7 +283,8 @@ void TrialFlow::windowClosed() {
 }
 
 bool TrialFlow::undo() {
-  const bool undoable = screen_ == Screen::Answering || screen_ == Screen::InterTrial || screen_ == Screen::Break;
+  const bool undoable =
+      screen_ == Screen::Answering || screen_ == Screen::InterTrial || screen_ == Screen::Break;
   if (!undoable || inPractice_ || session_.position() == 0) return false;
   if (!spec_.allowUndo) {
     session_.log("undo-refused", "the protocol does not allow undo (session.allow_undo = false)");

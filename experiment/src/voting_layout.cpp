@@ -7,10 +7,10 @@
 
 namespace fala::experiment {
 namespace {
-constexpr float kMargin = 16;     // px around and between the two halves
-constexpr float kGap = 8;         // px between buttons
-constexpr float kProgressH = 56;  // px: one text line and the bar
-constexpr float kWideH = 48;      // px: "none of the above" and replay buttons
+constexpr float kMargin = 16;       // px around and between the two halves
+constexpr float kGap = 8;           // px between buttons
+constexpr float kProgressH = 56;    // px: one text line and the bar
+constexpr float kWideH = 48;        // px: "none of the above" and replay buttons
 constexpr float kClipShare = 0.6f;  // the clip gets 60 % of the width, as in Fig. 13
 }  // namespace
 
@@ -19,14 +19,15 @@ PanelLayout layoutPanel(int itemCount, int fbWidth, int fbHeight, int clipWidth,
   const float W = static_cast<float>(fbWidth), H = static_cast<float>(fbHeight);
   const float split = std::floor(W * kClipShare);
   l.clipArea = {kMargin, kMargin, split - 1.5f * kMargin, H - 2 * kMargin};
-  const float aspect = clipWidth > 0 && clipHeight > 0 ? static_cast<float>(clipWidth) / clipHeight : 4.0f / 3.0f;
+  const float aspect =
+      clipWidth > 0 && clipHeight > 0 ? static_cast<float>(clipWidth) / clipHeight : 4.0f / 3.0f;
   float cw = l.clipArea.w, ch = cw / aspect;
   if (ch > l.clipArea.h) {
     ch = l.clipArea.h;
     cw = ch * aspect;
   }
-  l.clip = {std::floor(l.clipArea.x + (l.clipArea.w - cw) / 2), std::floor(l.clipArea.y + (l.clipArea.h - ch) / 2),
-            std::floor(cw), std::floor(ch)};
+  l.clip = {std::floor(l.clipArea.x + (l.clipArea.w - cw) / 2),
+            std::floor(l.clipArea.y + (l.clipArea.h - ch) / 2), std::floor(cw), std::floor(ch)};
 
   l.panel = {split + kMargin / 2, kMargin, W - split - 1.5f * kMargin, H - 2 * kMargin};
   l.progress = {l.panel.x, l.panel.y, l.panel.w, kProgressH};

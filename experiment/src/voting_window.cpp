@@ -5,9 +5,9 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include <chrono>
 #include <cstdio>
@@ -157,7 +157,8 @@ class Gui {
     std::string path = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";  // Debian fonts-dejavu-core
     if (const char* env = std::getenv("FALA_GUI_FONT"); env && *env) path = env;
     std::error_code ec;
-    if (std::filesystem::is_regular_file(path, ec) && io.Fonts->AddFontFromFileTTF(path.c_str(), 22.0f, nullptr, ranges))
+    if (std::filesystem::is_regular_file(path, ec) &&
+        io.Fonts->AddFontFromFileTTF(path.c_str(), 22.0f, nullptr, ranges))
       return;
     std::fprintf(stderr,
                  "warning: font %s not found (install fonts-dejavu-core or set FALA_GUI_FONT); using ImGui's "
@@ -200,7 +201,8 @@ struct Drawer {
   PanelLayout layout() const {
     int w = 0, h = 0;
     glfwGetFramebufferSize(gui.window(), &w, &h);
-    return layoutPanel(static_cast<int>(set.spec.itemIds.size()), w, h, gui.textureWidth(), gui.textureHeight());
+    return layoutPanel(static_cast<int>(set.spec.itemIds.size()), w, h, gui.textureWidth(),
+                       gui.textureHeight());
   }
 
   void message(const std::string& title, const std::string& body, bool operatorNote) {
@@ -220,8 +222,10 @@ struct Drawer {
   void progressBar(const PanelLayout& l) {
     const FlowProgress p = flow.progress();
     ImGui::SetCursorScreenPos(ImVec2(l.progress.x, l.progress.y));
-    if (p.practice) ImGui::Text("Treino %d de %d", p.index + 1, p.total);
-    else ImGui::Text("Estímulo %d de %d", std::min(p.index + 1, p.total), p.total);
+    if (p.practice)
+      ImGui::Text("Treino %d de %d", p.index + 1, p.total);
+    else
+      ImGui::Text("Estímulo %d de %d", std::min(p.index + 1, p.total), p.total);
     ImGui::SetCursorScreenPos(ImVec2(l.progress.x, l.progress.y + 30));
     const float done = p.total > 0 ? static_cast<float>(p.index) / p.total : 0.0f;
     ImGui::ProgressBar(done, ImVec2(l.progress.w, 18), "");
@@ -231,11 +235,13 @@ struct Drawer {
   std::string trialScreen(bool& replayClicked) {
     const PanelLayout l = layout();
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    dl->AddRectFilled(ImVec2(l.clipArea.x, l.clipArea.y), ImVec2(l.clipArea.x + l.clipArea.w, l.clipArea.y + l.clipArea.h),
+    dl->AddRectFilled(ImVec2(l.clipArea.x, l.clipArea.y),
+                      ImVec2(l.clipArea.x + l.clipArea.w, l.clipArea.y + l.clipArea.h),
                       IM_COL32(0, 0, 0, 255));
     const bool showFrame = gui.hasFrame() && flow.screen() != Screen::InterTrial;
     if (showFrame)
-      dl->AddImage(gui.texture(), ImVec2(l.clip.x, l.clip.y), ImVec2(l.clip.x + l.clip.w, l.clip.y + l.clip.h));
+      dl->AddImage(gui.texture(), ImVec2(l.clip.x, l.clip.y),
+                   ImVec2(l.clip.x + l.clip.w, l.clip.y + l.clip.h));
     progressBar(l);
     const bool open = flow.screen() == Screen::Answering;
     std::string clicked;
@@ -244,11 +250,13 @@ struct Drawer {
       const Rect& r = l.items[i];
       ImGui::SetCursorScreenPos(ImVec2(r.x, r.y));
       const std::string key = shortcutKey(static_cast<int>(i));
-      const std::string label = (key.empty() ? "" : key + "   ") + set.spec.itemLabels[i] + "##" + set.spec.itemIds[i];
+      const std::string label =
+          (key.empty() ? "" : key + "   ") + set.spec.itemLabels[i] + "##" + set.spec.itemIds[i];
       if (ImGui::Button(label.c_str(), ImVec2(r.w, r.h))) clicked = set.spec.itemIds[i];
     }
     ImGui::SetCursorScreenPos(ImVec2(l.none.x, l.none.y));
-    if (ImGui::Button(("0   " + set.spec.noneLabel + "##none").c_str(), ImVec2(l.none.w, l.none.h))) clicked = kNoneAnswer;
+    if (ImGui::Button(("0   " + set.spec.noneLabel + "##none").c_str(), ImVec2(l.none.w, l.none.h)))
+      clicked = kNoneAnswer;
     ImGui::EndDisabled();
     if (set.spec.replayLimit > 0) {
       ImGui::BeginDisabled(!flow.canReplay());
@@ -267,22 +275,32 @@ struct Drawer {
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
                      ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse);
     switch (flow.screen()) {
-      case Screen::Instructions: message("Instruções", instructionsText(set.protocol), true); break;
+      case Screen::Instructions:
+        message("Instruções", instructionsText(set.protocol), true);
+        break;
       case Screen::PracticeDone:
-        message("Fim do treino", "O teste vai começar. As respostas agora contam.\n\nPressione Enter para continuar.",
-                true);
+        message("Fim do treino",
+                "O teste vai começar. As respostas agora contam.\n\nPressione Enter para continuar.", true);
         break;
       case Screen::Break:
         message("Pausa", "Descanse um pouco.\n\nPressione Enter quando quiser continuar.", true);
         break;
-      case Screen::Paused: message("Pausado", "Aguarde o responsável pelo teste.\n\n(Operator: F9 resumes.)", true); break;
-      case Screen::ConfirmAbort:
-        message("Abort the session?", "Every answer given so far is kept.\n\nF10 or Y: abort    Esc or N: go back",
-                false);
+      case Screen::Paused:
+        message("Pausado", "Aguarde o responsável pelo teste.\n\n(Operator: F9 resumes.)", true);
         break;
-      case Screen::End: message("Fim", "Obrigado pela sua participação!\n\nPressione Enter para fechar.", false); break;
-      case Screen::Aborted: message("Session aborted", "All answers are saved.", false); break;
-      default: clicked = trialScreen(replay); break;
+      case Screen::ConfirmAbort:
+        message("Abort the session?",
+                "Every answer given so far is kept.\n\nF10 or Y: abort    Esc or N: go back", false);
+        break;
+      case Screen::End:
+        message("Fim", "Obrigado pela sua participação!\n\nPressione Enter para fechar.", false);
+        break;
+      case Screen::Aborted:
+        message("Session aborted", "All answers are saved.", false);
+        break;
+      default:
+        clicked = trialScreen(replay);
+        break;
     }
     ImGui::End();
   }
@@ -311,11 +329,16 @@ void handleKey(const KeyPress& k, TrialFlow& flow, const StudySpec& spec) {
     return;
   }
   int index = -1;
-  if (k.key >= GLFW_KEY_1 && k.key <= GLFW_KEY_9) index = k.key - GLFW_KEY_1;
-  else if (k.key >= GLFW_KEY_KP_1 && k.key <= GLFW_KEY_KP_9) index = k.key - GLFW_KEY_KP_1;
-  else if (k.key >= GLFW_KEY_A && k.key <= GLFW_KEY_Z) index = 9 + k.key - GLFW_KEY_A;
-  if (k.key == GLFW_KEY_0 || k.key == GLFW_KEY_KP_0) flow.answer(kNoneAnswer);
-  else if (index >= 0 && index < static_cast<int>(spec.itemIds.size())) flow.answer(spec.itemIds[static_cast<size_t>(index)]);
+  if (k.key >= GLFW_KEY_1 && k.key <= GLFW_KEY_9)
+    index = k.key - GLFW_KEY_1;
+  else if (k.key >= GLFW_KEY_KP_1 && k.key <= GLFW_KEY_KP_9)
+    index = k.key - GLFW_KEY_KP_1;
+  else if (k.key >= GLFW_KEY_A && k.key <= GLFW_KEY_Z)
+    index = 9 + k.key - GLFW_KEY_A;
+  if (k.key == GLFW_KEY_0 || k.key == GLFW_KEY_KP_0)
+    flow.answer(kNoneAnswer);
+  else if (index >= 0 && index < static_cast<int>(spec.itemIds.size()))
+    flow.answer(spec.itemIds[static_cast<size_t>(index)]);
 }
 
 // ---- test hooks ----
@@ -328,7 +351,8 @@ void hookScreen(const TrialFlow& flow) {
 
 void hookButtons(const PanelLayout& l, const StudySpec& spec) {
   auto line = [](const std::string& id, const Rect& r) {
-    std::fprintf(stderr, "fala-hook button id=%s x=%.0f y=%.0f w=%.0f h=%.0f\n", id.c_str(), r.x, r.y, r.w, r.h);
+    std::fprintf(stderr, "fala-hook button id=%s x=%.0f y=%.0f w=%.0f h=%.0f\n", id.c_str(), r.x, r.y, r.w,
+                 r.h);
   };
   for (size_t i = 0; i < l.items.size(); ++i) line(spec.itemIds[i], l.items[i]);
   line(kNoneAnswer, l.none);
@@ -365,7 +389,8 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
                                  const VotingWindowOptions& opt) {
   Session session(store, set.spec, subjectCode, opt.autoAnswer ? "window-auto" : "window");
   AvClipPlayer player(set.dir);
-  const std::string firstCondition = set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
+  const std::string firstCondition =
+      set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
   TrialFlow flow(session, set.spec, practiceStimuli(set.spec, firstCondition), player, steadyMs);
   Gui gui(opt, "fala session - " + set.protocol.study.id + " - " + subjectCode);
   Drawer drawer{set, flow, gui, opt};
@@ -378,8 +403,10 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
   media::VideoFrame frame;
   while (!flow.finished()) {
     const bool playing = flow.screen() == Screen::Playing;
-    if (playing) glfwPollEvents();
-    else glfwWaitEventsTimeout(0.01);  // idle screens: wake on input or every 10 ms
+    if (playing)
+      glfwPollEvents();
+    else
+      glfwWaitEventsTimeout(0.01);  // idle screens: wake on input or every 10 ms
     if (glfwWindowShouldClose(gui.window())) {
       flow.windowClosed();
       break;
@@ -391,12 +418,15 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
     flow.tick();
     if (opt.autoAnswer) {
       const Screen s = flow.screen();
-      if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End) flow.proceed();
-      else if (s == Screen::Answering) flow.answer(flow.currentStimulus().item);
+      if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End)
+        flow.proceed();
+      else if (s == Screen::Answering)
+        flow.answer(flow.currentStimulus().item);
       if (flow.finished()) break;
     }
     if (flow.screen() != shown) {
-      if (flow.screen() == Screen::Playing && shown != Screen::Paused && shown != Screen::ConfirmAbort) gui.clearFrame();
+      if (flow.screen() == Screen::Playing && shown != Screen::Paused && shown != Screen::ConfirmAbort)
+        gui.clearFrame();
       if (opt.testHooks) {
         hookScreen(flow);
         if (flow.screen() == Screen::Answering) hookButtons(drawer.layout(), set.spec);
@@ -420,7 +450,8 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
         const double ahead = due - player.clock_s();
         if (due >= 0 && ahead > drawEstimate_s + 0.002) {
           // Not yet: sleep towards the moment to prepare the frame (≤ 5 ms, to keep polling input).
-          std::this_thread::sleep_for(std::chrono::duration<double>(std::min(ahead - drawEstimate_s - 0.002, 0.005)));
+          std::this_thread::sleep_for(
+              std::chrono::duration<double>(std::min(ahead - drawEstimate_s - 0.002, 0.005)));
           continue;
         }
         if (due >= 0 && player.nextFrame(frame)) {
@@ -444,14 +475,17 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
     // Finish the rasterization now (llvmpipe renders at the flush), so that
     // only the copy to the screen is left between the clock wait and the swap.
     if (frameK >= 0) glFinish();
-    if (!shotTaken && !opt.screenshotPath.empty() && flow.screen() == Screen::Answering && !flow.progress().practice) {
+    if (!shotTaken && !opt.screenshotPath.empty() && flow.screen() == Screen::Answering &&
+        !flow.progress().practice) {
       gui.screenshot(opt.screenshotPath);
       shotTaken = true;
       if (opt.testHooks) std::fprintf(stderr, "fala-hook screenshot=%s\n", opt.screenshotPath.c_str());
     }
     const double draw_s = std::chrono::duration<double>(SteadyClock::now() - drawStart).count();
-    if (startAudio) player.startAudio();
-    else if (frameK >= 0) waitForClock(player, player.framePeriod_s() * static_cast<double>(frameK), sum.sleepOvershoot_ms);
+    if (startAudio)
+      player.startAudio();
+    else if (frameK >= 0)
+      waitForClock(player, player.framePeriod_s() * static_cast<double>(frameK), sum.sleepOvershoot_ms);
     const auto swapStart = SteadyClock::now();
     glfwSwapBuffers(gui.window());
     if (frameK >= 0) {

@@ -39,8 +39,8 @@ TEST(VotingLayout, ClipLeftPanelRightButtonsInsideAndDisjoint) {
   for (int n : {2, 3, 9, 27}) {
     const PanelLayout l = layoutPanel(n, 1280, 800, 640, 480);
     ASSERT_EQ(static_cast<int>(l.items.size()), n);
-    EXPECT_LT(l.clipArea.x + l.clipArea.w, l.panel.x);                    // clip on the left
-    EXPECT_NEAR(l.clip.w / l.clip.h, 640.0 / 480.0, 0.01);                // aspect preserved
+    EXPECT_LT(l.clipArea.x + l.clipArea.w, l.panel.x);      // clip on the left
+    EXPECT_NEAR(l.clip.w / l.clip.h, 640.0 / 480.0, 0.01);  // aspect preserved
     EXPECT_LE(l.clip.x + l.clip.w, l.clipArea.x + l.clipArea.w + 0.5f);
     std::vector<Rect> all = l.items;
     all.push_back(l.none);

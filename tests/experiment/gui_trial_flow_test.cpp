@@ -1,12 +1,11 @@
 // The voting window's state machine (TrialFlow) with a fake clock and a fake
 // player: no window, no sound card, no real waiting.
-#include "fala/experiment/trial_flow.h"
-
 #include <gtest/gtest.h>
-
 #include <sqlite3.h>
 
 #include <optional>
+
+#include "fala/experiment/trial_flow.h"
 
 #include "support/test_support.h"
 
@@ -67,7 +66,8 @@ StudySpec spec3x2(bool allowUndo, int breakEvery, int replayLimit = 0) {
   for (const char* item : {"papa", "pipi", "pupu"})
     for (const char* c : {"A", "TH"})
       for (double snr : {0.0, -12.0})
-        s.stimuli.push_back({std::string(item) + "_" + std::to_string(int(snr)) + "_" + c + ".mkv", item, c, snr, "x"});
+        s.stimuli.push_back(
+            {std::string(item) + "_" + std::to_string(int(snr)) + "_" + c + ".mkv", item, c, snr, "x"});
   s.itemIds = {"papa", "pipi", "pupu"};
   s.itemLabels = {"PAPA", "PIPI", "PUPU"};
   s.allowUndo = allowUndo;
@@ -80,7 +80,9 @@ StudySpec spec3x2(bool allowUndo, int breakEvery, int replayLimit = 0) {
 
 struct Rig {
   explicit Rig(StudySpec s, const std::string& subject = "S01")
-      : spec(std::move(s)), store(dir / "study.db"), session(store, spec, subject, "test"),
+      : spec(std::move(s)),
+        store(dir / "study.db"),
+        session(store, spec, subject, "test"),
         player(now, 1000.0),
         flow(session, spec, practiceStimuli(spec, "A"), player, [this] { return now; }) {}
   /// Advances the fake clock in 10 ms ticks until the screen is `s` (max 60 s).

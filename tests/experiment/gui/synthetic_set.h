@@ -39,15 +39,16 @@ struct SyntheticClip {
 
 /// The colour of clip `index`: distinct, saturated, never the GUI's greys.
 inline SyntheticClip clipColour(const std::string& file, size_t index) {
-  static const uint8_t palette[][3] = {{230, 40, 40}, {40, 200, 60}, {240, 200, 20}, {200, 40, 220},
-                                       {20, 200, 210}, {250, 120, 20}};
+  static const uint8_t palette[][3] = {{230, 40, 40},  {40, 200, 60},  {240, 200, 20},
+                                       {200, 40, 220}, {20, 200, 210}, {250, 120, 20}};
   const auto& c = palette[index % 6];
   return {file, c[0], c[1], c[2]};
 }
 
 /// Writes the set into `dir` (by default conditions "audio", audio-only, and
 /// "head", talking-head); returns the clips in manifest order.
-inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path& dir, const SyntheticSetOptions& o) {
+inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path& dir,
+                                                    const SyntheticSetOptions& o) {
   std::filesystem::create_directories(dir);
   std::string toml =
       "[study]\nid = \"gui-test\"\ntitle = \"Voting window test\"\nseed = 7\n\n"
@@ -60,16 +61,15 @@ inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path&
     return "ˈtatɐ";
   };
   for (size_t i = 0; i < o.items.size(); ++i)
-    toml += "[[items]]\nid = \"" + o.items[i] + "\"\northography = \"" + o.labels[i] + "\"\ntranscription = \"" +
-            ipa(o.items[i]) + "\"\n\n";
+    toml += "[[items]]\nid = \"" + o.items[i] + "\"\northography = \"" + o.labels[i] +
+            "\"\ntranscription = \"" + ipa(o.items[i]) + "\"\n\n";
   std::string snrs;
   for (double s : o.snrs_db) snrs += (snrs.empty() ? "" : ", ") + std::to_string(static_cast<int>(s));
   toml += "[speech]\nsource = \"tts\"\n\n[noise]\nsnrs_db = [" + snrs +
           "]\n\n[levels]\npolicy = \"fixed-speech\"\nspeech_rms_dbfs = -30\n\n"
           "";
   for (const auto& [id, keys] : o.conditions) toml += "[[conditions]]\nid = \"" + id + "\"\n" + keys + "\n\n";
-  toml += "[session]\n" +
-          o.sessionToml + "\n[output]\nnaming = \"{item}_{snr}_{condition}.mkv\"\n";
+  toml += "[session]\n" + o.sessionToml + "\n[output]\nnaming = \"{item}_{snr}_{condition}.mkv\"\n";
   writeFileAtomic(dir / "protocol.toml", toml);
 
   const int rate = 16000;
@@ -98,7 +98,10 @@ inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path&
         }
         for (int64_t k = 0; k < w.framesExpected(); ++k) w.writeFrame(rgba);
         w.finish();
-        files.push_back({{"file", file}, {"item", item}, {"condition", cond}, {"snr_db", snr},
+        files.push_back({{"file", file},
+                         {"item", item},
+                         {"condition", cond},
+                         {"snr_db", snr},
                          {"sha256", sha256File(dir / file)}});
         clips.push_back(c);
       }

@@ -5,11 +5,10 @@
 // database holding exactly the clicked answers. Run by CTest under
 // `xvfb-run -a -s "-screen 0 1280x800x24"` (tests/experiment/gui/CMakeLists.txt).
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -20,6 +19,7 @@
 
 #include "fala/core/files.h"
 #include "fala/render/image.h"
+
 #include "gui/synthetic_set.h"
 #include "support/test_support.h"
 
@@ -35,7 +35,8 @@ struct Rect {
 /// `fala session run` in the background, its stderr (the hooks) in a file.
 class FalaProcess {
  public:
-  FalaProcess(const std::vector<std::string>& args, const fs::path& errFile, const std::map<std::string, std::string>& env)
+  FalaProcess(const std::vector<std::string>& args, const fs::path& errFile,
+              const std::map<std::string, std::string>& env)
       : errFile_(errFile) {
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
@@ -180,8 +181,10 @@ TEST(VotingWindowGui, ClickedAnswersReachTheDatabaseAndTheScreenshotShowsThePane
   const std::vector<std::string> plan = {"lhalha", "none", "papa", "pipi", "none", "papa"};
   for (size_t i = 0; i < plan.size(); ++i) {
     ASSERT_TRUE(app.waitFor("screen=answering practice=0", static_cast<int>(i) + 1)) << app.log();
-    if (i == 3) key(window, "2");  // "2" is the second button: pipi
-    else click(window, b[plan[i]]);
+    if (i == 3)
+      key(window, "2");  // "2" is the second button: pipi
+    else
+      click(window, b[plan[i]]);
     ASSERT_TRUE(app.waitFor("screen=inter-trial practice=0", static_cast<int>(i) + 1)) << app.log();
   }
   ASSERT_TRUE(app.waitFor("screen=end", 1)) << app.log();
@@ -210,7 +213,8 @@ TEST(VotingWindowGui, ClickedAnswersReachTheDatabaseAndTheScreenshotShowsThePane
   ASSERT_EQ(img.width, 1024);
   ASSERT_EQ(img.height, 640);
   const std::string firstFile = rows[1][col("stimulus")];
-  const auto clip = std::find_if(clips.begin(), clips.end(), [&](const SyntheticClip& c) { return c.file == firstFile; });
+  const auto clip =
+      std::find_if(clips.begin(), clips.end(), [&](const SyntheticClip& c) { return c.file == firstFile; });
   ASSERT_NE(clip, clips.end());
   // Clip area: the left 60 % of the window, aspect 4:3, centred (voting_layout.cpp).
   const auto centre = meanColour(img, 280, 300, 40, 40);

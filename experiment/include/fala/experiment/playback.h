@@ -25,10 +25,10 @@ namespace fala::experiment {
 struct PlaybackReport {
   double avOffsetMean_ms = 0;  ///< mean |presentation − k/fps| over shown frames
   double avOffsetMax_ms = 0;
-  int lateFrames = 0;          ///< shown more than one frame period after k/fps
-  int droppedFrames = 0;       ///< never shown
+  int lateFrames = 0;     ///< shown more than one frame period after k/fps
+  int droppedFrames = 0;  ///< never shown
   int shownFrames = 0;
-  std::string frameLog;        ///< JSON [[k, presentation ms on the audio clock], …]; dropped frames absent
+  std::string frameLog;  ///< JSON [[k, presentation ms on the audio clock], …]; dropped frames absent
 };
 
 /// One frame's presentation: k and the audio clock when it appeared (s; < 0: never).

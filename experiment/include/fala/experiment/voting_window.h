@@ -30,12 +30,12 @@ struct VotingWindowOptions {
 VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base);
 
 struct VotingRunSummary {
-  bool completed = false;  ///< the schedule was finished (else aborted)
-  int answered = 0;        ///< test answers committed in this run
-  std::vector<double> commit_ms;           ///< Session::answer durations
-  std::vector<PlaybackReport> reports;     ///< one per committed answer
-  std::vector<double> drawSwap_ms;         ///< draw + swap time of each frame shown
-  std::vector<double> sleepOvershoot_ms;   ///< how late sleeps woke (same-run baseline)
+  bool completed = false;                 ///< the schedule was finished (else aborted)
+  int answered = 0;                       ///< test answers committed in this run
+  std::vector<double> commit_ms;          ///< Session::answer durations
+  std::vector<PlaybackReport> reports;    ///< one per committed answer
+  std::vector<double> drawSwap_ms;        ///< draw + swap time of each frame shown
+  std::vector<double> sleepOvershoot_ms;  ///< how late sleeps woke (same-run baseline)
 };
 
 /// Runs one subject's session (or resumes it) in a window until it ends or is aborted.
@@ -50,10 +50,10 @@ struct Rect {
 };
 
 struct PanelLayout {
-  Rect clipArea;  ///< left part of the window
-  Rect clip;      ///< the clip inside clipArea, aspect preserved
-  Rect panel;     ///< right part: progress, buttons
-  Rect progress;  ///< "Trial i of N" and its bar
+  Rect clipArea;            ///< left part of the window
+  Rect clip;                ///< the clip inside clipArea, aspect preserved
+  Rect panel;               ///< right part: progress, buttons
+  Rect progress;            ///< "Trial i of N" and its bar
   std::vector<Rect> items;  ///< one per logatome, protocol order
   Rect none;
   Rect replay;
