@@ -51,7 +51,11 @@ std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::file
   std::exception_ptr first;
   for (size_t i = 0; i < protocol.items.size(); ++i) {
     if (protocol.speech.source == SpeechSource::Tts) {
-      out.push_back(spoken(protocol, i, speechDir));
+      try {
+        out.push_back(spoken(protocol, i, speechDir));
+      } catch (const InputError& e) {  // the speaker knows the item, not the protocol file
+        throw InputError({protocol.path.string(), protocol.items[i].line, e.where().key}, e.message());
+      }
       continue;
     }
     try {

@@ -82,5 +82,22 @@ TEST(AudioSet, EveryInconsistentRecordingIsListedAtOnce) {
   }
 }
 
+TEST(AudioSet, SpeakerErrorsNameTheProtocolAndTheItem) {
+  std::string text = readFile(test::fixture("protocols/minimal.toml"));
+  text.replace(text.find("\"ˈʎaʎɐ\""), std::string("\"ˈʎaʎɐ\"").size(),
+               "\"ˈʎaŋɐ\"");  // no espeak phoneme for [ŋ]
+  const auto dir = test::scratchDir("audioset-tts");
+  test::writeText(dir / "p.toml", text);
+  const Protocol p = loadProtocol(dir / "p.toml");
+  try {
+    prepareSpeech(p, dir / "speech");
+    FAIL() << "expected an error for [ŋ]";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, (dir / "p.toml").string());
+    EXPECT_EQ(e.where().line, 16);  // the [[items]] entry of lhalha
+    EXPECT_NE(std::string(e.what()).find("[ŋ]"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace fala::stimuli
