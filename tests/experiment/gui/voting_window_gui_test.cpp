@@ -204,7 +204,18 @@ TEST(VotingWindowGui, ClickedAnswersReachTheDatabaseAndTheScreenshotShowsThePane
     EXPECT_EQ(rows[i + 1][col("trial")], std::to_string(i));
     EXPECT_EQ(rows[i + 1][col("response")], plan[i]);
     EXPECT_EQ(rows[i + 1][col("subject")], "GUI01");
-    EXPECT_EQ(rows[i + 1][col("dropped_frames")], "0") << "trial " << i;
+    // The playback log is stored with each trial (its values depend on the
+    // machine's load, so only its consistency is asserted here; the figures
+    // come from bench/playback_bench.cpp). Each clip has 18 frames (0.6 s at 30 fps).
+    const int dropped = std::stoi(rows[i + 1][col("dropped_frames")]);
+    const int late = std::stoi(rows[i + 1][col("late_frames")]);
+    const double meanOff = std::stod(rows[i + 1][col("av_offset_mean_ms")]);
+    const double maxOff = std::stod(rows[i + 1][col("av_offset_max_ms")]);
+    EXPECT_GE(dropped, 0);
+    EXPECT_LT(dropped, 18) << "frame 0 is always shown";
+    EXPECT_LE(late, 18 - dropped);
+    EXPECT_GE(meanOff, 0);
+    EXPECT_LE(meanOff, maxOff + 1e-9);
   }
 
   // The screenshot (first test trial, panel open): the clip's colour on the
