@@ -33,8 +33,7 @@ const GlmmOracle& oracle() {
     const TrialSet trials = simulateTrials(m);
     const auto dir = fala::test::scratchDir("glmm");
     fala::test::writeText(dir / "trials.csv", trialsToCsv(trials));
-    g.ok =
-        test::runRscript("oracle_glmm.R", {(dir / "trials.csv").string(), (dir / "out.csv").string(), "A"});
+    g.ok = test::runRscriptCached("oracle_glmm.R", {(dir / "trials.csv").string()}, "A", dir / "out.csv");
     if (g.ok) g.r = test::readKeyValues(dir / "out.csv");
     g.design = buildDesign(trials, "A");
     const auto t0 = std::chrono::steady_clock::now();

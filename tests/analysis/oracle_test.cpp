@@ -66,8 +66,9 @@ Dataset makeDataset(uint64_t seed, int subjects) {
   for (const auto& [id, values] : oracleVectors())
     for (double x : values) vec += id + "," + fmt(x) + "\n";
   fala::test::writeText(dir / "vectors.csv", vec);
-  ds.ok = test::runRscript("oracle_tables.R", {(dir / "trials.csv").string(), (dir / "vectors.csv").string(),
-                                               (dir / "out.csv").string(), "A"});
+  ds.ok = test::runRscriptCached("oracle_tables.R",
+                                 {(dir / "trials.csv").string(), (dir / "vectors.csv").string()}, "A",
+                                 dir / "out.csv");
   if (ds.ok) ds.r = test::readKeyValues(dir / "out.csv");
   ds.design = buildDesign(trials, "A");
   ds.tables = computeTables(ds.design, TableOptions{.bootstrap_resamples = 200, .seed = 1});

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +13,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include "fala/core/files.h"
 
 #include "support/test_support.h"
 
@@ -35,6 +38,27 @@ inline bool runRscript(const std::string& script, const std::vector<std::string>
   const int rc = std::system(cmd.c_str());
   if (rc != 0) ADD_FAILURE() << "Rscript failed (" << rc << "): " << cmd;
   return rc == 0;
+}
+
+/// As runRscript, writing `out`, but reuses an earlier result for the same script
+/// text and input files (ctest runs each test in its own process; this keeps one
+/// R run per dataset). The cache lives in the system temp folder, keyed by SHA-256.
+inline bool runRscriptCached(const std::string& script, const std::vector<std::string>& inputs,
+                             const std::string& extraArg, const std::filesystem::path& out) {
+  std::string key = fala::readFile(fala::test::fixture("analysis/" + script)) + extraArg;
+  for (const auto& in : inputs) key += fala::sha256File(in);
+  const auto cached =
+      std::filesystem::temp_directory_path() / ("fala-r-oracle-" + fala::sha256Hex(key) + ".csv");
+  if (!std::filesystem::exists(cached)) {
+    std::vector<std::string> args = inputs;
+    const auto temp = cached.string() + ".tmp-" + std::to_string(::getpid());
+    args.push_back(temp);
+    if (!extraArg.empty()) args.push_back(extraArg);
+    if (!runRscript(script, args)) return false;
+    std::filesystem::rename(temp, cached);
+  }
+  std::filesystem::copy_file(cached, out, std::filesystem::copy_options::overwrite_existing);
+  return true;
 }
 
 /// Reads "key,value" lines written by an oracle script.
