@@ -1,1 +1,1 @@
-fala_test(motion DEPS fala_motion)
+fala_test(motion DEPS fala_motion fala_phonetics)
