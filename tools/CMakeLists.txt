@@ -2,3 +2,5 @@
 # makes and how to run it). Not installed.
 add_executable(make_demo_audio make_demo_audio.cpp)
 target_link_libraries(make_demo_audio PRIVATE fala_compose fala_phonetics fala_warnings)
+add_executable(make_readme_frames make_readme_frames.cpp)
+target_link_libraries(make_readme_frames PRIVATE fala_compose fala_visemes fala_warnings)

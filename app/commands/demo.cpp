@@ -6,7 +6,9 @@
 
 #include "commands/registry.h"
 #include "commands/tables.h"
+#include "fala/compose/talking_head.h"
 #include "fala/core/files.h"
+#include "fala/media/audio.h"
 #include "fala/motion/trajectory.h"
 #include "fala/motion/trajectory_plot.h"
 #include "fala/phonetics/transcription_io.h"
@@ -35,12 +37,25 @@ void writeModelOutputs(const phonetics::Transcription& t, const std::string& mod
               modelName.c_str(), track.size(), modelName.c_str(), modelName.c_str(), o.fps, modelName.c_str());
 }
 
+// The talking-head clip of the utterance: the bundled audio (fala's synthetic
+// speech-like track made by tools/make_demo_audio.cpp, docs/clips.md) with the default head, cdv model.
+void renderDemoClip(const phonetics::Transcription& t, const DemoOptions& o) {
+  const fs::path wav = findDataFile("demo/eu-falo-papa.wav");
+  const fs::path clip = fs::path(o.outDir) / "eu-falo-papa.mkv";
+  compose::ClipOptions options;
+  options.fps = media::FrameRate::fromDouble(o.fps);
+  compose::TalkingHead head(compose::loadHead("default"), compose::FrameSize{640, 480});
+  head.renderClip(media::readAudio(wav), wav.string(), t, visemes::VisemeModel::builtin("cdv"), clip, options);
+  std::printf("  clip %s: the default head speaking it (640x480, %.0f fps, FFV1 + PCM)\n", clip.string().c_str(), o.fps);
+}
+
 void runDemo(const DemoOptions& o) {
   fs::create_directories(o.outDir);
   const fs::path utterance = findDataFile("demo/eu-falo-papa.TextGrid");
   const phonetics::Transcription t = phonetics::readTranscription(utterance);
   std::printf("fala demo: the bundled utterance \"Eu falo papa\" (%.2f s, %zu phones)\n", t.end_s(), t.phones.size());
   for (const char* model : {"cdv", "civ"}) writeModelOutputs(t, model, o);
+  renderDemoClip(t, o);
   std::printf("outputs in %s/\n", o.outDir.c_str());
 }
 

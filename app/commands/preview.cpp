@@ -61,7 +61,9 @@ Stats playLoop(render::Window& window, const face::FaceRig& rig, const motion::F
     window.drawFrame();
     ++stats.drawn;
     stats.lastClock_s = t_s;
-    const bool ending = o.exitAfterPlayback && !player.isPlaying();
+    // The clock reaches exactly duration_s() at the end: the last frame drawn
+    // shows the final posture.
+    const bool ending = o.exitAfterPlayback && t_s >= player.duration_s();
     if (ending && lastFrame) *lastFrame = window.readBackBuffer();
     window.swapBuffers();
     if (ending) break;

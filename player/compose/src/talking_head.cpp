@@ -10,11 +10,12 @@
 
 namespace fala::compose {
 namespace fs = std::filesystem;
+constexpr const char* kDefaultHeadName = "default head";
 
 Head loadHead(const std::string& pathOrDefault, const std::optional<fs::path>& landmarks) {
   if (pathOrDefault.empty() || pathOrDefault == "default") {
     face::DefaultHead h = face::makeDefaultHead();
-    return Head{std::move(h.mesh), h.landmarks, "default head"};
+    return Head{std::move(h.mesh), h.landmarks, kDefaultHeadName};
   }
   face::LoadedHead h = face::loadHead(pathOrDefault, landmarks);
   return Head{std::move(h.mesh), h.landmarks, pathOrDefault};
@@ -66,6 +67,7 @@ TalkingHead::TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions)
       }()),
       renderer_(render::OffscreenOptions{size.width, size.height}) {
   renderer_.setMesh(head_.mesh);
+  setCullBackFaces(head_.name == kDefaultHeadName);
   camera_ = render::frameFace(head_.landmarks, renderer_.aspect());
 }
 

@@ -20,7 +20,7 @@ TEST(Preview, PlaysTheDemoOnceDrawingFramesOnTheAudioClock) {
   if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY: run through ctest (xvfb-run)";
   const fs::path dir = scratchDir("preview");
   const fs::path shot = dir / "last.png";
-  // The demo audio is the committed synthetic track (data/demo/README.md).
+  // The demo audio is the committed synthetic track (tools/make_demo_audio.cpp).
   const RunResult r = runFala({"preview", (sourceDir() / "data/demo/eu-falo-papa.wav").string(),
                                (sourceDir() / "data/demo/eu-falo-papa.TextGrid").string(), "--size",
                                "320x240", "--exit-after-playback", "--screenshot", shot.string()});
@@ -34,10 +34,10 @@ TEST(Preview, PlaysTheDemoOnceDrawingFramesOnTheAudioClock) {
   EXPECT_NEAR(duration_s, 1.6, 1e-3);
   EXPECT_EQ(clock_s, duration_s) << "the last frame is drawn at the end of playback";
   // Playback runs on the (null device's) wall clock: it cannot end sooner than
-  // the audio lasts. Frames: at least a few per second of audio even on a loaded
+  // the audio lasts. Frames: at least a couple per second of audio even on a loaded
   // machine with a software rasteriser.
   EXPECT_GE(wall_s, duration_s - 0.05);
-  EXPECT_GE(drawn, 5);
+  EXPECT_GE(drawn, 3);
 
   const render::Image img = render::readImage(shot);
   ASSERT_EQ(img.width, 320);

@@ -61,6 +61,13 @@ class TalkingHead {
   /// InputError for a head the rig cannot use, SystemError without GL.
   TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions = {});
 
+  /// Back-face culling (render::HeadRenderer::setCullBackFaces). On for the
+  /// default head, whose surfaces are closed and wound consistently (the test
+  /// DefaultHeadCulling checks that the frames are unchanged): on llvmpipe it
+  /// skips rasterising the back of the head. Off for foreign heads, which may
+  /// have mixed winding.
+  void setCullBackFaces(bool cull) { renderer_.renderer().setCullBackFaces(cull); }
+
   /// One frame of the head in a posture (mm from rest).
   render::Image renderPosture(const visemes::Posture& posture);
 

@@ -1,0 +1,171 @@
+// Render + encode speed of a talking-head clip (issue 3, "Figures"): a 10-s
+// utterance (the demo phones repeated, fala's synthetic speech-like audio,
+// 22050 Hz mono 16-bit) rendered with the default head at 640×480, 30 fps, and
+// encoded to Matroska (FFV1 + PCM), as × real time. The same-run baseline is
+// decoding that clip (every frame to RGBA, all audio) with ClipReader. The
+// render runs in a child process, so its peak resident memory (ru_maxrss of
+// the child) is the render's alone. A per-stage breakdown (rig deform, mesh
+// upload, draw + readback, encode) follows, timed in this process.
+// Usage: render_clip_bench [output-folder] [seconds]   (default: temp folder, 10)
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "fala/compose/speech_like.h"
+#include "fala/compose/talking_head.h"
+#include "fala/core/files.h"
+#include "fala/media/clip_reader.h"
+#include "fala/motion/trajectory.h"
+#include "fala/phonetics/transcription_io.h"
+#include "fala/visemes/viseme.h"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace fala;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// The demo utterance's phones repeated back to back until `seconds`, the rest a pause.
+phonetics::Transcription longUtterance(double seconds) {
+  const phonetics::Transcription demo =
+      phonetics::readTranscription(findDataFile("demo/eu-falo-papa.TextGrid"));
+  phonetics::Transcription t;
+  t.sourceFile = "synthetic " + std::to_string(seconds) + "-s utterance";
+  double offset = 0;
+  while (offset + demo.end_s() <= seconds + 1e-9) {
+    for (phonetics::Phone p : demo.phones) {
+      p.start_s += offset, p.end_s += offset;
+      if (!t.phones.empty() && t.phones.back().isPause() && p.isPause()) {
+        t.phones.back().end_s = p.end_s;  // pauses of consecutive repeats merge
+      } else {
+        t.phones.push_back(p);
+      }
+    }
+    offset += demo.end_s();
+  }
+  if (offset < seconds - 1e-9) t.phones.push_back({phonetics::kPause, offset, seconds});
+  return t;
+}
+
+struct ChildResult {
+  double wall_s = 0, cpu_s = 0;
+  long maxRss_kB = 0;
+  int status = -1;
+};
+
+/// Renders the clip in a child process (no GL context exists in the parent yet).
+ChildResult renderInChild(const phonetics::Transcription& t, const media::AudioBuffer& audio,
+                          const fs::path& out) {
+  const auto t0 = Clock::now();
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    try {
+      compose::TalkingHead head(compose::loadHead("default"), {640, 480});
+      head.renderClip(audio, "synthetic.wav", t, visemes::VisemeModel::builtin("cdv"), out);
+      ::_exit(0);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "render failed: %s\n", e.what());
+      ::_exit(1);
+    }
+  }
+  ChildResult r;
+  struct rusage ru {};
+  ::wait4(pid, &r.status, 0, &ru);
+  r.wall_s = since(t0);
+  r.cpu_s = ru.ru_utime.tv_sec + ru.ru_stime.tv_sec + 1e-6 * (ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  r.maxRss_kB = ru.ru_maxrss;
+  return r;
+}
+
+double decodeAll(const fs::path& clip, int64_t& frames) {
+  const auto t0 = Clock::now();
+  media::ClipReader reader(clip);
+  media::VideoFrame f;
+  frames = 0;
+  while (reader.nextFrame(f)) ++frames;
+  const media::AudioBuffer a = reader.readAudio();
+  if (a.frames() == 0) std::fprintf(stderr, "no audio decoded\n");
+  return since(t0);
+}
+
+/// Per-stage times over `frames` frames of the trajectory, seconds per frame.
+void breakdown(const phonetics::Transcription& t, int frames) {
+  const auto tSetup = Clock::now();
+  compose::TalkingHead head(compose::loadHead("default"), {640, 480});
+  const double setup_s = since(tSetup);
+  const auto trajectory =
+      motion::FiducialTrajectory::build(visemes::assignVisemes(t, visemes::VisemeModel::builtin("cdv")));
+  media::VideoFormat format;
+  media::ClipWriter writer(fs::temp_directory_path() / "fala-render-clip-bench-breakdown.mkv", format,
+                           media::AudioBuffer{});
+  face::HeadMesh deformed;
+  render::Image image;
+  double deform = 0, upload = 0, draw = 0, encode = 0;
+  for (int k = 0; k < frames; ++k) {
+    auto t0 = Clock::now();
+    head.rig().deform(trajectory.at(k / 30.0), deformed);
+    deform += since(t0), t0 = Clock::now();
+    head.renderer().updateMesh(deformed);
+    upload += since(t0), t0 = Clock::now();
+    head.renderer().render(head.camera(), image);
+    draw += since(t0), t0 = Clock::now();
+    writer.writeFrame(image.rgba);
+    encode += since(t0);
+  }
+  writer.finish();
+  fs::remove(fs::temp_directory_path() / "fala-render-clip-bench-breakdown.mkv");
+  const double n = frames, total = (deform + upload + draw + encode) / n;
+  std::printf(
+      "\nbreakdown over %d frames (ms per frame), default head %zu triangles, %zu vertices; set-up %.2f s\n",
+      frames, head.rig().rest().triangleCount(), head.rig().rest().vertexCount(), setup_s);
+  std::printf("  rig deform + normals  %7.2f  (%4.1f %%)\n", 1e3 * deform / n, 100 * deform / n / total);
+  std::printf("  mesh upload           %7.2f  (%4.1f %%)\n", 1e3 * upload / n, 100 * upload / n / total);
+  std::printf("  draw + readback       %7.2f  (%4.1f %%)\n", 1e3 * draw / n, 100 * draw / n / total);
+  std::printf("  FFV1 encode           %7.2f  (%4.1f %%)\n", 1e3 * encode / n, 100 * encode / n / total);
+  std::printf("  total                 %7.2f  -> %.2f x real time at 30 fps\n", 1e3 * total,
+              1.0 / (30.0 * total));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const fs::path dir = argc > 1 ? fs::path(argv[1]) : fs::temp_directory_path();
+  const double seconds = argc > 2 ? std::atof(argv[2]) : 10.0;
+  const fs::path clip = dir / "fala-render-clip-bench.mkv";
+  double load[3] = {0, 0, 0};
+  if (::getloadavg(load, 3) < 0) load[0] = -1;
+  const phonetics::Transcription t = longUtterance(seconds);
+  const media::AudioBuffer audio = compose::speechLike(t);
+  std::printf(
+      "render_clip_bench: %.1f-s utterance (%zu phones), default head, 640x480 @ 30 fps, %ld cores, load "
+      "%.1f\n",
+      audio.duration_s(), t.phones.size(), ::sysconf(_SC_NPROCESSORS_ONLN), load[0]);
+
+  const ChildResult r = renderInChild(t, audio, clip);
+  if (!WIFEXITED(r.status) || WEXITSTATUS(r.status) != 0) return 1;
+  int64_t frames = 0;
+  const double decode_s = decodeAll(clip, frames);
+  const double video_s = audio.duration_s();
+  std::printf(
+      "render + encode (whole process: head build, rig, GL, FFV1): %6.2f s wall, %6.2f s CPU -> %5.2f x real "
+      "time\n",
+      r.wall_s, r.cpu_s, video_s / r.wall_s);
+  std::printf(
+      "baseline: decode the same clip (%lld frames + audio):     %6.2f s wall          -> %5.2f x real "
+      "time\n",
+      static_cast<long long>(frames), decode_s, video_s / decode_s);
+  std::printf("ratio render+encode / decode time: %.1f\n", r.wall_s / decode_s);
+  std::printf("peak resident memory of the render process: %.1f MB (ru_maxrss)\n", r.maxRss_kB / 1024.0);
+  std::printf("clip: %s (%.1f MB)\n", clip.c_str(), static_cast<double>(fs::file_size(clip)) / 1e6);
+  breakdown(t, 60);
+  return 0;
+}
