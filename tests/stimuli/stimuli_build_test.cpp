@@ -1,0 +1,248 @@
+// `fala stimuli build` / `verify` end to end on a small TTS protocol: 2 items ×
+// 2 SNRs × (audio-only + talking-head at 160×120). The SNR is measured here
+// from the decoded clips and the clean speech, independently of the manifest.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "fala/media/audio.h"
+#include "fala/media/clip_reader.h"
+#include "fala/phonetics/transcription_io.h"
+#include "support/test_support.h"
+
+namespace fs = std::filesystem;
+using fala::test::runFala;
+
+namespace {
+
+// Fixed speech level −32 dBFS over the logatome, lead-in 0.5 s: the test's own
+// model of the mix (docs/stimuli.md §5), used to isolate the noise.
+constexpr double kSpeechRms_dbfs = -32;
+constexpr double kLeadIn_s = 0.5;
+
+std::string smallProtocol(int items) {
+  std::string t = R"([study]
+id = "small"
+title = "stimuli build test"
+seed = 7
+
+[carrier]
+text = "Eu falo"
+transcription = "ew ˈfalʊ"
+
+[[items]]
+id = "papa"
+orthography = "PAPA"
+transcription = "ˈpapɐ"
+
+[[items]]
+id = "fifi"
+orthography = "FÍFI"
+transcription = "ˈfifɪ"
+)";
+  if (items > 2) t += "\n[[items]]\nid = \"lulu\"\northography = \"LÚLU\"\ntranscription = \"ˈlulʊ\"\n";
+  if (items > 3) t += "\n[[items]]\nid = \"sasa\"\northography = \"SASSA\"\ntranscription = \"ˈsasɐ\"\n";
+  t += R"(
+[speech]
+source = "tts"
+
+[noise]
+snrs_db = [0, -12]
+lead_in_s = 0.5
+lead_out_s = 0.5
+ramp_s = 0.05
+
+[levels]
+policy = "fixed-speech"
+speech_rms_dbfs = -32
+peak_limit_dbfs = -1
+
+[[conditions]]
+id = "audio"
+kind = "audio-only"
+still = "blank"
+
+[[conditions]]
+id = "th"
+kind = "talking-head"
+model = "cdv"
+fps = 25
+size = "160x120"
+
+[session]
+practice_items = ["papa"]
+)";
+  return t;
+}
+
+fs::path buildSmall(const std::string& label, int items = 2) {
+  const fs::path dir = fala::test::scratchDir(label);
+  fala::test::writeText(dir / "small.toml", smallProtocol(items));
+  const auto r = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", (dir / "out").string(), "--jobs", "2"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  return dir / "out";
+}
+
+double power(const std::vector<double>& x, int64_t a, int64_t b) {
+  double p = 0;
+  for (int64_t n = a; n < b; ++n) p += x[static_cast<size_t>(n)] * x[static_cast<size_t>(n)];
+  return p / static_cast<double>(b - a);
+}
+
+std::vector<std::vector<uint8_t>> allFrames(const fs::path& clip) {
+  fala::media::ClipReader reader(clip);
+  std::vector<std::vector<uint8_t>> frames;
+  fala::media::VideoFrame f;
+  while (reader.nextFrame(f)) frames.push_back(f.rgba);
+  return frames;
+}
+
+}  // namespace
+
+TEST(StimuliBuild, SnrMeasuredFromDecodedClipsAndAudioSameInEveryCondition) {
+  const fs::path out = buildSmall("stimuli-e2e");
+  for (const std::string item : {"papa", "fifi"}) {
+    const fala::media::AudioBuffer clean = fala::media::readAudio(out / "speech" / (item + ".wav"));
+    const std::vector<double> s = clean.mono();
+    const auto words = fala::phonetics::readTranscription(out / "speech" / (item + ".TextGrid")).words;
+    ASSERT_FALSE(words.empty());
+    const int fs_ = clean.sampleRate;
+    const int64_t lead = std::llround(kLeadIn_s * fs_);
+    const int64_t a = std::llround(words.back().start_s * fs_), b = std::llround(words.back().end_s * fs_);
+    // Speech gain of the fixed-speech policy; the global gain is 1 because this
+    // set's peak (about −10 dBFS) is under the −1 dBFS limit.
+    const double g = std::pow(10.0, kSpeechRms_dbfs / 20) / std::sqrt(power(s, a, b));
+    for (const std::string snr : {"0", "m12"}) {
+      const double target = snr == "0" ? 0.0 : -12.0;
+      const auto audioOnly = fala::media::ClipReader(out / (item + "_" + snr + "_audio.mkv")).readAudio();
+      fala::media::ClipReader thReader(out / (item + "_" + snr + "_th.mkv"));
+      const auto th = thReader.readAudio();
+      const auto master = fala::media::readAudio(out / "masters" / (item + "_" + snr + ".wav"));
+      EXPECT_TRUE(audioOnly.pcm == th.pcm && audioOnly.fp == th.fp) << item << " " << snr << ": audio differs between conditions";
+      EXPECT_TRUE(master.pcm == th.pcm && master.encoding == th.encoding) << item << " " << snr << ": clip audio is not its master";
+      const std::vector<double> mix = th.mono();
+      std::vector<double> noise(mix.size());
+      for (size_t n = 0; n < mix.size(); ++n) {
+        const int64_t k = static_cast<int64_t>(n) - lead;
+        noise[n] = mix[n] - (k >= 0 && k < static_cast<int64_t>(s.size()) ? g * s[static_cast<size_t>(k)] : 0.0);
+      }
+      const double speechPower = g * g * power(s, a, b);
+      const double snrDb = 10 * std::log10(speechPower / power(noise, a + lead, b + lead));
+      EXPECT_NEAR(snrDb, target, 0.05) << item << " " << snr;
+      // Video covers the audio: ceil(duration × 25) frames.
+      EXPECT_EQ(thReader.info().frameCount,
+                static_cast<int64_t>(std::ceil(static_cast<double>(th.frames()) * 25 / th.sampleRate - 1e-9)));
+    }
+    // The head is rendered once: both SNRs carry the same frames, and it moves.
+    const auto f0 = allFrames(out / (item + "_0_th.mkv")), f12 = allFrames(out / (item + "_m12_th.mkv"));
+    ASSERT_EQ(f0.size(), f12.size());
+    EXPECT_TRUE(f0 == f12) << item << ": talking-head frames differ between SNRs";
+    const size_t mid = static_cast<size_t>((static_cast<double>(a + lead) / fs_) * 25) + 2;
+    ASSERT_LT(mid, f0.size());
+    EXPECT_NE(f0.front(), f0[mid]) << item << ": the head does not move during the logatome";
+  }
+  const auto verify = runFala({"stimuli", "verify", out.string()});
+  EXPECT_EQ(verify.exitCode, 0) << verify.out;
+  EXPECT_NE(verify.out.find("8 files checked, 0 failures"), std::string::npos) << verify.out;
+}
+
+TEST(StimuliVerify, ListsATamperedAndADeletedFile) {
+  const fs::path out = buildSmall("stimuli-tamper");
+  {
+    std::fstream f(out / "papa_m12_th.mkv", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const auto size = static_cast<std::streamoff>(f.tellg());
+    f.seekg(size / 2);
+    char c = 0;
+    f.read(&c, 1);
+    c = static_cast<char>(c ^ 0x5a);
+    f.seekp(size / 2);
+    f.write(&c, 1);
+  }
+  fs::remove(out / "fifi_0_audio.mkv");
+  {  // the set's first file (papa_0_audio) now claims 0.1 dB more SNR than it has
+    std::ifstream in(out / "manifest.json");
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const size_t at = text.find("\"target_snr_db\": 0.0,");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 21, "\"target_snr_db\": 0.1,");
+    fala::test::writeText(out / "manifest.json", text);
+  }
+  const auto r = runFala({"stimuli", "verify", out.string()});
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.out.find("FAIL papa_m12_th.mkv: SHA-256 differs"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL fifi_0_audio.mkv: missing"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAIL papa_0_audio.mkv: SNR over the logatome"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("FAIL papa_0_th"), std::string::npos) << "an untouched file failed:\n" << r.out;
+  EXPECT_NE(r.out.find("3 failures"), std::string::npos) << r.out;
+}
+
+TEST(StimuliBuild, KilledBuildResumesAndRedoesOnlyWhatIsMissing) {
+  const fs::path dir = fala::test::scratchDir("stimuli-resume");
+  fala::test::writeText(dir / "small.toml", smallProtocol(4));
+  const fs::path out = dir / "out";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::freopen("/dev/null", "w", stderr);
+    ::freopen("/dev/null", "w", stdout);
+    ::execl(FALA_BINARY, FALA_BINARY, "stimuli", "build", (dir / "small.toml").c_str(), "-o", out.c_str(), "--jobs",
+            "1", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  auto clips = [&] {
+    size_t n = 0;
+    if (fs::exists(out))
+      for (const auto& e : fs::directory_iterator(out)) n += e.path().extension() == ".mkv";
+    return n;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (clips() < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the build finished before it could be killed";
+  ASSERT_FALSE(fs::exists(out / "manifest.json"));
+  const size_t before = clips();
+  ASSERT_LT(before, 16u);
+  std::map<std::string, fs::file_time_type> kept;  // complete and journaled before the rerun
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".mkv" && fs::exists(out / ".journal" / (e.path().filename().string() + ".sha256")))
+      kept[e.path().filename().string()] = fs::last_write_time(e.path());
+
+  const auto r = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(clips(), 16u);
+  for (const auto& [name, time] : kept) EXPECT_EQ(fs::last_write_time(out / name), time) << name << " was redone";
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left over: " << e.path();
+  const auto v = runFala({"stimuli", "verify", out.string()});
+  EXPECT_EQ(v.exitCode, 0) << v.out;
+}
+
+TEST(StimuliBuild, ShardsBuildDisjointPartsAndMergeIntoOneManifest) {
+  const fs::path dir = fala::test::scratchDir("stimuli-shards");
+  fala::test::writeText(dir / "small.toml", smallProtocol(2));
+  const fs::path out = dir / "out";
+  const auto one = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "1/2"});
+  ASSERT_EQ(one.exitCode, 0) << one.err;
+  EXPECT_FALSE(fs::exists(out / "manifest.json")) << "merged before shard 2 was built";
+  const auto two = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "2/2"});
+  ASSERT_EQ(two.exitCode, 0) << two.err;
+  EXPECT_NE(two.out.find("merged"), std::string::npos) << two.out;
+  const auto v = runFala({"stimuli", "verify", out.string()});
+  EXPECT_EQ(v.exitCode, 0) << v.out;
+  EXPECT_NE(v.out.find("8 files checked, 0 failures"), std::string::npos) << v.out;
+  const auto bad = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "3/2"});
+  EXPECT_EQ(bad.exitCode, 2);
+  EXPECT_NE(bad.err.find("--shard"), std::string::npos) << bad.err;
+}
