@@ -3,10 +3,10 @@
 // `fala stimuli verify <dir>`, `fala stimuli merge <dir>`.
 //
 // Builds the clean speech, the noisy audio masters of every item × SNR
-// (docs/stimuli.md), the clips of the `audio-only` and `talking-head`
-// conditions and manifest.csv / manifest.json. Resumable (a per-file journal),
-// parallel (--jobs) and splittable (--shard K/N). The `video` condition is not
-// built yet: the manifest lists it under "pending_conditions".
+// (docs/stimuli.md), the clips of the `audio-only`, `talking-head`
+// and `video` conditions and manifest.csv / manifest.json. Resumable (a
+// per-file journal), parallel (--jobs) and splittable (--shard K/N).
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -27,9 +27,11 @@
 #include "fala/core/version.h"
 #include "fala/face/default_head.h"
 #include "fala/media/clip.h"
+#include "fala/media/clip_reader.h"
 #include "fala/render/offscreen_renderer.h"
 #include "fala/stimuli/audio_set.h"
 #include "fala/stimuli/protocol.h"
+#include "fala/stimuli/recordings.h"
 #include "fala/stimuli/talking_head_frames.h"
 #include "fala/stimuli/verify.h"
 
@@ -149,9 +151,6 @@ std::string csvOf(const nlohmann::json& manifest) {
 }
 
 nlohmann::json manifestHeader(const Protocol& p, const AudioSet& set) {
-  nlohmann::json pending = nlohmann::json::array();
-  for (const Condition& c : p.conditions)
-    if (c.kind == ConditionKind::Video) pending.push_back(c.id);
   return {{"fala_version", versionString()},
           {"fala_commit", gitCommit()},
           {"protocol", p.path.filename().string()},
@@ -161,7 +160,7 @@ nlohmann::json manifestHeader(const Protocol& p, const AudioSet& set) {
           {"global_gain", set.globalGain()},
           {"set_peak_at_unit_gain", set.setPeakAtUnitGain()},
           {"peak_limit_dbfs", p.levels.peakLimit_dbfs},
-          {"pending_conditions", pending}};
+          {"pending_conditions", nlohmann::json::array()}};
 }
 
 void writeManifest(const fs::path& dir, nlohmann::json manifest) {
@@ -204,10 +203,11 @@ void removeStaleTemporaries(const fs::path& target) {
 
 // ---- Work units ------------------------------------------------------------
 // An item's "audio" unit makes its masters and audio-only clips; an item ×
-// talking-head condition unit renders the head once and writes it for every SNR.
+// talking-head (or video) condition unit renders the head (or decodes the
+// recording) once and writes it for every SNR.
 struct Unit {
   size_t item = 0;
-  std::optional<size_t> condition;  ///< talking-head condition; none = the audio unit
+  std::optional<size_t> condition;  ///< talking-head or video condition; none = the audio unit
 };
 
 std::vector<Unit> allUnits(const Protocol& p) {
@@ -215,7 +215,7 @@ std::vector<Unit> allUnits(const Protocol& p) {
   for (size_t i = 0; i < p.items.size(); ++i) {
     units.push_back({i, std::nullopt});
     for (size_t c = 0; c < p.conditions.size(); ++c)
-      if (p.conditions[c].kind == ConditionKind::TalkingHead) units.push_back({i, c});
+      if (p.conditions[c].kind != ConditionKind::AudioOnly) units.push_back({i, c});
   }
   return units;
 }
@@ -306,9 +306,38 @@ std::vector<nlohmann::json> buildAudioUnit(const BuildContext& x, size_t i) {
   return rows;
 }
 
-// The head is rendered once for the item (frames kept in memory), then each
-// SNR's clip is encoded from the same frames with that SNR's master audio.
-std::vector<nlohmann::json> buildTalkingHeadUnit(const BuildContext& x, size_t i, size_t c, HeadCache& heads) {
+// The recorded speaker's frames on the mix clock. The recording's video and
+// its WAV start at the same instant (the WAV is the video's own sound track),
+// so output frame k at k / fps shows the source frame at k / fps − lead-in:
+// floor of that time × the source's fps, holding the first frame before it
+// and the last one after the recording's end (trimmed to the mix's length).
+std::vector<std::vector<uint8_t>> recordedFrames(const Protocol& p, size_t i, const Condition& cond,
+                                                 double lead_s, media::FrameRate fps, int64_t count) {
+  const fs::path path = *recordingFiles(p, p.items[i]).video;
+  media::ClipReader reader(path);
+  const media::ClipInfo info = reader.info();
+  if (info.width != cond.width || info.height != cond.height)
+    throw InputError({path.string(), 0, "size"}, "the recording is " + std::to_string(info.width) + "x" +
+                                                     std::to_string(info.height) + ", condition \"" + cond.id +
+                                                     "\" wants " + std::to_string(cond.width) + "x" +
+                                                     std::to_string(cond.height));
+  std::vector<std::vector<uint8_t>> source;
+  for (media::VideoFrame f; reader.nextFrame(f);) source.push_back(f.rgba);
+  if (source.empty()) throw InputError({path.string(), 0, ""}, "the recording has no video frames");
+  std::vector<std::vector<uint8_t>> frames;
+  frames.reserve(static_cast<size_t>(count));
+  for (int64_t k = 0; k < count; ++k) {
+    const double tau = fps.frameTime_s(k) - lead_s;
+    const auto n = static_cast<int64_t>(std::floor(tau * info.fps.fps() + 1e-9));
+    frames.push_back(source[static_cast<size_t>(std::clamp<int64_t>(n, 0, static_cast<int64_t>(source.size()) - 1))]);
+  }
+  return frames;
+}
+
+// The pictures are made once for the item (kept in memory: the talking head
+// rendered, or the recording decoded and aligned), then each SNR's clip is
+// encoded from the same frames with that SNR's master audio.
+std::vector<nlohmann::json> buildPictureUnit(const BuildContext& x, size_t i, size_t c, HeadCache& heads) {
   const Condition& cond = x.p.conditions[c];
   media::VideoFormat format;
   format.width = cond.width;
@@ -325,8 +354,10 @@ std::vector<nlohmann::json> buildTalkingHeadUnit(const BuildContext& x, size_t i
       if (frames.empty()) {
         const CleanSpeech& s = x.set.speech()[i];
         const double lead_s = static_cast<double>(a.record.speechOffset) / a.record.sampleRate;
-        frames = renderTalkingHeadFrames(heads.get(cond), shiftedTranscription(s.transcription, lead_s),
-                                         modelOf(x.p, cond), format.fps, count);
+        frames = cond.kind == ConditionKind::Video
+                     ? recordedFrames(x.p, i, cond, lead_s, format.fps, count)
+                     : renderTalkingHeadFrames(heads.get(cond), shiftedTranscription(s.transcription, lead_s),
+                                               modelOf(x.p, cond), format.fps, count);
       }
       writeClip(x.dir / name, format, a.master,
                 [&](int64_t k) { return std::span<const uint8_t>(frames[static_cast<size_t>(k)]); });
@@ -404,7 +435,7 @@ void runBuild(const BuildOptions& o) {
     for (size_t t; (t = next++) < units.size();) {
       try {
         const Unit& u = units[t];
-        results[t] = u.condition ? buildTalkingHeadUnit(x, u.item, *u.condition, heads) : buildAudioUnit(x, u.item);
+        results[t] = u.condition ? buildPictureUnit(x, u.item, *u.condition, heads) : buildAudioUnit(x, u.item);
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!error) error = std::current_exception();
@@ -433,9 +464,6 @@ void runBuild(const BuildOptions& o) {
     if (mergeShards(dir, shard.n, true)) std::printf("all %d shards present: merged into manifest.csv/json\n", shard.n);
   }
   std::printf("%zu files (%zu work units) in %s\n", files, units.size(), dir.string().c_str());
-  for (const Condition& c : p.conditions)
-    if (c.kind == ConditionKind::Video)
-      std::printf("condition \"%s\" (video) not built: the video condition is not implemented yet\n", c.id.c_str());
 }
 
 void runVerify(const std::string& dir) {

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "fala/media/audio.h"
+#include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"
 #include "fala/phonetics/transcription_io.h"
 #include "support/test_support.h"
@@ -245,4 +247,51 @@ TEST(StimuliBuild, ShardsBuildDisjointPartsAndMergeIntoOneManifest) {
   const auto bad = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "3/2"});
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("--shard"), std::string::npos) << bad.err;
+}
+
+// The `video` condition from a generated fixture recording: the TTS speech of
+// a first build becomes the "recordings" (WAV + TextGrid), with a 160×120
+// 25 fps video whose frame n is the grey level n, so the alignment can be read
+// back from the pixels.
+TEST(StimuliBuild, VideoConditionIsTheRecordingAlignedToTheMix) {
+  const fs::path tts = buildSmall("stimuli-video-speech");
+  const fs::path dir = tts.parent_path();
+  for (const std::string item : {"papa", "fifi"}) {
+    fs::create_directories(dir / "rec");
+    fs::copy_file(tts / "speech" / (item + ".wav"), dir / "rec" / (item + ".wav"));
+    fs::copy_file(tts / "speech" / (item + ".TextGrid"), dir / "rec" / (item + ".TextGrid"));
+    fala::media::VideoFormat format;
+    format.width = 160;
+    format.height = 120;
+    format.fps = {25, 1};
+    fala::media::ClipWriter w(dir / "rec" / (item + ".mkv"), format, fala::media::readAudio(dir / "rec" / (item + ".wav")));
+    for (int64_t n = 0; n < w.framesExpected(); ++n) {
+      std::vector<uint8_t> rgba(160 * 120 * 4, static_cast<uint8_t>(n));
+      for (size_t k = 3; k < rgba.size(); k += 4) rgba[k] = 255;
+      w.writeFrame(rgba);
+    }
+    w.finish();
+  }
+  std::string protocol = smallProtocol(2);
+  protocol.replace(protocol.find("source = \"tts\""), 14, "source = \"recordings\"\n\n[speech.recordings]\nfolder = \"rec\"");
+  const std::string thKeys = "kind = \"talking-head\"\nmodel = \"cdv\"";
+  protocol.replace(protocol.find(thKeys), thKeys.size(), "kind = \"video\"");
+  fala::test::writeText(dir / "rec.toml", protocol);
+  const fs::path out = dir / "video-out";
+  const auto r = runFala({"stimuli", "build", (dir / "rec.toml").string(), "-o", out.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const auto v = runFala({"stimuli", "verify", out.string()});
+  EXPECT_EQ(v.exitCode, 0) << v.out;
+  const int sourceFrames = static_cast<int>(fala::media::ClipReader(dir / "rec" / "papa.mkv").info().frameCount);
+  const int rate = fala::media::readAudio(dir / "rec" / "papa.wav").sampleRate;
+  const double lead_s = static_cast<double>(std::llround(kLeadIn_s * rate)) / rate;
+  const auto frames = allFrames(out / "papa_m12_th.mkv");  // the condition keeps its id "th"
+  ASSERT_GT(frames.size(), static_cast<size_t>(sourceFrames));  // the mix adds lead-in and lead-out
+  for (size_t k = 0; k < frames.size(); ++k) {
+    const double tau = static_cast<double>(k) / 25 - lead_s;
+    const int expected = std::clamp(static_cast<int>(std::floor(tau * 25 + 1e-9)), 0, sourceFrames - 1);
+    ASSERT_EQ(frames[k][0], expected) << "frame " << k;
+  }
+  EXPECT_TRUE(fala::media::ClipReader(out / "papa_m12_th.mkv").readAudio().pcm ==
+              fala::media::ClipReader(out / "papa_m12_audio.mkv").readAudio().pcm);
 }
