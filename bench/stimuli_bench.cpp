@@ -57,19 +57,23 @@ int main(int argc, char** argv) {
   const fs::path out = fs::temp_directory_path() / ("fala-stimuli-bench-" + std::to_string(::getpid()));
   fs::remove_all(out);
 
-  const auto [buildRc, build_s] = timed({fala.string(), "stimuli", "build", protocol, "-o", out.string(), "--jobs", jobs});
+  const auto [buildRc, build_s] =
+      timed({fala.string(), "stimuli", "build", protocol, "-o", out.string(), "--jobs", jobs});
   if (buildRc != 0) {
     std::fprintf(stderr, "stimuli_bench: build failed (exit %d)\n", buildRc);
     return 1;
   }
   const size_t files = clipCount(out);
   const auto [verifyRc, verify_s] = timed({fala.string(), "stimuli", "verify", out.string()});
-  const auto [resumeRc, resume_s] = timed({fala.string(), "stimuli", "build", protocol, "-o", out.string(), "--jobs", jobs});
+  const auto [resumeRc, resume_s] =
+      timed({fala.string(), "stimuli", "build", protocol, "-o", out.string(), "--jobs", jobs});
   std::printf("stimuli_bench: %s, %zu clips, --jobs %s\n", protocol.c_str(), files, jobs.c_str());
   std::printf("  build                 %8.1f s  (%.3f s/file)  goal <= 120 s: %s\n", build_s, build_s / files,
               build_s <= 120 ? "met" : "NOT met");
-  std::printf("  verify (baseline)     %8.1f s  exit %d   build/verify = %.1f\n", verify_s, verifyRc, build_s / verify_s);
-  std::printf("  rebuild, all present  %8.1f s  exit %d   (resume: journal check only)\n", resume_s, resumeRc);
+  std::printf("  verify (baseline)     %8.1f s  exit %d   build/verify = %.1f\n", verify_s, verifyRc,
+              build_s / verify_s);
+  std::printf("  rebuild, all present  %8.1f s  exit %d   (resume: journal check only)\n", resume_s,
+              resumeRc);
   fs::remove_all(out);
   return verifyRc == 0 && resumeRc == 0 ? 0 : 1;
 }

@@ -13,10 +13,10 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <sstream>
-#include <mutex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -99,7 +99,9 @@ nlohmann::json rowJson(const Protocol& p, const std::string& file, size_t i, siz
           {"order", (i * p.noise.snrs_db.size() + j) * p.conditions.size() + c},
           {"item", p.items[i].id},
           {"condition", cond.id},
-          {"kind", th ? "talking-head" : cond.kind == ConditionKind::Video ? "video" : "audio-only"},
+          {"kind", th                                  ? "talking-head"
+                   : cond.kind == ConditionKind::Video ? "video"
+                                                       : "audio-only"},
           {"model", th ? nlohmann::json(cond.model) : nlohmann::json(nullptr)},
           {"head", th ? nlohmann::json(cond.head) : nlohmann::json(nullptr)},
           {"video_frames", videoFrames},
@@ -127,11 +129,26 @@ nlohmann::json rowJson(const Protocol& p, const std::string& file, size_t i, siz
 }
 
 std::string csvOf(const nlohmann::json& manifest) {
-  static const char* const kColumns[] = {
-      "file",           "item",           "condition",        "kind",           "model",
-      "head",           "target_snr_db",  "measured_snr_db",  "carrier_snr_db", "speech_rms_dbfs",
-      "noise_rms_dbfs", "peak_dbfs",      "global_gain",      "noise_seed",     "logatome_start_sample",
-      "logatome_end_sample", "logatome_start_s", "logatome_end_s", "duration_s", "sha256"};
+  static const char* const kColumns[] = {"file",
+                                         "item",
+                                         "condition",
+                                         "kind",
+                                         "model",
+                                         "head",
+                                         "target_snr_db",
+                                         "measured_snr_db",
+                                         "carrier_snr_db",
+                                         "speech_rms_dbfs",
+                                         "noise_rms_dbfs",
+                                         "peak_dbfs",
+                                         "global_gain",
+                                         "noise_seed",
+                                         "logatome_start_sample",
+                                         "logatome_end_sample",
+                                         "logatome_start_s",
+                                         "logatome_end_s",
+                                         "duration_s",
+                                         "sha256"};
   std::string out;
   for (const char* c : kColumns) out += std::string(c) + ",";
   out += "fala_version,protocol_sha256\n";
@@ -140,9 +157,12 @@ std::string csvOf(const nlohmann::json& manifest) {
   for (const nlohmann::json& r : manifest.at("files")) {
     for (const char* c : kColumns) {
       const nlohmann::json& v = r.at(c);
-      if (v.is_string()) out += v.get<std::string>();
-      else if (v.is_number_integer()) out += std::to_string(v.get<int64_t>());
-      else if (v.is_number()) out += fixed(v.get<double>(), std::string(c) == "global_gain" ? 9 : 6);
+      if (v.is_string())
+        out += v.get<std::string>();
+      else if (v.is_number_integer())
+        out += std::to_string(v.get<int64_t>());
+      else if (v.is_number())
+        out += fixed(v.get<double>(), std::string(c) == "global_gain" ? 9 : 6);
       out += ",";
     }
     out += tail;
@@ -175,7 +195,9 @@ void writeManifest(const fs::path& dir, nlohmann::json manifest) {
 // `.journal/<file>.sha256` is written (atomically) only after <file> is
 // complete under its name. A file counts as done when both exist and the
 // file's SHA-256 equals the journal's; anything else is redone.
-fs::path journalOf(const fs::path& dir, const std::string& rel) { return dir / ".journal" / (rel + ".sha256"); }
+fs::path journalOf(const fs::path& dir, const std::string& rel) {
+  return dir / ".journal" / (rel + ".sha256");
+}
 
 std::optional<std::string> doneSha(const fs::path& dir, const std::string& rel) {
   const fs::path file = dir / rel, journal = journalOf(dir, rel);
@@ -242,7 +264,8 @@ class HeadCache {
     if (it == heads_.end()) {
       compose::Head head = compose::loadHead(c.head == "default" ? "default" : c.headPath.string());
       const bool isDefault = c.head == "default";
-      auto th = std::make_unique<compose::TalkingHead>(std::move(head), compose::FrameSize{c.width, c.height});
+      auto th =
+          std::make_unique<compose::TalkingHead>(std::move(head), compose::FrameSize{c.width, c.height});
       th->setCullBackFaces(isDefault);
       it = heads_.emplace(key, std::move(th)).first;
     }
@@ -297,7 +320,8 @@ std::vector<nlohmann::json> buildAudioUnit(const BuildContext& x, size_t i) {
       const std::string name = stimulusFileName(x.p, x.p.items[i], x.p.noise.snrs_db[j], cond);
       std::optional<std::string> sha = doneSha(x.dir, name);
       if (!sha) {
-        writeClip(x.dir / name, x.stillFormat, a.master, [&](int64_t) { return std::span<const uint8_t>(x.stills[c].rgba); });
+        writeClip(x.dir / name, x.stillFormat, a.master,
+                  [&](int64_t) { return std::span<const uint8_t>(x.stills[c].rgba); });
         sha = recordDone(x.dir, name);
       }
       rows.push_back(rowJson(x.p, name, i, j, c, a.record, x.cleanSpeech(i), master, *sha, frames));
@@ -318,9 +342,9 @@ std::vector<std::vector<uint8_t>> recordedFrames(const Protocol& p, size_t i, co
   const media::ClipInfo info = reader.info();
   if (info.width != cond.width || info.height != cond.height)
     throw InputError({path.string(), 0, "size"}, "the recording is " + std::to_string(info.width) + "x" +
-                                                     std::to_string(info.height) + ", condition \"" + cond.id +
-                                                     "\" wants " + std::to_string(cond.width) + "x" +
-                                                     std::to_string(cond.height));
+                                                     std::to_string(info.height) + ", condition \"" +
+                                                     cond.id + "\" wants " + std::to_string(cond.width) +
+                                                     "x" + std::to_string(cond.height));
   std::vector<std::vector<uint8_t>> source;
   for (media::VideoFrame f; reader.nextFrame(f);) source.push_back(f.rgba);
   if (source.empty()) throw InputError({path.string(), 0, ""}, "the recording has no video frames");
@@ -329,7 +353,8 @@ std::vector<std::vector<uint8_t>> recordedFrames(const Protocol& p, size_t i, co
   for (int64_t k = 0; k < count; ++k) {
     const double tau = fps.frameTime_s(k) - lead_s;
     const auto n = static_cast<int64_t>(std::floor(tau * info.fps.fps() + 1e-9));
-    frames.push_back(source[static_cast<size_t>(std::clamp<int64_t>(n, 0, static_cast<int64_t>(source.size()) - 1))]);
+    frames.push_back(
+        source[static_cast<size_t>(std::clamp<int64_t>(n, 0, static_cast<int64_t>(source.size()) - 1))]);
   }
   return frames;
 }
@@ -379,7 +404,8 @@ bool mergeShards(const fs::path& dir, int n, bool quiet) {
   for (int k = 1; k <= n; ++k) {
     const fs::path path = shardManifest(dir, k, n);
     if (!fs::exists(path)) {
-      if (!quiet) std::printf("shard %d/%d not built yet (%s missing)\n", k, n, path.filename().string().c_str());
+      if (!quiet)
+        std::printf("shard %d/%d not built yet (%s missing)\n", k, n, path.filename().string().c_str());
       return false;
     }
     nlohmann::json shard = nlohmann::json::parse(readFile(path));
@@ -387,7 +413,8 @@ bool mergeShards(const fs::path& dir, int n, bool quiet) {
       merged = shard;
       merged["files"] = nlohmann::json::array();
     } else if (shard.at("protocol_sha256") != merged.at("protocol_sha256")) {
-      throw InputError({path.string(), 0, "protocol_sha256"}, "shard built from another protocol than shard 1");
+      throw InputError({path.string(), 0, "protocol_sha256"},
+                       "shard built from another protocol than shard 1");
     }
     for (auto& f : shard.at("files")) merged["files"].push_back(f);
   }
@@ -410,14 +437,16 @@ void runBuild(const BuildOptions& o) {
   const Shard shard = parseShard(o.shard);
   const fs::path dir = o.outDir;
   std::fprintf(stderr, "fala stimuli build: %s (%zu items x %zu SNRs x %zu conditions), shard %d/%d\n",
-               p.study.id.c_str(), p.items.size(), p.noise.snrs_db.size(), p.conditions.size(), shard.k, shard.n);
+               p.study.id.c_str(), p.items.size(), p.noise.snrs_db.size(), p.conditions.size(), shard.k,
+               shard.n);
   AudioSet set(p, prepareSpeech(p, dir / "speech"));  // recordings are checked before any output is made
   fs::create_directories(dir / "masters");
   std::fprintf(stderr, "  clean speech ready; global gain %.6f (%.2f dB), set peak at unit gain %.2f dBFS\n",
                set.globalGain(), 20 * std::log10(set.globalGain()), 20 * std::log10(set.setPeakAtUnitGain()));
   BuildContext x{p, set, dir, stillFormat(p), std::vector<render::Image>(p.conditions.size())};
   for (size_t c = 0; c < p.conditions.size(); ++c)
-    if (p.conditions[c].kind == ConditionKind::AudioOnly) x.stills[c] = stillFrame(p.conditions[c].still, x.stillFormat);
+    if (p.conditions[c].kind == ConditionKind::AudioOnly)
+      x.stills[c] = stillFrame(p.conditions[c].still, x.stillFormat);
 
   std::vector<Unit> units;  // deterministic split: unit u belongs to shard (u mod N) + 1
   const std::vector<Unit> every = allUnits(p);
@@ -435,7 +464,8 @@ void runBuild(const BuildOptions& o) {
     for (size_t t; (t = next++) < units.size();) {
       try {
         const Unit& u = units[t];
-        results[t] = u.condition ? buildPictureUnit(x, u.item, *u.condition, heads) : buildAudioUnit(x, u.item);
+        results[t] =
+            u.condition ? buildPictureUnit(x, u.item, *u.condition, heads) : buildAudioUnit(x, u.item);
       } catch (...) {
         std::lock_guard lock(mutex);
         if (!error) error = std::current_exception();
@@ -461,7 +491,8 @@ void runBuild(const BuildOptions& o) {
   } else {
     manifest["shard"] = std::to_string(shard.k) + "/" + std::to_string(shard.n);
     writeFileAtomic(shardManifest(dir, shard.k, shard.n), manifest.dump(2) + "\n");
-    if (mergeShards(dir, shard.n, true)) std::printf("all %d shards present: merged into manifest.csv/json\n", shard.n);
+    if (mergeShards(dir, shard.n, true))
+      std::printf("all %d shards present: merged into manifest.csv/json\n", shard.n);
   }
   std::printf("%zu files (%zu work units) in %s\n", files, units.size(), dir.string().c_str());
 }

@@ -19,12 +19,13 @@ phonetics::Transcription shiftedTranscription(const phonetics::Transcription& t,
 
 std::vector<std::vector<uint8_t>> renderTalkingHeadFrames(compose::TalkingHead& head,
                                                           const phonetics::Transcription& transcription,
-                                                          const visemes::VisemeModel& model, media::FrameRate fps,
-                                                          int64_t count) {
+                                                          const visemes::VisemeModel& model,
+                                                          media::FrameRate fps, int64_t count) {
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model));
   std::vector<std::vector<uint8_t>> frames;
   frames.reserve(static_cast<size_t>(count));
-  for (int64_t k = 0; k < count; ++k) frames.push_back(head.renderPosture(trajectory.at(fps.frameTime_s(k))).rgba);
+  for (int64_t k = 0; k < count; ++k)
+    frames.push_back(head.renderPosture(trajectory.at(fps.frameTime_s(k))).rgba);
   return frames;
 }
 

@@ -48,7 +48,9 @@ struct FileCheck {
   const fs::path& dir;
   double peakLimit;
   std::vector<std::string>& failures;
-  void fail(const std::string& what) const { failures.push_back(row.value("file", std::string("?")) + ": " + what); }
+  void fail(const std::string& what) const {
+    failures.push_back(row.value("file", std::string("?")) + ": " + what);
+  }
 };
 
 std::string fmt(double v) {
@@ -66,7 +68,8 @@ void checkSnr(const FileCheck& c, const std::vector<double>& mix, const std::vec
   const json& r = c.row;
   const double gain = r.at("global_gain").get<double>() * r.at("speech_gain").get<double>();
   const int64_t offset = r.at("speech_offset_samples").get<int64_t>();
-  const int64_t a = r.at("logatome_start_sample").get<int64_t>(), b = r.at("logatome_end_sample").get<int64_t>();
+  const int64_t a = r.at("logatome_start_sample").get<int64_t>(),
+                b = r.at("logatome_end_sample").get<int64_t>();
   if (a < offset || b > static_cast<int64_t>(mix.size()) || b - offset > static_cast<int64_t>(clean.size()) ||
       b <= a) {
     c.fail("logatome [" + std::to_string(a) + ", " + std::to_string(b) + ") outside the audio");
@@ -88,7 +91,8 @@ void checkPeak(const FileCheck& c, const std::vector<double>& mix) {
   double peak = 0;
   for (double x : mix) peak = std::max(peak, std::abs(x));
   if (peak > c.peakLimit)
-    c.fail("peak " + fmt(amplitudeToDb(peak)) + " dBFS above the limit " + fmt(amplitudeToDb(c.peakLimit)) + " dBFS");
+    c.fail("peak " + fmt(amplitudeToDb(peak)) + " dBFS above the limit " + fmt(amplitudeToDb(c.peakLimit)) +
+           " dBFS");
 }
 
 // Returns the decoded mono audio (empty when the file could not be decoded).

@@ -1,6 +1,7 @@
 // `fala stimuli build` / `verify` end to end on a small TTS protocol: 2 items ×
 // 2 SNRs × (audio-only + talking-head at 160×120). The SNR is measured here
 // from the decoded clips and the clean speech, independently of the manifest.
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,12 +13,11 @@
 #include <map>
 #include <thread>
 
-#include <gtest/gtest.h>
-
 #include "fala/media/audio.h"
 #include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"
 #include "fala/phonetics/transcription_io.h"
+
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
@@ -88,7 +88,8 @@ practice_items = ["papa"]
 fs::path buildSmall(const std::string& label, int items = 2) {
   const fs::path dir = fala::test::scratchDir(label);
   fala::test::writeText(dir / "small.toml", smallProtocol(items));
-  const auto r = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", (dir / "out").string(), "--jobs", "2"});
+  const auto r = runFala(
+      {"stimuli", "build", (dir / "small.toml").string(), "-o", (dir / "out").string(), "--jobs", "2"});
   EXPECT_EQ(r.exitCode, 0) << r.err;
   return dir / "out";
 }
@@ -128,20 +129,24 @@ TEST(StimuliBuild, SnrMeasuredFromDecodedClipsAndAudioSameInEveryCondition) {
       fala::media::ClipReader thReader(out / (item + "_" + snr + "_th.mkv"));
       const auto th = thReader.readAudio();
       const auto master = fala::media::readAudio(out / "masters" / (item + "_" + snr + ".wav"));
-      EXPECT_TRUE(audioOnly.pcm == th.pcm && audioOnly.fp == th.fp) << item << " " << snr << ": audio differs between conditions";
-      EXPECT_TRUE(master.pcm == th.pcm && master.encoding == th.encoding) << item << " " << snr << ": clip audio is not its master";
+      EXPECT_TRUE(audioOnly.pcm == th.pcm && audioOnly.fp == th.fp)
+          << item << " " << snr << ": audio differs between conditions";
+      EXPECT_TRUE(master.pcm == th.pcm && master.encoding == th.encoding)
+          << item << " " << snr << ": clip audio is not its master";
       const std::vector<double> mix = th.mono();
       std::vector<double> noise(mix.size());
       for (size_t n = 0; n < mix.size(); ++n) {
         const int64_t k = static_cast<int64_t>(n) - lead;
-        noise[n] = mix[n] - (k >= 0 && k < static_cast<int64_t>(s.size()) ? g * s[static_cast<size_t>(k)] : 0.0);
+        noise[n] =
+            mix[n] - (k >= 0 && k < static_cast<int64_t>(s.size()) ? g * s[static_cast<size_t>(k)] : 0.0);
       }
       const double speechPower = g * g * power(s, a, b);
       const double snrDb = 10 * std::log10(speechPower / power(noise, a + lead, b + lead));
       EXPECT_NEAR(snrDb, target, 0.05) << item << " " << snr;
       // Video covers the audio: ceil(duration × 25) frames.
-      EXPECT_EQ(thReader.info().frameCount,
-                static_cast<int64_t>(std::ceil(static_cast<double>(th.frames()) * 25 / th.sampleRate - 1e-9)));
+      EXPECT_EQ(
+          thReader.info().frameCount,
+          static_cast<int64_t>(std::ceil(static_cast<double>(th.frames()) * 25 / th.sampleRate - 1e-9)));
     }
     // The head is rendered once: both SNRs carry the same frames, and it moves.
     const auto f0 = allFrames(out / (item + "_0_th.mkv")), f12 = allFrames(out / (item + "_m12_th.mkv"));
@@ -196,8 +201,8 @@ TEST(StimuliBuild, KilledBuildResumesAndRedoesOnlyWhatIsMissing) {
   if (pid == 0) {
     ::freopen("/dev/null", "w", stderr);
     ::freopen("/dev/null", "w", stdout);
-    ::execl(FALA_BINARY, FALA_BINARY, "stimuli", "build", (dir / "small.toml").c_str(), "-o", out.c_str(), "--jobs",
-            "1", static_cast<char*>(nullptr));
+    ::execl(FALA_BINARY, FALA_BINARY, "stimuli", "build", (dir / "small.toml").c_str(), "-o", out.c_str(),
+            "--jobs", "1", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   auto clips = [&] {
@@ -218,13 +223,15 @@ TEST(StimuliBuild, KilledBuildResumesAndRedoesOnlyWhatIsMissing) {
   ASSERT_LT(before, 16u);
   std::map<std::string, fs::file_time_type> kept;  // complete and journaled before the rerun
   for (const auto& e : fs::directory_iterator(out))
-    if (e.path().extension() == ".mkv" && fs::exists(out / ".journal" / (e.path().filename().string() + ".sha256")))
+    if (e.path().extension() == ".mkv" &&
+        fs::exists(out / ".journal" / (e.path().filename().string() + ".sha256")))
       kept[e.path().filename().string()] = fs::last_write_time(e.path());
 
   const auto r = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(clips(), 16u);
-  for (const auto& [name, time] : kept) EXPECT_EQ(fs::last_write_time(out / name), time) << name << " was redone";
+  for (const auto& [name, time] : kept)
+    EXPECT_EQ(fs::last_write_time(out / name), time) << name << " was redone";
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << "left over: " << e.path();
   const auto v = runFala({"stimuli", "verify", out.string()});
@@ -235,16 +242,19 @@ TEST(StimuliBuild, ShardsBuildDisjointPartsAndMergeIntoOneManifest) {
   const fs::path dir = fala::test::scratchDir("stimuli-shards");
   fala::test::writeText(dir / "small.toml", smallProtocol(2));
   const fs::path out = dir / "out";
-  const auto one = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "1/2"});
+  const auto one =
+      runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "1/2"});
   ASSERT_EQ(one.exitCode, 0) << one.err;
   EXPECT_FALSE(fs::exists(out / "manifest.json")) << "merged before shard 2 was built";
-  const auto two = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "2/2"});
+  const auto two =
+      runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "2/2"});
   ASSERT_EQ(two.exitCode, 0) << two.err;
   EXPECT_NE(two.out.find("merged"), std::string::npos) << two.out;
   const auto v = runFala({"stimuli", "verify", out.string()});
   EXPECT_EQ(v.exitCode, 0) << v.out;
   EXPECT_NE(v.out.find("8 files checked, 0 failures"), std::string::npos) << v.out;
-  const auto bad = runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "3/2"});
+  const auto bad =
+      runFala({"stimuli", "build", (dir / "small.toml").string(), "-o", out.string(), "--shard", "3/2"});
   EXPECT_EQ(bad.exitCode, 2);
   EXPECT_NE(bad.err.find("--shard"), std::string::npos) << bad.err;
 }
@@ -264,7 +274,8 @@ TEST(StimuliBuild, VideoConditionIsTheRecordingAlignedToTheMix) {
     format.width = 160;
     format.height = 120;
     format.fps = {25, 1};
-    fala::media::ClipWriter w(dir / "rec" / (item + ".mkv"), format, fala::media::readAudio(dir / "rec" / (item + ".wav")));
+    fala::media::ClipWriter w(dir / "rec" / (item + ".mkv"), format,
+                              fala::media::readAudio(dir / "rec" / (item + ".wav")));
     for (int64_t n = 0; n < w.framesExpected(); ++n) {
       std::vector<uint8_t> rgba(160 * 120 * 4, static_cast<uint8_t>(n));
       for (size_t k = 3; k < rgba.size(); k += 4) rgba[k] = 255;
@@ -273,7 +284,8 @@ TEST(StimuliBuild, VideoConditionIsTheRecordingAlignedToTheMix) {
     w.finish();
   }
   std::string protocol = smallProtocol(2);
-  protocol.replace(protocol.find("source = \"tts\""), 14, "source = \"recordings\"\n\n[speech.recordings]\nfolder = \"rec\"");
+  protocol.replace(protocol.find("source = \"tts\""), 14,
+                   "source = \"recordings\"\n\n[speech.recordings]\nfolder = \"rec\"");
   const std::string thKeys = "kind = \"talking-head\"\nmodel = \"cdv\"";
   protocol.replace(protocol.find(thKeys), thKeys.size(), "kind = \"video\"");
   fala::test::writeText(dir / "rec.toml", protocol);
@@ -282,10 +294,11 @@ TEST(StimuliBuild, VideoConditionIsTheRecordingAlignedToTheMix) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto v = runFala({"stimuli", "verify", out.string()});
   EXPECT_EQ(v.exitCode, 0) << v.out;
-  const int sourceFrames = static_cast<int>(fala::media::ClipReader(dir / "rec" / "papa.mkv").info().frameCount);
+  const int sourceFrames =
+      static_cast<int>(fala::media::ClipReader(dir / "rec" / "papa.mkv").info().frameCount);
   const int rate = fala::media::readAudio(dir / "rec" / "papa.wav").sampleRate;
   const double lead_s = static_cast<double>(std::llround(kLeadIn_s * rate)) / rate;
-  const auto frames = allFrames(out / "papa_m12_th.mkv");  // the condition keeps its id "th"
+  const auto frames = allFrames(out / "papa_m12_th.mkv");       // the condition keeps its id "th"
   ASSERT_GT(frames.size(), static_cast<size_t>(sourceFrames));  // the mix adds lead-in and lead-out
   for (size_t k = 0; k < frames.size(); ++k) {
     const double tau = static_cast<double>(k) / 25 - lead_s;

@@ -21,7 +21,7 @@ phonetics::Transcription shiftedTranscription(const phonetics::Transcription& t,
 /// width × height × 4 bytes each (≈ 1.2 MB at 640×480).
 std::vector<std::vector<uint8_t>> renderTalkingHeadFrames(compose::TalkingHead& head,
                                                           const phonetics::Transcription& transcription,
-                                                          const visemes::VisemeModel& model, media::FrameRate fps,
-                                                          int64_t count);
+                                                          const visemes::VisemeModel& model,
+                                                          media::FrameRate fps, int64_t count);
 
 }  // namespace fala::stimuli
