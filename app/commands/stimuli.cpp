@@ -193,25 +193,37 @@ void writeManifest(const fs::path& dir, nlohmann::json manifest) {
 
 // ---- Resume: a per-file journal ------------------------------------------
 // `.journal/<file>.sha256` is written (atomically) only after <file> is
-// complete under its name. A file counts as done when both exist and the
-// file's SHA-256 equals the journal's; anything else is redone.
+// complete under its name, with what it was made from (protocol hash, fala
+// version, SHA-256 of the item's clean speech, TextGrid and recorded video).
+// A file counts as done when both exist, the file's SHA-256 equals the
+// journal's and its inputs are the current ones; anything else is redone.
 fs::path journalOf(const fs::path& dir, const std::string& rel) {
   return dir / ".journal" / (rel + ".sha256");
 }
 
-std::optional<std::string> doneSha(const fs::path& dir, const std::string& rel) {
+std::optional<std::string> doneSha(const fs::path& dir, const std::string& rel, const std::string& inputs) {
   const fs::path file = dir / rel, journal = journalOf(dir, rel);
   if (!fs::exists(file) || !fs::exists(journal)) return std::nullopt;
-  std::string recorded = readFile(journal);
+  const std::string recorded = readFile(journal);
   const std::string actual = sha256File(file);
-  return recorded == actual ? std::optional<std::string>(actual) : std::nullopt;
+  return recorded == actual + "\n" + inputs ? std::optional<std::string>(actual) : std::nullopt;
 }
 
-std::string recordDone(const fs::path& dir, const std::string& rel) {
+std::string recordDone(const fs::path& dir, const std::string& rel, const std::string& inputs) {
   const std::string sha = sha256File(dir / rel);
   fs::create_directories(journalOf(dir, rel).parent_path());
-  writeFileAtomic(journalOf(dir, rel), sha);
+  writeFileAtomic(journalOf(dir, rel), sha + "\n" + inputs);
   return sha;
+}
+
+// What every file of item i is made from (journal entries, above).
+std::string itemInputs(const Protocol& p, const CleanSpeech& s) {
+  std::string inputs = "protocol " + p.hash + "\nfala " + versionString() + "\nspeech " + sha256File(s.wav) +
+                       " " + sha256File(s.textgrid) + "\n";
+  if (p.speech.source == SpeechSource::Recordings)
+    if (const auto video = recordingFiles(p, p.items[s.itemIndex]).video)
+      inputs += "video " + sha256File(*video) + "\n";
+  return inputs;
 }
 
 // Temporaries of an interrupted writer ("<name>.tmp-<pid>-<n>", fala::AtomicOutput).
@@ -287,6 +299,7 @@ struct BuildContext {
   fs::path dir;
   media::VideoFormat stillFormat;
   std::vector<render::Image> stills;
+  std::vector<std::string> inputs;  ///< per item: itemInputs()
   std::string cleanSpeech(size_t i) const {
     return fs::proximate(fs::absolute(set.speech()[i].wav), fs::absolute(dir)).generic_string();
   }
@@ -308,21 +321,21 @@ std::vector<nlohmann::json> buildAudioUnit(const BuildContext& x, size_t i) {
   for (size_t j = 0; j < x.set.snrCount(); ++j) {
     const AudioStimulus a = x.set.render(i, j);
     const std::string master = x.masterName(i, j);
-    if (!doneSha(x.dir, master)) {
+    if (!doneSha(x.dir, master, x.inputs[i])) {
       removeStaleTemporaries(x.dir / master);
       media::writeWav(x.dir / master, a.master);
-      recordDone(x.dir, master);
+      recordDone(x.dir, master, x.inputs[i]);
     }
     const int64_t frames = media::framesCovering(a.master, x.stillFormat.fps);
     for (size_t c = 0; c < x.p.conditions.size(); ++c) {
       const Condition& cond = x.p.conditions[c];
       if (cond.kind != ConditionKind::AudioOnly) continue;
       const std::string name = stimulusFileName(x.p, x.p.items[i], x.p.noise.snrs_db[j], cond);
-      std::optional<std::string> sha = doneSha(x.dir, name);
+      std::optional<std::string> sha = doneSha(x.dir, name, x.inputs[i]);
       if (!sha) {
         writeClip(x.dir / name, x.stillFormat, a.master,
                   [&](int64_t) { return std::span<const uint8_t>(x.stills[c].rgba); });
-        sha = recordDone(x.dir, name);
+        sha = recordDone(x.dir, name, x.inputs[i]);
       }
       rows.push_back(rowJson(x.p, name, i, j, c, a.record, x.cleanSpeech(i), master, *sha, frames));
     }
@@ -374,7 +387,7 @@ std::vector<nlohmann::json> buildPictureUnit(const BuildContext& x, size_t i, si
     const AudioStimulus a = x.set.render(i, j);
     const std::string name = stimulusFileName(x.p, x.p.items[i], x.p.noise.snrs_db[j], cond);
     const int64_t count = media::framesCovering(a.master, format.fps);
-    std::optional<std::string> sha = doneSha(x.dir, name);
+    std::optional<std::string> sha = doneSha(x.dir, name, x.inputs[i]);
     if (!sha) {
       if (frames.empty()) {
         const CleanSpeech& s = x.set.speech()[i];
@@ -386,7 +399,7 @@ std::vector<nlohmann::json> buildPictureUnit(const BuildContext& x, size_t i, si
       }
       writeClip(x.dir / name, format, a.master,
                 [&](int64_t k) { return std::span<const uint8_t>(frames[static_cast<size_t>(k)]); });
-      sha = recordDone(x.dir, name);
+      sha = recordDone(x.dir, name, x.inputs[i]);
     }
     rows.push_back(rowJson(x.p, name, i, j, c, a.record, x.cleanSpeech(i), x.masterName(i, j), *sha, count));
   }
@@ -443,7 +456,8 @@ void runBuild(const BuildOptions& o) {
   fs::create_directories(dir / "masters");
   std::fprintf(stderr, "  clean speech ready; global gain %.6f (%.2f dB), set peak at unit gain %.2f dBFS\n",
                set.globalGain(), 20 * std::log10(set.globalGain()), 20 * std::log10(set.setPeakAtUnitGain()));
-  BuildContext x{p, set, dir, stillFormat(p), std::vector<render::Image>(p.conditions.size())};
+  BuildContext x{p, set, dir, stillFormat(p), std::vector<render::Image>(p.conditions.size()), {}};
+  for (const CleanSpeech& s : set.speech()) x.inputs.push_back(itemInputs(p, s));
   for (size_t c = 0; c < p.conditions.size(); ++c)
     if (p.conditions[c].kind == ConditionKind::AudioOnly)
       x.stills[c] = stillFrame(p.conditions[c].still, x.stillFormat);

@@ -13,6 +13,7 @@
 #include <map>
 #include <thread>
 
+#include "fala/core/files.h"
 #include "fala/media/audio.h"
 #include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"
@@ -307,4 +308,32 @@ TEST(StimuliBuild, VideoConditionIsTheRecordingAlignedToTheMix) {
   }
   EXPECT_TRUE(fala::media::ClipReader(out / "papa_m12_th.mkv").readAudio().pcm ==
               fala::media::ClipReader(out / "papa_m12_audio.mkv").readAudio().pcm);
+}
+
+// Files of an earlier build from another protocol are not mistaken for done:
+// the journal records what each file was made from.
+TEST(StimuliBuild, RebuildAfterAProtocolChangeRedoesTheFiles) {
+  const fs::path out = buildSmall("stimuli-changed");
+  const fs::path protocol = out.parent_path() / "small.toml";
+  const std::string before = fala::test::runFala({"stimuli", "verify", out.string()}).out;
+  ASSERT_NE(before.find("0 failures"), std::string::npos) << before;
+  std::ifstream in(out / "manifest.json");
+  const std::string oldManifest((std::istreambuf_iterator<char>(in)), {});
+  std::string text = smallProtocol(2);
+  text.replace(text.find("seed = 7"), 8, "seed = 8");
+  fala::test::writeText(protocol, text);
+  const auto r = runFala({"stimuli", "build", protocol.string(), "-o", out.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  std::ifstream in2(out / "manifest.json");
+  const std::string newManifest((std::istreambuf_iterator<char>(in2)), {});
+  // Same speech, new noise: the audio-only clip of papa at 0 dB must be another file.
+  auto shaOf = [](const std::string& manifest, const std::string& file) {
+    const size_t at = manifest.find("\"file\": \"" + file + "\"");
+    const size_t sha = manifest.find("\"sha256\": \"", at);
+    return manifest.substr(sha + 11, 64);
+  };
+  EXPECT_NE(shaOf(oldManifest, "papa_0_audio.mkv"), shaOf(newManifest, "papa_0_audio.mkv"));
+  EXPECT_EQ(fala::sha256File(out / "papa_0_audio.mkv"), shaOf(newManifest, "papa_0_audio.mkv"));
+  const auto v = runFala({"stimuli", "verify", out.string()});
+  EXPECT_EQ(v.exitCode, 0) << v.out;
 }
