@@ -9,7 +9,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <signal.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -233,6 +237,24 @@ void removeStaleTemporaries(const fs::path& target) {
   const std::string prefix = target.filename().string() + ".tmp-";
   for (const auto& e : fs::directory_iterator(target.parent_path()))
     if (e.path().filename().string().rfind(prefix, 0) == 0) fs::remove(e.path());
+}
+
+// A single (unsharded) builder owns its folder: every temporary whose writer
+// process is gone (a killed build) is removed, wherever it lies. A sharded
+// build cannot tell another host's live writer from a dead one, so it removes
+// only its own targets' temporaries (removeStaleTemporaries).
+void removeDeadWritersTemporaries(const fs::path& dir) {
+  if (!fs::exists(dir)) return;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    const size_t at = name.rfind(".tmp-");
+    if (at == std::string::npos) continue;
+    const long pid = std::strtol(name.c_str() + at + 5, nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code ec;
+      fs::remove(e.path(), ec);
+    }
+  }
 }
 
 // ---- Work units ------------------------------------------------------------
@@ -462,6 +484,7 @@ void runBuild(const BuildOptions& o) {
     if (p.conditions[c].kind == ConditionKind::AudioOnly)
       x.stills[c] = stillFrame(p.conditions[c].still, x.stillFormat);
 
+  if (shard.n == 1) removeDeadWritersTemporaries(dir);
   std::vector<Unit> units;  // deterministic split: unit u belongs to shard (u mod N) + 1
   const std::vector<Unit> every = allUnits(p);
   for (size_t u = 0; u < every.size(); ++u)
