@@ -1,4 +1,5 @@
-// ClipWriter: FFV1 (bgr0) + PCM in Matroska or QuickTime, written atomically.
+// ClipWriter: FFV1 (bgr0) + PCM in Matroska or QuickTime, written atomically;
+// the video encoded here frame by frame, or muxed from an EncodedVideo.
 #include <algorithm>
 #include <cstring>
 #include <stdexcept>
@@ -6,8 +7,11 @@
 
 #include "fala/core/files.h"
 #include "fala/media/clip.h"
+#include "fala/media/encoded_video.h"
 
+#include "encoded_video_impl.h"
 #include "ffmpeg_util.h"
+#include "ffv1_encoder.h"
 
 extern "C" {
 #include <libavutil/channel_layout.h>
@@ -18,8 +22,6 @@ namespace fala::media {
 namespace fs = std::filesystem;
 
 namespace {
-
-static_assert(AV_PIX_FMT_0RGB32 == AV_PIX_FMT_BGR0, "the RGBA shuffles assume a little-endian machine");
 
 constexpr int kAudioChunkFrames = 1024;  // PCM samples per channel per packet
 
@@ -53,16 +55,6 @@ const char* muxerFor(const fs::path& target) {
   return "matroska";
 }
 
-/// RGBA8 row → bgr0 row (bytes B, G, R, 0).
-void rgbaToBgr0(const uint8_t* src, uint8_t* dst, int width) {
-  for (int x = 0; x < width; ++x, src += 4, dst += 4) {
-    dst[0] = src[2];
-    dst[1] = src[1];
-    dst[2] = src[0];
-    dst[3] = 0;
-  }
-}
-
 }  // namespace
 
 struct ClipWriter::Impl {
@@ -70,10 +62,12 @@ struct ClipWriter::Impl {
   VideoFormat video;
   AudioBuffer audio;
   AVFormatContext* mux = nullptr;
-  ff::CodecContextPtr venc, aenc;
+  std::unique_ptr<detail::Ffv1Encoder> venc;  // frames encoded here; or
+  EncodedVideo encoded;                       // packets made elsewhere, muxed as they are
+  ff::CodecContextPtr aenc;
   AVStream* vstream = nullptr;
   AVStream* astream = nullptr;
-  ff::FramePtr vframe, aframe;
+  ff::FramePtr aframe;
   ff::PacketPtr packet = ff::allocPacket();
   int64_t framesWritten = 0;
   int64_t framesExpected = 0;
@@ -95,37 +89,39 @@ struct ClipWriter::Impl {
               "cannot create a clip container for " + target.string());
   }
 
-  void openVideo() {
-    const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_FFV1);
-    if (!codec) throw SystemError("this FFmpeg has no FFV1 encoder");
-    venc.reset(avcodec_alloc_context3(codec));
-    AVCodecContext* c = venc.get();
-    c->width = video.width;
-    c->height = video.height;
-    c->pix_fmt = AV_PIX_FMT_0RGB32;  // lossless RGB; FFV1 codes it with a reversible colour transform
-    c->time_base = AVRational{video.fps.den, video.fps.num};  // 1/fps: frame k has pts k
-    c->framerate = AVRational{video.fps.num, video.fps.den};
-    c->gop_size = 1;
-    c->level = 3;  // FFV1 version 3: slices, hence slice threads
-    c->slices = video.slices;
-    c->thread_count = video.threads;
-    c->thread_type = FF_THREAD_SLICE;
-    if (mux->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    ff::check(avcodec_open2(c, codec, nullptr), "cannot open the FFV1 encoder");
+  /// The video stream, with the codec parameters of `encoder` (a context) or `parameters`.
+  void addVideoStream(const AVCodecContext* encoder, const AVCodecParameters* parameters) {
     vstream = avformat_new_stream(mux, nullptr);
     if (!vstream) throw SystemError("FFmpeg: cannot add a video stream");
-    ff::check(avcodec_parameters_from_context(vstream->codecpar, c), "FFV1 parameters");
-    vstream->time_base = c->time_base;
-    vstream->avg_frame_rate = c->framerate;
-    vstream->r_frame_rate = c->framerate;
+    if (encoder)
+      ff::check(avcodec_parameters_from_context(vstream->codecpar, encoder), "FFV1 parameters");
+    else
+      ff::check(avcodec_parameters_copy(vstream->codecpar, parameters), "FFV1 parameters");
+    const AVRational fps{video.fps.num, video.fps.den};
+    vstream->time_base = av_inv_q(fps);
+    vstream->avg_frame_rate = fps;
+    vstream->r_frame_rate = fps;
     // The exact rational survives Matroska, whose frame duration is whole nanoseconds.
-    const std::string fps = std::to_string(video.fps.num) + "/" + std::to_string(video.fps.den);
-    av_dict_set(&vstream->metadata, "FALA_FPS", fps.c_str(), 0);
-    vframe = ff::allocFrame();
-    vframe->format = c->pix_fmt;
-    vframe->width = c->width;
-    vframe->height = c->height;
-    ff::check(av_frame_get_buffer(vframe.get(), 0), "video frame buffer");
+    const std::string text = std::to_string(video.fps.num) + "/" + std::to_string(video.fps.den);
+    av_dict_set(&vstream->metadata, "FALA_FPS", text.c_str(), 0);
+  }
+
+  void openVideo() {
+    venc = std::make_unique<detail::Ffv1Encoder>(video, (mux->oformat->flags & AVFMT_GLOBALHEADER) != 0);
+    addVideoStream(venc->context(), nullptr);
+  }
+
+  void openEncodedVideo() {
+    if (!(mux->oformat->flags & AVFMT_GLOBALHEADER))
+      throw std::invalid_argument("ClipWriter: this container cannot take an EncodedVideo");
+    addVideoStream(nullptr, encoded.impl_->parameters.get());
+  }
+
+  /// Puts one video packet (timestamps in `from`, 1/fps) into the container.
+  void writeVideoPacket(AVPacket* p, AVRational from) {
+    av_packet_rescale_ts(p, from, vstream->time_base);
+    p->stream_index = vstream->index;
+    ff::check(av_interleaved_write_frame(mux, p), "cannot write to " + out.tempPath().string());
   }
 
   void openAudio() {
@@ -148,7 +144,7 @@ struct ClipWriter::Impl {
     aframe = ff::allocFrame();
   }
 
-  /// Moves every packet the encoder has ready into the container.
+  /// Moves every packet the audio encoder has ready into the container.
   void drain(AVCodecContext* enc, AVStream* stream) {
     for (;;) {
       const int r = avcodec_receive_packet(enc, packet.get());
@@ -213,12 +209,19 @@ struct ClipWriter::Impl {
   }
 };
 
-ClipWriter::ClipWriter(const fs::path& target, const VideoFormat& video, AudioBuffer audio) {
-  if (video.width < 1 || video.height < 1) throw std::invalid_argument("clip width and height must be ≥ 1");
-  if (video.fps.num < 1 || video.fps.den < 1) throw std::invalid_argument("clip frame rate must be positive");
+namespace {
+
+void checkAudio(const AudioBuffer& audio) {
   if (audio.frames() > 0 && (audio.sampleRate <= 0 || audio.channels <= 0)) {
     throw std::invalid_argument("clip audio needs a sample rate and channels");
   }
+}
+
+}  // namespace
+
+ClipWriter::ClipWriter(const fs::path& target, const VideoFormat& video, AudioBuffer audio) {
+  detail::checkVideoFormat(video);
+  checkAudio(audio);
   impl_ = std::make_unique<Impl>(target, video, std::move(audio));
   Impl& m = *impl_;
   m.openMuxer(target);
@@ -230,11 +233,33 @@ ClipWriter::ClipWriter(const fs::path& target, const VideoFormat& video, AudioBu
   ff::check(avformat_write_header(m.mux, nullptr), "cannot write the header of " + target.string());
 }
 
+ClipWriter::ClipWriter(const fs::path& target, const EncodedVideo& video, AudioBuffer audio) {
+  checkAudio(audio);
+  if (video.frames() == 0) throw std::invalid_argument("ClipWriter: the encoded video has no frames");
+  const int64_t needed = framesCovering(audio, video.format().fps);
+  if (needed > 0 && video.frames() != needed) {
+    throw std::invalid_argument("ClipWriter: the encoded video has " + std::to_string(video.frames()) +
+                                " frames, the audio needs " + std::to_string(needed));
+  }
+  impl_ = std::make_unique<Impl>(target, video.format(), std::move(audio));
+  Impl& m = *impl_;
+  m.encoded = video;
+  m.openMuxer(target);
+  m.openEncodedVideo();
+  if (m.audio.frames() > 0) m.openAudio();
+  m.framesExpected = needed;
+  m.framesWritten = video.frames();
+  ff::check(avio_open(&m.mux->pb, m.out.tempPath().c_str(), AVIO_FLAG_WRITE),
+            "cannot create " + m.out.tempPath().string());
+  ff::check(avformat_write_header(m.mux, nullptr), "cannot write the header of " + target.string());
+}
+
 ClipWriter::~ClipWriter() = default;
 
 void ClipWriter::writeFrame(std::span<const uint8_t> rgba, RowOrder order) {
   Impl& m = *impl_;
   if (m.finished) throw std::logic_error("ClipWriter: writeFrame after finish");
+  if (!m.venc) throw std::logic_error("ClipWriter: the video was given encoded; no frame may be written");
   const int w = m.video.width, h = m.video.height;
   if (rgba.size() != static_cast<size_t>(w) * h * 4) {
     throw std::invalid_argument("ClipWriter: frame is " + std::to_string(rgba.size()) + " bytes, expected " +
@@ -245,15 +270,8 @@ void ClipWriter::writeFrame(std::span<const uint8_t> rgba, RowOrder order) {
     throw std::logic_error("ClipWriter: the audio is covered by " + std::to_string(m.framesExpected) +
                            " frames; no more may be written");
   }
-  ff::check(av_frame_make_writable(m.vframe.get()), "video frame buffer");
-  for (int y = 0; y < h; ++y) {
-    const int srcRow = order == RowOrder::TopFirst ? y : h - 1 - y;
-    rgbaToBgr0(rgba.data() + static_cast<size_t>(srcRow) * w * 4,
-               m.vframe->data[0] + y * m.vframe->linesize[0], w);
-  }
-  m.vframe->pts = m.framesWritten;  // time base 1/fps
-  ff::check(avcodec_send_frame(m.venc.get(), m.vframe.get()), "FFV1 encoding");
-  m.drain(m.venc.get(), m.vstream);
+  m.venc->encode(rgba, order, m.framesWritten,
+                 [&m](AVPacket* p) { m.writeVideoPacket(p, m.venc->timeBase()); });
   ++m.framesWritten;
   m.sendAudioUpTo(m.audioFramesBefore(m.framesWritten));  // keeps the streams interleaved
 }
@@ -266,9 +284,19 @@ void ClipWriter::finish() {
     throw std::logic_error("ClipWriter: " + std::to_string(m.framesWritten) +
                            " frames written, the audio needs " + std::to_string(m.framesExpected));
   }
+  if (!m.venc) {
+    // The same interleaving as frames written one by one: packet k, then the
+    // audio up to the start of frame k + 1.
+    const EncodedVideo::Impl& v = *m.encoded.impl_;
+    for (size_t k = 0; k < v.packets.size(); ++k) {
+      ff::check(av_packet_ref(m.packet.get(), v.packets[k].get()), "packet reference");
+      m.writeVideoPacket(m.packet.get(), v.timeBase);
+      av_packet_unref(m.packet.get());
+      m.sendAudioUpTo(m.audioFramesBefore(static_cast<int64_t>(k) + 1));
+    }
+  }
   m.sendAudioUpTo(m.audio.frames());
-  ff::check(avcodec_send_frame(m.venc.get(), nullptr), "FFV1 flush");
-  m.drain(m.venc.get(), m.vstream);
+  if (m.venc) m.venc->flush([&m](AVPacket* p) { m.writeVideoPacket(p, m.venc->timeBase()); });
   if (m.aenc) {
     ff::check(avcodec_send_frame(m.aenc.get(), nullptr), "PCM flush");
     m.drain(m.aenc.get(), m.astream);

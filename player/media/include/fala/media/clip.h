@@ -50,6 +50,8 @@ struct VideoFormat {
   int slices = 4;   ///< FFV1 level-3 slices (4, 6, 9, 12 … are valid); more slices, more parallelism
 };
 
+class EncodedVideo;  // fala/media/encoded_video.h
+
 /// Row order of the RGBA frames given to ClipWriter::writeFrame.
 enum class RowOrder {
   TopFirst,    ///< row 0 is the top of the image (image files, most APIs)
@@ -66,6 +68,13 @@ class ClipWriter {
   /// Throws std::invalid_argument for an unusable format (odd sizes are fine;
   /// width, height ≥ 1), SystemError when FFmpeg cannot create the file.
   ClipWriter(const std::filesystem::path& target, const VideoFormat& video, AudioBuffer audio);
+  /// A clip of video encoded beforehand (VideoEncoder): its packets are muxed
+  /// unchanged with the audio, interleaved as if the frames were written one
+  /// by one, so the clip is the one the first constructor would give for the
+  /// same frames. All its frames count as written: call finish() (writeFrame
+  /// throws std::logic_error). With audio, the video must have exactly
+  /// framesCovering(audio, fps) frames (std::invalid_argument otherwise).
+  ClipWriter(const std::filesystem::path& target, const EncodedVideo& video, AudioBuffer audio);
   ~ClipWriter();
   ClipWriter(const ClipWriter&) = delete;
   ClipWriter& operator=(const ClipWriter&) = delete;
