@@ -1,5 +1,8 @@
 #include "fala/stimuli/talking_head_frames.h"
 
+#include <array>
+#include <optional>
+
 #include "fala/motion/trajectory.h"
 
 namespace fala::stimuli {
@@ -17,16 +20,32 @@ phonetics::Transcription shiftedTranscription(const phonetics::Transcription& t,
   return out;
 }
 
-std::vector<std::vector<uint8_t>> renderTalkingHeadFrames(compose::TalkingHead& head,
-                                                          const phonetics::Transcription& transcription,
-                                                          const visemes::VisemeModel& model,
-                                                          media::FrameRate fps, int64_t count) {
+media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
+                                           const phonetics::Transcription& transcription,
+                                           const visemes::VisemeModel& model,
+                                           const media::VideoFormat& format, int64_t count,
+                                           StageTimes* times) {
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model));
-  std::vector<std::vector<uint8_t>> frames;
-  frames.reserve(static_cast<size_t>(count));
-  for (int64_t k = 0; k < count; ++k)
-    frames.push_back(head.renderPosture(trajectory.at(fps.frameTime_s(k))).rgba);
-  return frames;
+  media::VideoEncoder encoder(format);
+  std::optional<std::array<double, 12>> previous;  // posture of frame k − 1, exactly
+  for (int64_t k = 0; k < count; ++k) {
+    const visemes::Posture posture = trajectory.at(format.fps.frameTime_s(k));
+    const std::array<double, 12> flat = posture.flat();
+    if (previous == flat) {
+      encoder.repeatFrame();
+      continue;
+    }
+    render::Image image;
+    {
+      StageTimer timer(times, Stage::Rendering);
+      image = head.renderPosture(posture);
+    }
+    StageTimer timer(times, Stage::Encoding);
+    encoder.writeFrame(image.rgba);
+    previous = flat;
+  }
+  StageTimer timer(times, Stage::Encoding);
+  return encoder.finish();
 }
 
 }  // namespace fala::stimuli

@@ -1,13 +1,14 @@
-// The talking-head pictures of one item, rendered once and kept in memory so
-// that every SNR's clip of the item gets the same frames (docs/stimuli.md §8).
+// The talking-head pictures of one item, rendered and encoded once so that
+// every SNR's clip of the item gets the same video packets (docs/stimuli.md §8).
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "fala/compose/talking_head.h"
 #include "fala/media/clip.h"
+#include "fala/media/encoded_video.h"
 #include "fala/phonetics/phone.h"
+#include "fala/stimuli/stage_times.h"
 #include "fala/visemes/viseme.h"
 
 namespace fala::stimuli {
@@ -16,12 +17,16 @@ namespace fala::stimuli {
 /// times are on the clock of the noisy mix rather than of the clean speech.
 phonetics::Transcription shiftedTranscription(const phonetics::Transcription& t, double offset_s);
 
-/// Frames 0 … count−1 of the head speaking `transcription` (mix clock): frame k
-/// shows the trajectory's posture at k / fps seconds. RGBA8, top row first,
-/// width × height × 4 bytes each (≈ 1.2 MB at 640×480).
-std::vector<std::vector<uint8_t>> renderTalkingHeadFrames(compose::TalkingHead& head,
-                                                          const phonetics::Transcription& transcription,
-                                                          const visemes::VisemeModel& model,
-                                                          media::FrameRate fps, int64_t count);
+/// Frames 0 … count−1 of the head speaking `transcription` (mix clock), FFV1
+/// encoded: frame k shows the trajectory's posture at k / fps seconds. A frame
+/// whose posture equals the previous frame's (the rest before the speech and
+/// after it, held targets) is neither rendered nor encoded again: it reuses
+/// the previous frame's packet, the renderer being a function of the posture
+/// (test TalkingHeadVideo.DecodesToTheFramesRenderedOneByOne).
+media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
+                                           const phonetics::Transcription& transcription,
+                                           const visemes::VisemeModel& model,
+                                           const media::VideoFormat& format, int64_t count,
+                                           StageTimes* times = nullptr);
 
 }  // namespace fala::stimuli

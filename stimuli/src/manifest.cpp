@@ -1,0 +1,134 @@
+#include "fala/stimuli/manifest.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "fala/core/files.h"
+#include "fala/core/version.h"
+
+namespace fala::stimuli {
+namespace {
+using nlohmann::json;
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+json rowJson(const Protocol& p, const ManifestFile& f) {
+  const Condition& cond = p.conditions[f.condition];
+  const MixRecord& m = f.record;
+  auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  const bool th = cond.kind == ConditionKind::TalkingHead;
+  return {{"file", f.file},
+          {"order", (f.item * p.noise.snrs_db.size() + f.snr) * p.conditions.size() + f.condition},
+          {"item", p.items[f.item].id},
+          {"condition", cond.id},
+          {"kind", th                                  ? "talking-head"
+                   : cond.kind == ConditionKind::Video ? "video"
+                                                       : "audio-only"},
+          {"model", th ? json(cond.model) : json(nullptr)},
+          {"head", th ? json(cond.head) : json(nullptr)},
+          {"video_frames", f.videoFrames},
+          {"target_snr_db", m.targetSnr_db},
+          {"measured_snr_db", m.masterSnr_db},
+          {"carrier_snr_db", num(m.carrierSnr_db)},
+          {"speech_rms_dbfs", m.speechRms_dbfs},
+          {"noise_rms_dbfs", m.noiseRms_dbfs},
+          {"peak_dbfs", m.peak_dbfs},
+          {"global_gain", m.globalGain},
+          {"speech_gain", m.speechGain},
+          {"noise_amplitude", m.noiseAmplitude},
+          {"noise_seed", std::to_string(m.seed)},
+          {"sample_rate", m.sampleRate},
+          {"frames", m.frames},
+          {"speech_offset_samples", m.speechOffset},
+          {"logatome_start_sample", m.logatome.start},
+          {"logatome_end_sample", m.logatome.end},
+          {"logatome_start_s", m.logatome.start_s},
+          {"logatome_end_s", m.logatome.end_s},
+          {"duration_s", m.duration_s()},
+          {"clean_speech", f.cleanSpeech},
+          {"master", f.master},
+          {"sha256", f.sha256}};
+}
+
+}  // namespace
+
+std::string manifestJson(const Protocol& p, const AudioSet& set, std::span<const ManifestFile> files,
+                         const std::string& shard) {
+  json manifest = {{"fala_version", versionString()},
+                   {"fala_commit", gitCommit()},
+                   {"protocol", p.path.filename().string()},
+                   {"protocol_sha256", p.hash},
+                   {"study_id", p.study.id},
+                   {"study_seed", std::to_string(p.study.seed)},
+                   {"global_gain", set.globalGain()},
+                   {"set_peak_at_unit_gain", set.setPeakAtUnitGain()},
+                   {"peak_limit_dbfs", p.levels.peakLimit_dbfs},
+                   {"pending_conditions", json::array()}};
+  manifest["files"] = json::array();
+  for (const ManifestFile& f : files) manifest["files"].push_back(rowJson(p, f));
+  if (!shard.empty()) manifest["shard"] = shard;
+  return manifest.dump(2) + "\n";
+}
+
+std::string manifestCsv(const std::string& text) {
+  static const char* const kColumns[] = {"file",
+                                         "item",
+                                         "condition",
+                                         "kind",
+                                         "model",
+                                         "head",
+                                         "target_snr_db",
+                                         "measured_snr_db",
+                                         "carrier_snr_db",
+                                         "speech_rms_dbfs",
+                                         "noise_rms_dbfs",
+                                         "peak_dbfs",
+                                         "global_gain",
+                                         "noise_seed",
+                                         "logatome_start_sample",
+                                         "logatome_end_sample",
+                                         "logatome_start_s",
+                                         "logatome_end_s",
+                                         "duration_s",
+                                         "sha256"};
+  const json manifest = json::parse(text);
+  std::string out;
+  for (const char* c : kColumns) out += std::string(c) + ",";
+  out += "fala_version,protocol_sha256\n";
+  const std::string tail = manifest.at("fala_version").get<std::string>() + "," +
+                           manifest.at("protocol_sha256").get<std::string>() + "\n";
+  for (const json& r : manifest.at("files")) {
+    for (const char* c : kColumns) {
+      const json& v = r.at(c);
+      if (v.is_string())
+        out += v.get<std::string>();
+      else if (v.is_number_integer())
+        out += std::to_string(v.get<int64_t>());
+      else if (v.is_number())
+        out += fixed(v.get<double>(), std::string(c) == "global_gain" ? 9 : 6);
+      out += ",";
+    }
+    out += tail;
+  }
+  return out;
+}
+
+void writeManifest(const std::filesystem::path& dir, const std::string& text) {
+  json manifest = json::parse(text);
+  auto& files = manifest["files"];
+  std::sort(files.begin(), files.end(),
+            [](const json& a, const json& b) { return a.at("order") < b.at("order"); });
+  const std::string sorted = manifest.dump(2) + "\n";
+  writeFileAtomic(dir / "manifest.json", sorted);
+  writeFileAtomic(dir / "manifest.csv", manifestCsv(sorted));
+}
+
+}  // namespace fala::stimuli

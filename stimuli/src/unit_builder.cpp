@@ -1,0 +1,139 @@
+#include "fala/stimuli/unit_builder.h"
+
+#include <optional>
+
+#include "fala/media/encoded_video.h"
+#include "fala/stimuli/build_journal.h"
+#include "fala/stimuli/set_pictures.h"
+#include "fala/stimuli/talking_head_frames.h"
+
+namespace fala::stimuli {
+namespace fs = std::filesystem;
+
+namespace {
+
+visemes::VisemeModel modelOf(const Protocol& p, const Condition& c) {
+  if (c.model == "cdv" || c.model == "civ") return visemes::VisemeModel::builtin(c.model);
+  return visemes::VisemeModel::load(p.path.parent_path() / c.model);
+}
+
+media::VideoFormat formatOf(const Condition& c) {
+  media::VideoFormat format;
+  format.width = c.width;
+  format.height = c.height;
+  format.fps = media::FrameRate::fromDouble(c.fps);
+  return format;
+}
+
+AudioStimulus mix(const BuildContext& x, size_t i, size_t j, StageTimes* times) {
+  StageTimer timer(times, Stage::Mixing);
+  return x.set.render(i, j);
+}
+
+std::optional<std::string> done(const BuildContext& x, const std::string& name, size_t i, StageTimes* times) {
+  StageTimer timer(times, Stage::Hashing);
+  return doneSha256(x.dir, name, x.inputs[i]);
+}
+
+std::string record(const BuildContext& x, const std::string& name, size_t i, StageTimes* times) {
+  StageTimer timer(times, Stage::Hashing);
+  return recordDone(x.dir, name, x.inputs[i]);
+}
+
+void writeClip(const fs::path& path, const media::EncodedVideo& video, const media::AudioBuffer& audio,
+               StageTimes* times) {
+  StageTimer timer(times, Stage::Muxing);
+  removeStaleTemporaries(path);
+  media::ClipWriter(path, video, audio).finish();
+}
+
+}  // namespace
+
+std::string BuildContext::cleanSpeech(size_t i) const {
+  return fs::proximate(fs::absolute(set.speech()[i].wav), fs::absolute(dir)).generic_string();
+}
+
+std::string BuildContext::masterName(size_t i, size_t j) const {
+  return "masters/" + protocol.items[i].id + "_" + snrLabel(protocol.noise.snrs_db[j]) + ".wav";
+}
+
+compose::TalkingHead& HeadCache::get(const Condition& c, StageTimes* times) {
+  const std::string key = c.head + "@" + std::to_string(c.width) + "x" + std::to_string(c.height);
+  auto it = heads_.find(key);
+  if (it == heads_.end()) {
+    StageTimer timer(times, Stage::Heads);
+    const bool isDefault = c.head == "default";
+    compose::Head head = compose::loadHead(isDefault ? "default" : c.headPath.string());
+    auto th = std::make_unique<compose::TalkingHead>(std::move(head), compose::FrameSize{c.width, c.height});
+    th->setCullBackFaces(isDefault);
+    it = heads_.emplace(key, std::move(th)).first;
+  }
+  return *it->second;
+}
+
+std::vector<ManifestFile> buildAudioUnit(const BuildContext& x, size_t i, StageTimes* times) {
+  const Protocol& p = x.protocol;
+  std::vector<ManifestFile> rows;
+  std::map<std::pair<size_t, int64_t>, media::EncodedVideo> stills;  // condition × frame count
+  for (size_t j = 0; j < x.set.snrCount(); ++j) {
+    const AudioStimulus a = mix(x, i, j, times);
+    const std::string master = x.masterName(i, j);
+    if (!done(x, master, i, times)) {
+      {
+        StageTimer timer(times, Stage::Masters);
+        removeStaleTemporaries(x.dir / master);
+        media::writeWav(x.dir / master, a.master);
+      }
+      record(x, master, i, times);
+    }
+    const int64_t frames = media::framesCovering(a.master, x.stillFormat.fps);
+    for (size_t c = 0; c < p.conditions.size(); ++c) {
+      const Condition& cond = p.conditions[c];
+      if (cond.kind != ConditionKind::AudioOnly) continue;
+      const std::string name = stimulusFileName(p, p.items[i], p.noise.snrs_db[j], cond);
+      std::optional<std::string> sha = done(x, name, i, times);
+      if (!sha) {
+        auto still = stills.find({c, frames});
+        if (still == stills.end())
+          still =
+              stills.emplace(std::make_pair(c, frames), stillVideo(x.stills[c], x.stillFormat, frames, times))
+                  .first;
+        writeClip(x.dir / name, still->second, a.master, times);
+        sha = record(x, name, i, times);
+      }
+      rows.push_back({name, i, j, c, a.record, x.cleanSpeech(i), master, *sha, frames});
+    }
+  }
+  return rows;
+}
+
+std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size_t c, HeadCache& heads,
+                                           StageTimes* times) {
+  const Protocol& p = x.protocol;
+  const Condition& cond = p.conditions[c];
+  const media::VideoFormat format = formatOf(cond);
+  std::optional<media::EncodedVideo> video;
+  std::vector<ManifestFile> rows;
+  for (size_t j = 0; j < x.set.snrCount(); ++j) {
+    const AudioStimulus a = mix(x, i, j, times);
+    const std::string name = stimulusFileName(p, p.items[i], p.noise.snrs_db[j], cond);
+    const int64_t count = media::framesCovering(a.master, format.fps);
+    std::optional<std::string> sha = done(x, name, i, times);
+    if (!sha) {
+      if (!video || video->frames() != count) {
+        const double lead_s = static_cast<double>(a.record.speechOffset) / a.record.sampleRate;
+        video = cond.kind == ConditionKind::Video
+                    ? recordedVideo(p, i, cond, lead_s, format, count, times)
+                    : renderTalkingHeadVideo(heads.get(cond, times),
+                                             shiftedTranscription(x.set.speech()[i].transcription, lead_s),
+                                             modelOf(p, cond), format, count, times);
+      }
+      writeClip(x.dir / name, *video, a.master, times);
+      sha = record(x, name, i, times);
+    }
+    rows.push_back({name, i, j, c, a.record, x.cleanSpeech(i), x.masterName(i, j), *sha, count});
+  }
+  return rows;
+}
+
+}  // namespace fala::stimuli
