@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <string>
 
@@ -33,6 +34,24 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+
+/// CPU seconds of the whole process (every thread: llvmpipe rasterises on its
+/// own threads). Under a loaded machine CPU time stays near what the work costs
+/// while wall time grows with the load, so the breakdown prints both.
+double processCpu_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+/// Wall and CPU time of one stage, accumulated over frames.
+struct Stage {
+  double wall_s = 0, cpu_s = 0;
+  Clock::time_point t0;
+  double c0 = 0;
+  void start() { t0 = Clock::now(), c0 = processCpu_s(); }
+  void stop() { wall_s += since(t0), cpu_s += processCpu_s() - c0; }
+};
 
 /// The demo utterance's phones repeated back to back until `seconds`, the rest a pause.
 phonetics::Transcription longUtterance(double seconds) {
@@ -105,34 +124,42 @@ void breakdown(const phonetics::Transcription& t, int frames) {
   const auto trajectory =
       motion::FiducialTrajectory::build(visemes::assignVisemes(t, visemes::VisemeModel::builtin("cdv")));
   media::VideoFormat format;
+  format.width = head.renderer().width(), format.height = head.renderer().height();
   media::ClipWriter writer(fs::temp_directory_path() / "fala-render-clip-bench-breakdown.mkv", format,
                            media::AudioBuffer{});
   face::HeadMesh deformed;
   render::Image image;
-  double deform = 0, upload = 0, draw = 0, encode = 0;
+  Stage deform, upload, draw, encode;
   for (int k = 0; k < frames; ++k) {
-    auto t0 = Clock::now();
+    deform.start();
     head.rig().deform(trajectory.at(k / 30.0), deformed);
-    deform += since(t0), t0 = Clock::now();
+    deform.stop(), upload.start();
     head.renderer().updateMesh(deformed);
-    upload += since(t0), t0 = Clock::now();
+    upload.stop(), draw.start();
     head.renderer().render(head.camera(), image);
-    draw += since(t0), t0 = Clock::now();
+    draw.stop(), encode.start();
     writer.writeFrame(image.rgba);
-    encode += since(t0);
+    encode.stop();
   }
   writer.finish();
   fs::remove(fs::temp_directory_path() / "fala-render-clip-bench-breakdown.mkv");
-  const double n = frames, total = (deform + upload + draw + encode) / n;
+  const double n = frames;
+  const double wall = deform.wall_s + upload.wall_s + draw.wall_s + encode.wall_s;
+  const double cpu = deform.cpu_s + upload.cpu_s + draw.cpu_s + encode.cpu_s;
   std::printf(
       "\nbreakdown over %d frames (ms per frame), default head %zu triangles, %zu vertices; set-up %.2f s\n",
       frames, head.rig().rest().triangleCount(), head.rig().rest().vertexCount(), setup_s);
-  std::printf("  rig deform + normals  %7.2f  (%4.1f %%)\n", 1e3 * deform / n, 100 * deform / n / total);
-  std::printf("  mesh upload           %7.2f  (%4.1f %%)\n", 1e3 * upload / n, 100 * upload / n / total);
-  std::printf("  draw + readback       %7.2f  (%4.1f %%)\n", 1e3 * draw / n, 100 * draw / n / total);
-  std::printf("  FFV1 encode           %7.2f  (%4.1f %%)\n", 1e3 * encode / n, 100 * encode / n / total);
-  std::printf("  total                 %7.2f  -> %.2f x real time at 30 fps\n", 1e3 * total,
-              1.0 / (30.0 * total));
+  std::printf("                        wall ms          CPU ms (all threads)\n");
+  auto row = [&](const char* name, const Stage& s) {
+    std::printf("  %-20s %7.2f (%4.1f %%)  %7.2f (%4.1f %%)\n", name, 1e3 * s.wall_s / n,
+                100 * s.wall_s / wall, 1e3 * s.cpu_s / n, 100 * s.cpu_s / cpu);
+  };
+  row("rig deform + normals", deform);
+  row("mesh upload", upload);
+  row("draw + readback", draw);
+  row("FFV1 encode", encode);
+  std::printf("  %-20s %7.2f          %7.2f   -> %.2f x real time at 30 fps (wall, one thread of stages)\n",
+              "total", 1e3 * wall / n, 1e3 * cpu / n, n / (30.0 * wall));
 }
 
 }  // namespace

@@ -106,6 +106,7 @@ TEST(HeadRenderer, UpdatedPositionsMoveTheImage) {
   const Camera cam = frameBox(meshBounds(mesh), r.aspect(), 0.5f);
   const Image before = r.render(cam);
   EXPECT_EQ(r.updateMesh(mesh), 0u) << "unchanged parts are not uploaded";
+  const std::vector<glm::vec3> rest = mesh.parts[0].positions;
 
   for (glm::vec3& p : mesh.parts[0].positions) p.x += 0.5f;
   EXPECT_EQ(r.updateMesh(mesh), 1u);
@@ -120,7 +121,7 @@ TEST(HeadRenderer, UpdatedPositionsMoveTheImage) {
   EXPECT_NEAR(shift, 0.5 * pxPerUnit, 3.0);
   EXPECT_NEAR(b1->y, b0->y, 1.0);
 
-  for (glm::vec3& p : mesh.parts[0].positions) p.x -= 0.5f;
+  mesh.parts[0].positions = rest;  // exactly (x + 0.5 − 0.5 need not round back to x)
   r.updateMesh(mesh);
   EXPECT_EQ(r.render(cam).rgba, before.rgba) << "restoring the positions restores the frame";
 }

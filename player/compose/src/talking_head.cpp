@@ -79,6 +79,18 @@ render::Image TalkingHead::renderPosture(const visemes::Posture& posture) {
   return out;
 }
 
+void TalkingHead::renderFrames(const PostureAt& postureAt, int64_t count,
+                               const FramePipeline::Consumer& consumer) {
+  FramePipeline pipeline(consumer);
+  for (int64_t k = 0; k < count; ++k) {
+    rig_.deform(postureAt(k), deformed_);
+    renderer_.updateMesh(deformed_);
+    renderer_.render(camera_, image_);
+    pipeline.push(image_);
+  }
+  pipeline.finish();
+}
+
 void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string& audioName,
                              const phonetics::Transcription& transcription, const visemes::VisemeModel& model,
                              const fs::path& out, const ClipOptions& o) {
@@ -91,18 +103,17 @@ void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string&
   media::ClipWriter writer(out, format, audio);
   const int64_t frames = writer.framesExpected();
   if (o.framesDir) fs::create_directories(*o.framesDir);
-  for (int64_t k = 0; k < frames; ++k) {
-    rig_.deform(trajectory.at(o.fps.frameTime_s(k)), deformed_);
-    renderer_.updateMesh(deformed_);
-    renderer_.render(camera_, image_);
-    writer.writeFrame(image_.rgba, media::RowOrder::TopFirst);
+  // Encoding (and PNG writing) run on the pipeline's thread, overlapping the next frame's rendering.
+  auto consume = [&](int64_t k, const render::Image& image) {
+    writer.writeFrame(image.rgba, media::RowOrder::TopFirst);
     if (o.framesDir) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(k));
-      render::writePng(*o.framesDir / name, image_);
+      render::writePng(*o.framesDir / name, image);
     }
     if (o.progress) o.progress(k + 1, frames);
-  }
+  };
+  renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, consume);
   writer.finish();
 }
 

@@ -57,7 +57,7 @@ void addEye(MeshPart& part, float side) {
     c.a = 1.0f;
     return c;
   };
-  addClosedSurface(part, 48, 40, f, colour, kEyeMaterial, true);
+  addClosedSurface(part, 32, 28, f, colour, kEyeMaterial, true);
 }
 
 // ---- teeth -----------------------------------------------------------------
@@ -119,7 +119,7 @@ void addTooth(MeshPart& part, const vec3& centre, const vec3& tangent, const Too
     return centre + tangent * (0.5f * t.width * s.x * 0.94f) + vec3(0.0f, 0.5f * t.height * s.y, 0.0f) +
            labial * (thick * s.z);
   };
-  addClosedSurface(part, 20, 16, f, nullptr, kToothMaterial, true);
+  addClosedSurface(part, 10, 8, f, nullptr, kToothMaterial, true);
 }
 
 /// Gum: a tube along the arch over the crowns' necks, closed at both ends.
@@ -137,7 +137,7 @@ void addGum(MeshPart& part, const Arch& arch, float length, float neckY, float s
     return p + vec3(0.0f, neckY, 0.0f) +
            end * (6.0f * std::cos(a) * across + 4.0f * side * std::sin(a) * vec3(0, 1, 0));
   };
-  addClosedSurface(part, 16, 90, f, nullptr, kGumMaterial, true);
+  addClosedSurface(part, 8, 48, f, nullptr, kGumMaterial, true);
 }
 
 }  // namespace
@@ -195,7 +195,7 @@ MeshPart buildTongue() {
     if (s.y > 0.0f) p.y -= 1.2f * std::exp(-(p.x / 3.5f) * (p.x / 3.5f)) * s.y;
     return centre + p;
   };
-  addClosedSurface(part, 40, 32, f, nullptr, kTongueMaterial, true);
+  addClosedSurface(part, 20, 16, f, nullptr, kTongueMaterial, true);
   recomputeNormals(part);
   return part;
 }
@@ -207,7 +207,7 @@ MeshPart buildMouthCavity() {
   const vec3 centre{0.0f, -9.0f, -40.0f};
   const vec3 radii{25.0f, 23.0f, 31.0f};
   auto f = [=](float u, float v) { return centre + radii * superShape(sphereY(u, v), 0.55f); };
-  addClosedSurface(box, 48, 40, f, nullptr, kCavityMaterial, false);
+  addClosedSurface(box, 24, 20, f, nullptr, kCavityMaterial, false);
 
   MeshPart part;
   part.name = "mouth_cavity";
@@ -269,7 +269,7 @@ void addEar(MeshPart& part, float side) {
     return vec3(side * (rootX + kHalfThick + out), kEarCentreY + leanUp, kEarCentreZ + fz);
   };
   auto colour = [](float, float) { return srgb(222, 168, 142); };
-  addClosedSurface(part, 40, 32, f, colour, kSkinMaterial, true);
+  addClosedSurface(part, 20, 16, f, colour, kSkinMaterial, true);
 }
 
 }  // namespace

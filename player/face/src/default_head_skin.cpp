@@ -87,7 +87,7 @@ struct Grid {
 
 Grid makeGrid(float cornerT, float cleftPhi0) {
   Grid g;
-  constexpr int kMouthCols = 44, kBackCols = 180;
+  constexpr int kMouthCols = 44, kBackCols = 96;
   // Columns: uniform across the mouth, then round the back, dense at the face
   // sides (s − a·sin(2πs)/2π has slope 1 − a at the ends and 1 + a at the back).
   std::vector<float> cols;
@@ -120,9 +120,9 @@ Grid makeGrid(float cornerT, float cleftPhi0) {
   constexpr float kPhiMax = 2.75f;  // ≈ 157°: below the throat all round
   auto density = [cleftPhi0](float phi) {
     const float m = (phi - cleftPhi0) / 0.10f, f = (phi - 1.45f) / 0.6f;
-    return 1.0f + 2.5f * std::exp(-m * m) + 1.2f * std::exp(-f * f);
+    return 1.0f + 4.0f * std::exp(-m * m) + 1.2f * std::exp(-f * f);
   };
-  constexpr int kRows = 150;
+  constexpr int kRows = 104;
   const std::vector<float> whole = densityMap(0.0f, kPhiMax, kRows, density);
   const int above = static_cast<int>(std::lower_bound(whole.begin(), whole.end(), cleftPhi0) - whole.begin());
   std::vector<float> upper = densityMap(0.0f, cleftPhi0, above, density);

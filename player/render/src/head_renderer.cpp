@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <string_view>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -31,9 +32,14 @@ float shininessFromRoughness(float roughness) {
   return std::clamp(2.0f / (alpha * alpha) - 2.0f, 2.0f, 512.0f);
 }
 
-GLuint compile(GLenum type, const char* source) {
+/// Compiles `source`, with `define` inserted after its first (#version) line.
+GLuint compile(GLenum type, std::string_view source, std::string_view define = {}) {
+  const size_t eol = source.find('\n') + 1;
+  const std::string text =
+      std::string(source.substr(0, eol)) + std::string(define) + std::string(source.substr(eol));
+  const char* c = text.c_str();
   GLuint shader = glCreateShader(type);
-  glShaderSource(shader, 1, &source, nullptr);
+  glShaderSource(shader, 1, &c, nullptr);
   glCompileShader(shader);
   GLint ok = GL_FALSE;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -46,9 +52,10 @@ GLuint compile(GLenum type, const char* source) {
   return shader;
 }
 
-GLuint linkProgram() {
+GLuint linkProgram(bool textured) {
   GLuint vs = compile(GL_VERTEX_SHADER, detail::kHeadVertexShader);
-  GLuint fs = compile(GL_FRAGMENT_SHADER, detail::kHeadFragmentShader);
+  GLuint fs =
+      compile(GL_FRAGMENT_SHADER, detail::kHeadFragmentShader, textured ? detail::kTexturedDefine : "");
   GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -151,16 +158,35 @@ struct HeadRenderer::Gpu {
     std::vector<float> uploaded;  // what dynamicVbo holds, to skip unchanged parts
   };
   struct Uniforms {
-    GLint viewProjection, eye, baseColor, hasTexture, texture, specular, shininess;
+    GLint viewProjection, eye, baseColor, texture, specular, shininess;
     GLint keyDirection, keyColor, fillDirection, fillColor, skyAmbient, groundAmbient;
   };
+  struct Program {
+    GLuint id = 0;
+    Uniforms u{};
+  };
 
-  GLuint program = 0;
-  Uniforms u{};
+  Program programs[2];  // [0] untextured materials, [1] textured
+  GLuint program = 0;   // programs[0].id: nonzero while the GL objects are ours
   std::vector<Part> parts;
   std::vector<GLuint> textures;
   std::vector<face::Material> materials;
   std::vector<float> staging;
+
+  /// The uniforms that are the same for every material of a frame.
+  static void setFrameUniforms(const Program& p, const Lighting& l, const glm::mat4& viewProjection,
+                               const glm::vec3& eye) {
+    glUseProgram(p.id);
+    glUniformMatrix4fv(p.u.viewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
+    glUniform3fv(p.u.eye, 1, glm::value_ptr(eye));
+    glUniform3fv(p.u.keyDirection, 1, glm::value_ptr(glm::normalize(l.key.direction)));
+    glUniform3fv(p.u.keyColor, 1, glm::value_ptr(l.key.color));
+    glUniform3fv(p.u.fillDirection, 1, glm::value_ptr(glm::normalize(l.fill.direction)));
+    glUniform3fv(p.u.fillColor, 1, glm::value_ptr(l.fill.color));
+    glUniform3fv(p.u.skyAmbient, 1, glm::value_ptr(l.skyAmbient));
+    glUniform3fv(p.u.groundAmbient, 1, glm::value_ptr(l.groundAmbient));
+    glUniform1i(p.u.texture, 0);
+  }
 
   void releaseMesh() {
     for (Part& p : parts) {
@@ -189,19 +215,22 @@ Lighting studioLighting() {
 }
 
 HeadRenderer::HeadRenderer(Lighting lighting) : lighting_(lighting), gpu_(std::make_unique<Gpu>()) {
-  gpu_->program = linkProgram();
-  auto loc = [this](const char* name) { return glGetUniformLocation(gpu_->program, name); };
-  gpu_->u = {loc("uViewProjection"), loc("uEye"),           loc("uBaseColor"), loc("uHasTexture"),
-             loc("uTexture"),        loc("uSpecular"),      loc("uShininess"), loc("uKeyDirection"),
-             loc("uKeyColor"),       loc("uFillDirection"), loc("uFillColor"), loc("uSkyAmbient"),
-             loc("uGroundAmbient")};
+  for (int textured = 0; textured < 2; ++textured) {
+    Gpu::Program& p = gpu_->programs[textured];
+    p.id = linkProgram(textured == 1);
+    auto loc = [&p](const char* name) { return glGetUniformLocation(p.id, name); };
+    p.u = {loc("uViewProjection"), loc("uEye"),       loc("uBaseColor"),    loc("uTexture"),
+           loc("uSpecular"),       loc("uShininess"), loc("uKeyDirection"), loc("uKeyColor"),
+           loc("uFillDirection"),  loc("uFillColor"), loc("uSkyAmbient"),   loc("uGroundAmbient")};
+  }
+  gpu_->program = gpu_->programs[0].id;
   detail::checkGl("creating the head renderer");
 }
 
 HeadRenderer::~HeadRenderer() {
   if (gpu_->program == 0) return;  // forgotten: the context took its objects with it
   gpu_->releaseMesh();
-  glDeleteProgram(gpu_->program);
+  for (const Gpu::Program& p : gpu_->programs) glDeleteProgram(p.id);
 }
 
 void HeadRenderer::forgetGlObjects() {
@@ -331,36 +360,30 @@ void HeadRenderer::draw(const Camera& camera, int width, int height) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (gpu_->parts.empty()) return;
 
-  const Gpu::Uniforms& u = gpu_->u;
-  glUseProgram(gpu_->program);
   const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
   const glm::mat4 viewProjection = camera.projection(aspect) * camera.view();
-  glUniformMatrix4fv(u.viewProjection, 1, GL_FALSE, glm::value_ptr(viewProjection));
-  glUniform3fv(u.eye, 1, glm::value_ptr(camera.eye()));
-  const glm::vec3 keyDir = glm::normalize(lighting_.key.direction);
-  const glm::vec3 fillDir = glm::normalize(lighting_.fill.direction);
-  glUniform3fv(u.keyDirection, 1, glm::value_ptr(keyDir));
-  glUniform3fv(u.keyColor, 1, glm::value_ptr(lighting_.key.color));
-  glUniform3fv(u.fillDirection, 1, glm::value_ptr(fillDir));
-  glUniform3fv(u.fillColor, 1, glm::value_ptr(lighting_.fill.color));
-  glUniform3fv(u.skyAmbient, 1, glm::value_ptr(lighting_.skyAmbient));
-  glUniform3fv(u.groundAmbient, 1, glm::value_ptr(lighting_.groundAmbient));
-  glUniform1i(u.texture, 0);
+  for (const Gpu::Program& p : gpu_->programs)
+    Gpu::setFrameUniforms(p, lighting_, viewProjection, camera.eye());
   glActiveTexture(GL_TEXTURE0);
   // Generic values for parts without uv or colour arrays (context state, not VAO state).
   glVertexAttrib2f(kUvAttr, 0.0f, 0.0f);
   glVertexAttrib4f(kColorAttr, 1.0f, 1.0f, 1.0f, 1.0f);
 
   int bound = -1;  // material whose uniforms are set: skip redundant state changes
+  const Gpu::Program* current = nullptr;
   for (const Gpu::Part& part : gpu_->parts) {
     glBindVertexArray(part.vao);
     for (const DrawRange& range : part.ranges) {
+      const face::Material& m = gpu_->materials[range.material];
+      const Gpu::Program& p = gpu_->programs[m.texture >= 0 ? 1 : 0];
+      if (&p != current) {
+        glUseProgram(p.id);
+        current = &p, bound = -1;
+      }
       if (range.material != bound) {
-        const face::Material& m = gpu_->materials[range.material];
-        glUniform4fv(u.baseColor, 1, glm::value_ptr(m.baseColor));
-        glUniform1f(u.specular, m.specular);
-        glUniform1f(u.shininess, shininessFromRoughness(m.roughness));
-        glUniform1i(u.hasTexture, m.texture >= 0 ? 1 : 0);
+        glUniform4fv(p.u.baseColor, 1, glm::value_ptr(m.baseColor));
+        glUniform1f(p.u.specular, m.specular);
+        glUniform1f(p.u.shininess, shininessFromRoughness(m.roughness));
         if (m.texture >= 0) glBindTexture(GL_TEXTURE_2D, gpu_->textures[m.texture]);
         bound = range.material;
       }

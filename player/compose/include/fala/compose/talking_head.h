@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "fala/compose/frame_pipeline.h"
 #include "fala/face/face_rig.h"
 #include "fala/face/mesh.h"
 #include "fala/media/audio.h"
@@ -70,6 +71,14 @@ class TalkingHead {
 
   /// One frame of the head in a posture (mm from rest).
   render::Image renderPosture(const visemes::Posture& posture);
+
+  /// The posture of frame k (mm from rest).
+  using PostureAt = std::function<visemes::Posture(int64_t k)>;
+
+  /// Renders frames 0 … count − 1 in the postures `postureAt` gives and hands
+  /// each to `consumer` on a second thread (FramePipeline), in order, while the
+  /// next one renders. Rethrows the consumer's exceptions here.
+  void renderFrames(const PostureAt& postureAt, int64_t count, const FramePipeline::Consumer& consumer);
 
   /// Renders and encodes a clip: frame k at k / fps shows the trajectory's
   /// posture at that instant of the audio clock; the audio is copied
