@@ -59,8 +59,12 @@ InformationTransfer featureTransfer(const std::vector<std::pair<std::string, std
 
 }  // namespace
 
-ConfusionAnalysis analyseConfusions(const Design& d) {
+ConfusionAnalysis analyseConfusions(const Design& d, const std::map<std::string, std::string>& phones) {
   ConfusionAnalysis out;
+  auto ipa = [&](const std::string& name) -> const std::string& {
+    const auto it = phones.find(name);
+    return it == phones.end() ? name : it->second;
+  };
   const std::vector<std::string> labels = responseLabels(d);
   std::map<std::string, size_t> column;
   for (size_t j = 0; j < labels.size(); ++j) column[labels[j]] = j;
@@ -69,29 +73,36 @@ ConfusionAnalysis analyseConfusions(const Design& d) {
     cellPairs[static_cast<size_t>(d.cellIndex(d.condition[t], d.snr[t]))].emplace_back(
         d.items[static_cast<size_t>(d.item[t])],
         d.response[t].empty() ? std::string(kNoneResponse) : d.response[t]);
+  // Features are read from the phones; matrices and accuracy keep the names.
+  std::vector<std::vector<std::pair<std::string, std::string>>> cellPhones(cellPairs.size());
+  for (size_t k = 0; k < cellPairs.size(); ++k)
+    for (const auto& [st, r] : cellPairs[k]) cellPhones[k].emplace_back(ipa(st), ipa(r));
   for (size_t c = 0; c < d.conditions.size(); ++c)
     for (size_t s = 0; s < d.snrs_db.size(); ++s) {
       const auto& pairs = cellPairs[c * d.snrs_db.size() + s];
+      const auto& phonePairs = cellPhones[c * d.snrs_db.size() + s];
       if (pairs.empty()) continue;
       ConfusionMatrix m{d.conditions[c], d.snrs_db[s], d.items, labels,
                         std::vector<std::vector<int>>(d.items.size(), std::vector<int>(labels.size(), 0))};
       ConfusionAnalysis::Accuracy acc{d.conditions[c], d.snrs_db[s], static_cast<int>(pairs.size())};
-      for (const auto& [st, r] : pairs) {
+      for (size_t k = 0; k < pairs.size(); ++k) {
+        const auto& [st, r] = pairs[k];
+        const auto& [sp, rp] = phonePairs[k];
         const size_t row =
             static_cast<size_t>(std::lower_bound(d.items.begin(), d.items.end(), st) - d.items.begin());
         m.counts[row][column[r]] += 1;
         acc.item += st == r;
-        acc.viseme += featureValue(st, "viseme") == featureValue(r, "viseme") &&
-                      featureValue(st, "vowel") == featureValue(r, "vowel");
-        acc.consonant += featureValue(st, "consonant") == featureValue(r, "consonant");
-        acc.vowel += featureValue(st, "vowel") == featureValue(r, "vowel");
+        acc.viseme += featureValue(sp, "viseme") == featureValue(rp, "viseme") &&
+                      featureValue(sp, "vowel") == featureValue(rp, "vowel");
+        acc.consonant += featureValue(sp, "consonant") == featureValue(rp, "consonant");
+        acc.vowel += featureValue(sp, "vowel") == featureValue(rp, "vowel");
         acc.none += r == kNoneResponse;
       }
       for (double* v : {&acc.item, &acc.viseme, &acc.consonant, &acc.vowel, &acc.none}) *v /= acc.n;
       out.accuracy.push_back(acc);
       out.matrices.push_back(std::move(m));
       for (const char* f : kFeatures) {
-        InformationTransfer it = featureTransfer(pairs, f);
+        InformationTransfer it = featureTransfer(phonePairs, f);
         it.condition = d.conditions[c];
         it.snr_db = d.snrs_db[s];
         out.transfer.push_back(it);

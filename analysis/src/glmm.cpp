@@ -118,13 +118,28 @@ class LaplaceDeviance {
   }
 
   // Newton steps on the penalised deviance with step halving; returns its minimum.
+  // Close to the minimum (Newton step below kNear) steps are taken whole: there
+  // the decrease (~ step²) is below the rounding of the sum over trials, so
+  // comparing objectives would stop PIRLS early, and the log-determinant term,
+  // first order in û, would then put ~1e-9 of noise into the deviance — enough
+  // to spoil the finite-difference Hessian (δ = 1e-4) of deriv12.
   double pirls() {
+    constexpr double kNear = 1e-4, kConverged = 1e-12;
     double obj = penalised(u_);
     mu_.swap(trialMu_);
     VectorXd g, trial;
     for (int iter = 0; iter < 200; ++iter) {
       buildSystem(u_, &g);
       const VectorXd delta = Eigen::LLT<MatrixXd>(H_).solve(g);
+      const double size = delta.lpNorm<Eigen::Infinity>();
+      if (size < kConverged) break;
+      if (size < kNear) {
+        trial = u_ + delta;
+        obj = penalised(trial);
+        u_.swap(trial);
+        mu_.swap(trialMu_);
+        continue;
+      }
       double step = 1.0, next = obj;
       for (int halving = 0; halving < 30; ++halving, step /= 2) {
         trial = u_ + step * delta;

@@ -29,8 +29,10 @@ const std::vector<ConsonantFeatures>& consonantFeatures() {
 std::string featureValue(const std::string& name, const std::string& feature) {
   if (name == "none") return "none";
   if (feature == "item") return name;
+  // Only a C V C V logatome in IPA (the same consonant twice) is read: an
+  // orthographic id such as "lhalha" or "xaxa" must not pass for [l…] or [x…].
   const auto cps = text::decodeUtf8(name);
-  if (!cps || cps->size() < 2) return "other";
+  if (!cps || cps->size() != 4 || (*cps)[0] != (*cps)[2]) return "other";
   const std::string c = text::encodeUtf8(cps->substr(0, 1));
   if (feature == "vowel") return text::encodeUtf8(cps->substr(1, 1));
   for (const auto& f : consonantFeatures()) {

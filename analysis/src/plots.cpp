@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "fala/analysis/logatomes.h"
 #include "fala/analysis/report.h"
 #include "fala/core/error.h"
 #include "fala/core/files.h"
@@ -126,7 +127,7 @@ Chart fig14(const Analysis& a) {
             s.hi.push_back(r.wilson.hi);
     c.series.push_back(s);
   }
-  c.hline = {100.0 / 28.0};  // chance with 27 logatomes + "none"
+  c.hline = {100.0 * a.options.chance.value_or(kChance28)};  // chance: 1/28 with 27 logatomes + "none"
   return c;
 }
 
@@ -186,29 +187,31 @@ PlotFile renderHeatmap(const ConfusionMatrix& m, const fs::path& dir) {
     }
   std::vector<const PLFLT*> rows;
   for (auto& col : z) rows.push_back(col.data());
-  AtomicOutput file(dir / (std::string(name) + ".png"));
-  {
-    auto pls = openStream("pngcairo", file.tempPath(), 760, 720);
-    const PLFLT pos[2] = {0, 1}, r[2] = {1, 0.05}, g[2] = {1, 0.2}, b[2] = {1, 0.5};
-    pls->scmap1l(true, 2, pos, r, g, b, nullptr);
-    pls->adv(0);
-    pls->vpor(0.14, 0.95, 0.14, 0.92);
-    pls->wind(0, nx, 0, ny);
-    pls->image(rows.data(), nx, ny, 0, nx, 0, ny, 0, zmax, 0, nx, 0, ny);
-    pls->col0(1);
-    pls->box("bc", 0, 0, "bc", 0, 0);
-    pls->schr(0, 0.55);
-    for (int j = 0; j < nx; ++j)
-      pls->mtex("bv", 0.5, (j + 0.5) / nx, 1.0, m.responses[static_cast<size_t>(j)].c_str());
-    for (int i = 0; i < ny; ++i)
-      pls->mtex("lv", 0.5, (ny - 1 - i + 0.5) / ny, 1.0, m.stimuli[static_cast<size_t>(i)].c_str());
-    pls->schr(0, 0.9);
-    pls->mtex("t", 1.5, 0.5, 0.5, out.title.c_str());
-    pls->mtex("b", 5.0, 0.5, 0.5, "response");
-    pls->mtex("l", 6.0, 0.5, 0.5, "presented");
+  for (const auto& [device, ext] : {std::pair{"pngcairo", ".png"}, std::pair{"svgcairo", ".svg"}}) {
+    AtomicOutput file(dir / (std::string(name) + ext));
+    {
+      auto pls = openStream(device, file.tempPath(), 760, 720);
+      const PLFLT pos[2] = {0, 1}, r[2] = {1, 0.05}, g[2] = {1, 0.2}, b[2] = {1, 0.5};
+      pls->scmap1l(true, 2, pos, r, g, b, nullptr);
+      pls->adv(0);
+      pls->vpor(0.14, 0.95, 0.14, 0.92);
+      pls->wind(0, nx, 0, ny);
+      pls->image(rows.data(), nx, ny, 0, nx, 0, ny, 0, zmax, 0, nx, 0, ny);
+      pls->col0(1);
+      pls->box("bc", 0, 0, "bc", 0, 0);
+      pls->schr(0, 0.55);
+      for (int j = 0; j < nx; ++j)
+        pls->mtex("bv", 0.5, (j + 0.5) / nx, 1.0, m.responses[static_cast<size_t>(j)].c_str());
+      for (int i = 0; i < ny; ++i)
+        pls->mtex("lv", 0.5, (ny - 1 - i + 0.5) / ny, 1.0, m.stimuli[static_cast<size_t>(i)].c_str());
+      pls->schr(0, 0.9);
+      pls->mtex("t", 1.5, 0.5, 0.5, out.title.c_str());
+      pls->mtex("b", 5.0, 0.5, 0.5, "response");
+      pls->mtex("l", 6.0, 0.5, 0.5, "presented");
+    }  // the stream's destructor finishes the file
+    file.commit();
+    out.files.push_back(file.target());
   }
-  file.commit();
-  out.files.push_back(file.target());
   return out;
 }
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 
+#include "fala/analysis/random.h"
 #include "fala/analysis/tables.h"
 
 namespace fala::analysis {
@@ -121,14 +121,13 @@ namespace {
 // Parametric bootstrap: binomial counts from the fitted ψ, refitted from the MLE.
 void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed,
                std::vector<double>& thresholds) {
-  std::mt19937_64 rng(seed);
+  SplitMix64 rng(seed);
   Problem prob{nullptr, fit.guess_fixed, o.chance};
   const Bounds b = bounds(fit.data, fit.guess_fixed, o);
   std::vector<double> slopes;
   std::vector<PsychometricPoint> sim = fit.data;
   for (int r = 0; r < o.bootstrap_resamples; ++r) {
-    for (auto& d : sim)
-      d.correct = std::binomial_distribution<int>(d.n, psychometric(fit.params, d.snr_db))(rng);
+    for (auto& d : sim) d.correct = binomial(rng, d.n, psychometric(fit.params, d.snr_db));
     prob.data = &sim;
     std::vector<double> x = {fit.params.threshold_db, fit.params.slope_per_db, fit.params.lapse};
     if (!fit.guess_fixed) x.push_back(fit.params.guess);
@@ -157,13 +156,16 @@ std::vector<PsychometricFit> fitPsychometrics(const Design& d, const Psychometri
       if (n.n > 0) pts.push_back({d.snrs_db[s], n.correct, n.n});
     }
     if (pts.size() < 2) continue;
-    PsychometricFit fit = fitPsychometric(pts, c == 0, o);
+    const bool fixed = o.fixed_guess ? std::find(o.fixed_guess->begin(), o.fixed_guess->end(),
+                                                 d.conditions[c]) != o.fixed_guess->end()
+                                     : c == 0;
+    PsychometricFit fit = fitPsychometric(pts, fixed, o);
     fit.condition = d.conditions[c];
     thresholds.emplace_back();
     bootstrap(fit, o, o.seed + 1000003 * (c + 1), thresholds.back());
     fits.push_back(std::move(fit));
   }
-  if (fits.empty() || fits.front().condition != d.conditions.front()) return fits;
+  if (!o.benefits || fits.empty() || fits.front().condition != d.conditions.front()) return fits;
   for (size_t k = 1; k < fits.size(); ++k) {
     fits[k].benefit_db = fits[0].params.threshold_db - fits[k].params.threshold_db;
     std::vector<double> diff;

@@ -7,11 +7,15 @@
 #include <nlohmann/json.hpp>
 
 #include "fala/analysis/csv.h"
+#include "fala/analysis/logatomes.h"
 #include "fala/analysis/plots.h"
+#include "fala/core/error.h"
 #include "fala/core/files.h"
+#include "fala/core/text.h"
 #include "fala/core/version.h"
 
 #include "report_html.h"
+#include "report_readme.h"
 
 namespace fala::analysis {
 
@@ -44,18 +48,22 @@ std::string percentCorrectCsv(const Tables& t) {
 }
 
 std::string perSubjectCsv(const Tables& t) {
-  std::string out = csvLine({"subject", "condition", "snr_db", "n", "correct", "percent", "rau"});
+  std::string out =
+      csvLine({"subject", "condition", "snr_db", "n", "correct", "percent", "wilson_lo", "wilson_hi", "rau"});
   for (const auto& r : t.per_subject)
     out += csvLine({r.subject, r.condition, num(r.snr_db), std::to_string(r.count.n),
-                    std::to_string(r.count.correct), num(r.percent), num(r.rau)});
+                    std::to_string(r.count.correct), num(r.percent), num(r.wilson.lo), num(r.wilson.hi),
+                    num(r.rau)});
   return out;
 }
 
 std::string perItemCsv(const Tables& t) {
-  std::string out = csvLine({"item", "condition", "snr_db", "n", "correct", "percent"});
+  std::string out = csvLine({"item", "condition", "snr_db", "n", "correct", "percent", "wilson_lo",
+                             "wilson_hi", "boot_lo", "boot_hi", "rau"});
   for (const auto& r : t.per_item)
     out += csvLine({r.item, r.condition, num(r.snr_db), std::to_string(r.count.n),
-                    std::to_string(r.count.correct), num(r.percent)});
+                    std::to_string(r.count.correct), num(r.percent), num(r.wilson.lo), num(r.wilson.hi),
+                    num(r.bootstrap.lo), num(r.bootstrap.hi), num(r.rau)});
   return out;
 }
 
@@ -281,37 +289,131 @@ json confusionsJson(const ConfusionAnalysis& c) {
 
 }  // namespace
 
+namespace {
+
+std::vector<std::string> conditionsOf(const TrialSet& set) {
+  std::vector<std::string> v;
+  for (const Trial& t : set.trials) v.push_back(t.condition);
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+std::vector<std::string> protocolConditions(const AnalysisOptions& o, const char* kind) {
+  std::vector<std::string> out;
+  if (o.protocol)
+    for (const auto& [id, k] : o.protocol->conditions)
+      if (k == kind) out.push_back(id);
+  return out;
+}
+
+// Fills in the reference, the real video and chance; says how the reference was chosen.
+void resolveOptions(const TrialSet& trials, Analysis& a) {
+  AnalysisOptions& o = a.options;
+  const std::vector<std::string> conds = conditionsOf(trials);
+  const std::vector<std::string> audio = protocolConditions(o, "audio-only");
+  if (!o.reference.empty()) {
+    a.reference_from = "--reference";
+  } else if (!audio.empty()) {
+    o.reference = audio.front();
+    a.reference_from = "the audio-only condition of the protocol " + o.protocol->source;
+    if (audio.size() > 1)
+      a.reference_from += " (the first of " + std::to_string(audio.size()) + " audio-only conditions)";
+  } else {
+    o.reference = conds.front();
+    a.reference_from = o.protocol
+                           ? "the first condition in byte order (the protocol has no audio-only condition)"
+                           : "the first condition in byte order (no --reference and no protocol)";
+  }
+  if (o.real_video.empty()) {
+    const std::vector<std::string> video = protocolConditions(o, "video");
+    o.real_video = video.empty() ? "AV" : video.front();
+  }
+  if (!o.chance) o.chance = o.protocol && o.protocol->items > 0 ? 1.0 / (o.protocol->items + 1) : kChance28;
+  if (std::find(conds.begin(), conds.end(), o.reference) == conds.end()) {
+    a.reference_present = false;
+    std::string msg = "reference condition \"" + o.reference + "\" (" + a.reference_from +
+                      ") is not in the data (conditions: " + text::join(conds, ", ") + ")";
+    const auto close = text::closeMatches(o.reference, conds);
+    if (!close.empty()) msg += "; did you mean \"" + close.front() + "\"?";
+    a.skipped.push_back(msg +
+                        ". Skipped: gains, paired tests and the psychometric benefit; the GLMM's "
+                        "baseline is \"" +
+                        conds.front() + "\" instead");
+  }
+}
+
+// Items whose consonant is not in the feature table get "other" in the feature rows.
+void noteUnknownFeatures(Analysis& a) {
+  std::vector<std::string> unknown;
+  for (const std::string& item : a.design.items) {
+    const auto it = a.options.protocol ? a.options.protocol->item_phones.find(item)
+                                       : std::map<std::string, std::string>::const_iterator{};
+    const bool mapped = a.options.protocol && it != a.options.protocol->item_phones.end();
+    if (featureValue(mapped ? it->second : item, "place") == "other") unknown.push_back(item);
+  }
+  if (!unknown.empty())
+    a.skipped.push_back(
+        "phonetic features unknown for " + std::to_string(unknown.size()) + " item(s) (" +
+        text::join(unknown, ", ") +
+        "): not the paper's C V C V logatomes in IPA (C in p t k f s ʃ l ʎ ʁ), and no protocol "
+        "gives their phones; they count as \"other\" in the feature rows of the information "
+        "transfer and the viseme accuracy");
+}
+
+}  // namespace
+
 Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options) {
   Analysis a;
   a.source = trials.source;
+  a.format = trials.format;
+  a.study = trials.study;
   a.options = options;
-  a.design = buildDesign(trials, options.reference);
+  if (trials.trials.empty())
+    throw InputError(
+        {trials.source},
+        "no trials: expected at least one answered trial (subject,condition,snr_db,item,correct)");
+  resolveOptions(trials, a);
+  const AnalysisOptions& o = a.options;
+  a.design = buildDesign(trials, a.reference_present ? o.reference : std::string());
   TableOptions to;
-  to.bootstrap_resamples = options.bootstrap_resamples;
-  to.seed = options.seed;
-  to.real_video = options.real_video;
+  to.bootstrap_resamples = o.bootstrap_resamples;
+  to.seed = o.seed;
+  to.real_video = o.real_video;
+  to.gains = a.reference_present;
   a.tables = computeTables(a.design, to);
   for (const auto& n : a.tables.notes) a.skipped.push_back(n);
-  if (options.tables_only) {
+  if (o.tables_only) {
     a.skipped.push_back("significance tests, GLMM, psychometric fits, confusions: tables-only run");
     return a;
   }
-  a.paired = runPairedTests(a.design);
-  for (const auto& n : a.paired.notes) a.skipped.push_back(n);
-  if (options.glmm) runGlmmStage(a);
+  if (a.reference_present) {
+    a.paired = runPairedTests(a.design);
+    for (const auto& n : a.paired.notes) a.skipped.push_back(n);
+  }
+  if (o.glmm) runGlmmStage(a);
   PsychometricOptions po;
-  po.bootstrap_resamples = options.bootstrap_resamples;
-  po.seed = options.seed;
+  po.bootstrap_resamples = o.bootstrap_resamples;
+  po.seed = o.seed;
+  po.chance = *o.chance;
+  po.benefits = a.reference_present;
+  // γ is fixed for audio-only conditions: the protocol's, else the reference.
+  std::vector<std::string> fixed = protocolConditions(o, "audio-only");
+  if (!o.protocol && a.reference_present) fixed.push_back(o.reference);
+  po.fixed_guess = fixed;
   a.psychometric = fitPsychometrics(a.design, po);
   if (a.psychometric.size() < a.design.conditions.size())
     a.skipped.push_back("psychometric fit skipped for conditions with fewer than 2 SNRs");
   const bool responses = std::none_of(a.design.response.begin(), a.design.response.end(),
                                       [](const std::string& r) { return r.empty(); });
-  if (responses)
-    a.confusions = analyseConfusions(a.design);
-  else
+  if (responses) {
+    a.confusions = analyseConfusions(
+        a.design, o.protocol ? o.protocol->item_phones : std::map<std::string, std::string>{});
+    noteUnknownFeatures(a);
+  } else {
     a.skipped.push_back(
         "confusions skipped: the input has no response for every trial (column \"response\")");
+  }
   return a;
 }
 
@@ -320,7 +422,21 @@ std::string resultsJson(const Analysis& a) {
   json j;
   j["fala_version"] = versionLine();
   j["source"] = a.source;
-  j["reference"] = d.conditions.front();
+  json input = {{"format", a.format}, {"study", nullptr}, {"protocol", nullptr}};
+  if (a.study)
+    input["study"] = {{"schema_version", a.study->schema_version}, {"study_id", a.study->study_id},
+                      {"protocol_hash", a.study->protocol_hash},   {"manifest_hash", a.study->manifest_hash},
+                      {"created_utc", a.study->created_utc},       {"fala_version", a.study->fala_version}};
+  if (a.options.protocol)
+    input["protocol"] = {{"file", a.options.protocol->source},
+                         {"sha256", a.options.protocol->hash},
+                         {"matches_study_database", a.options.protocol->verified}};
+  j["input"] = input;
+  j["reference"] = a.reference_present ? json(d.conditions.front()) : json(nullptr);
+  j["reference_requested"] = a.options.reference;
+  j["reference_from"] = a.reference_from;
+  j["baseline"] = d.conditions.front();
+  j["chance"] = a.options.chance ? json(*a.options.chance) : json(nullptr);
   j["conditions"] = d.conditions;
   j["snrs_db"] = d.snrs_db;
   j["subjects"] = d.subjects.size();
@@ -358,6 +474,7 @@ void writeReport(const Analysis& a, const std::filesystem::path& dir) {
     const std::vector<PlotFile> plots = writePlots(a, dir);
     writeFileAtomic(dir / "index.html", reportHtml(a, plots));
   }
+  writeFileAtomic(dir / "README.md", reportReadme());
   writeFileAtomic(dir / "results.json", resultsJson(a));
 }
 

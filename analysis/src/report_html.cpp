@@ -139,7 +139,9 @@ std::string reportHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
   h += "<h1>Results</h1>\n<p>" + std::to_string(d.subjects.size()) + " subjects, " +
        std::to_string(d.items.size()) + " items, " + std::to_string(d.conditions.size()) + " conditions, " +
        std::to_string(d.snrs_db.size()) + " SNRs: " + std::to_string(d.trials()) + " trials from " +
-       esc(a.source) + ". Reference condition: " + esc(d.conditions.front()) +
+       esc(a.source) + ". Reference condition: " +
+       (a.reference_present ? esc(d.conditions.front()) + " (" + esc(a.reference_from) + ")"
+                            : "absent (\"" + esc(a.options.reference) + "\" is not in the data)") +
        ". Bootstrap: " + std::to_string(a.options.bootstrap_resamples) + " subject-cluster resamples, seed " +
        std::to_string(a.options.seed) + ". " + esc(versionLine()) + ".</p>\n";
   h += "<h2>Intelligibility against SNR</h2>\n";

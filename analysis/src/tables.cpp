@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <random>
 
 #include <boost/math/distributions/normal.hpp>
+
+#include "fala/analysis/random.h"
 
 namespace fala::analysis {
 
@@ -37,26 +38,30 @@ double quantileType7(const std::vector<double>& sorted, double p) {
   return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
 }
 
-std::vector<std::vector<double>> bootstrapCellPercents(const Design& d, int resamples, uint64_t seed) {
-  const auto counts = d.subjectCellCounts();
-  const size_t cells = static_cast<size_t>(d.cells());
+std::vector<std::vector<double>> bootstrapPercents(const std::vector<std::vector<Count>>& counts,
+                                                   int resamples, uint64_t seed) {
   const size_t subjects = counts.size();
-  std::vector<std::vector<double>> out(cells);
+  const size_t units = subjects ? counts.front().size() : 0;
+  std::vector<std::vector<double>> out(units);
+  if (subjects == 0) return out;
   for (auto& v : out) v.reserve(static_cast<size_t>(std::max(resamples, 0)));
-  std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<size_t> pick(0, subjects - 1);
-  std::vector<Count> sum(cells);
+  SplitMix64 rng(seed);
+  std::vector<Count> sum(units);
   for (int b = 0; b < resamples; ++b) {
     std::fill(sum.begin(), sum.end(), Count{});
     for (size_t k = 0; k < subjects; ++k) {
-      const auto& row = counts[pick(rng)];
-      for (size_t c = 0; c < cells; ++c) sum[c].correct += row[c].correct, sum[c].n += row[c].n;
+      const auto& row = counts[rng.below(subjects)];
+      for (size_t c = 0; c < units; ++c) sum[c].correct += row[c].correct, sum[c].n += row[c].n;
     }
-    for (size_t c = 0; c < cells; ++c)
+    for (size_t c = 0; c < units; ++c)
       if (sum[c].n > 0) out[c].push_back(100.0 * sum[c].correct / sum[c].n);
   }
   for (auto& v : out) std::sort(v.begin(), v.end());
   return out;
+}
+
+std::vector<std::vector<double>> bootstrapCellPercents(const Design& d, int resamples, uint64_t seed) {
+  return bootstrapPercents(d.subjectCellCounts(), resamples, seed);
 }
 
 namespace {
@@ -122,27 +127,44 @@ Tables computeTables(const Design& d, const TableOptions& o) {
       }
       t.percent_correct.push_back(r);
     }
+  auto wilsonPercent = [&](const Count& n) {
+    const Interval w = wilsonInterval(n.correct, n.n, o.level);
+    return Interval{100.0 * w.lo, 100.0 * w.hi};
+  };
   for (size_t subj = 0; subj < perSubject.size(); ++subj)
     for (size_t c = 0; c < d.conditions.size(); ++c)
       for (size_t s = 0; s < nsnr; ++s) {
         const Count n = perSubject[subj][c * nsnr + s];
         if (n.n == 0) continue;
         t.per_subject.push_back({d.subjects[subj], d.conditions[c], d.snrs_db[s], n, 100.0 * n.proportion(),
-                                 rau(n.correct, n.n)});
+                                 rau(n.correct, n.n), wilsonPercent(n)});
       }
-  std::vector<Count> items(d.items.size() * d.cells());
+  // counts[subject][item × cell], resampled with the cells' seed: the same subjects in resample b.
+  const size_t units = d.items.size() * static_cast<size_t>(d.cells());
+  std::vector<std::vector<Count>> itemCounts(d.subjects.size(), std::vector<Count>(units));
   for (size_t i = 0; i < d.trials(); ++i) {
-    Count& n = items[static_cast<size_t>(d.item[i]) * d.cells() + d.cellIndex(d.condition[i], d.snr[i])];
+    Count& n = itemCounts[static_cast<size_t>(d.subject[i])]
+                         [static_cast<size_t>(d.item[i]) * d.cells() + d.cellIndex(d.condition[i], d.snr[i])];
     n.correct += d.correct[i], n.n += 1;
   }
+  const auto itemBoot = bootstrapPercents(itemCounts, o.bootstrap_resamples, o.seed);
   for (size_t it = 0; it < d.items.size(); ++it)
     for (size_t c = 0; c < d.conditions.size(); ++c)
       for (size_t s = 0; s < nsnr; ++s) {
-        const Count n = items[it * d.cells() + c * nsnr + s];
-        if (n.n > 0)
-          t.per_item.push_back({d.items[it], d.conditions[c], d.snrs_db[s], n, 100.0 * n.proportion()});
+        const size_t k = it * d.cells() + c * nsnr + s;
+        Count n;
+        for (const auto& subj : itemCounts) n.correct += subj[k].correct, n.n += subj[k].n;
+        if (n.n == 0) continue;
+        t.per_item.push_back({d.items[it],
+                              d.conditions[c],
+                              d.snrs_db[s],
+                              n,
+                              100.0 * n.proportion(),
+                              rau(n.correct, n.n),
+                              wilsonPercent(n),
+                              {quantileType7(itemBoot[k], tail), quantileType7(itemBoot[k], 1.0 - tail)}});
       }
-  addGains(d, t.percent_correct, o, t);
+  if (o.gains) addGains(d, t.percent_correct, o, t);
   return t;
 }
 

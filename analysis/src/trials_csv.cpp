@@ -97,6 +97,7 @@ TrialSet parseTrialsCsv(std::string_view textIn, const std::string& file) {
   for (const auto& f : header.fields) names.emplace_back(text::trim(f));
   TrialSet set;
   set.source = file;
+  set.format = "csv";
   set.trials.reserve(records.size() - 1);
   bool allResponses = cols.response >= 0;
   for (size_t r = 1; r < records.size(); ++r) {
@@ -108,12 +109,20 @@ TrialSet parseTrialsCsv(std::string_view textIn, const std::string& file) {
 }
 
 TrialSet readTrials(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError({path.string()}, "no such file: expected a study database or a trials CSV");
+  if (isSqliteFile(path)) return readStudyDatabase(path);
   std::string ext = path.extension().string();
   for (char& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (ext == ".csv" || ext == ".txt") return parseTrialsCsv(readFile(path), path.string());
-  throw InputError({path.string()},
-                   "unsupported trials file type \"" + ext +
-                       "\" (expected a .csv export with subject,condition,snr_db,item,correct)");
+  if (ext == ".db" || ext == ".sqlite" || ext == ".sqlite3")
+    throw InputError({path.string()},
+                     "not an SQLite database: expected a fala study database "
+                     "(fala session run/simulate --db) or a trials CSV");
+  throw InputError({path.string()}, "unsupported trials file type \"" + ext +
+                                        "\" (expected a fala study database or a .csv export with "
+                                        "subject,condition,snr_db,item,correct)");
 }
 
 std::string trialsToCsv(const TrialSet& set) {

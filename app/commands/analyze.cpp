@@ -1,29 +1,89 @@
-// `fala analyze <trials.csv> -o <report-dir> [--reference <condition>]`:
+// `fala analyze <study.db | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]`:
 // the statistics of an intelligibility study (see docs/analysis.md).
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "fala/analysis/report.h"
 #include "fala/analysis/trials.h"
+#include "fala/core/error.h"
+#include "fala/core/files.h"
+#include "fala/stimuli/protocol.h"
 
 #include "commands/registry.h"
 
 namespace fala::cli {
 namespace {
+namespace fs = std::filesystem;
 
 struct AnalyzeOptions {
   std::string input;
   std::string outDir;
+  std::string protocol;
   analysis::AnalysisOptions analysis;
 };
 
-void runAnalyze(const AnalyzeOptions& o) {
+const char* kindName(stimuli::ConditionKind k) {
+  switch (k) {
+    case stimuli::ConditionKind::AudioOnly:
+      return "audio-only";
+    case stimuli::ConditionKind::Video:
+      return "video";
+    case stimuli::ConditionKind::TalkingHead:
+      return "talking-head";
+  }
+  return "audio-only";
+}
+
+// The study's protocol: --protocol, else the protocol.toml beside a study
+// database (the stimulus folder, where `fala session` keeps study.db by
+// default). The database records only the protocol's sha256, so a protocol is
+// used for a database only when its hash matches.
+std::optional<analysis::ProtocolInfo> findProtocol(const AnalyzeOptions& o,
+                                                   const analysis::TrialSet& trials) {
+  const bool named = !o.protocol.empty();
+  fs::path path = o.protocol;
+  if (!named) {
+    if (!trials.study) return std::nullopt;
+    path = fs::path(o.input).parent_path() / "protocol.toml";
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) return std::nullopt;
+  }
+  const std::string hash = sha256File(path);
+  const bool verified = trials.study && trials.study->protocol_hash == hash;
+  if (trials.study && !verified) {
+    const std::string why = "its sha256 " + hash.substr(0, 12) +
+                            "… is not the study database's protocol_hash " +
+                            trials.study->protocol_hash.substr(0, 12) + "…";
+    if (named) throw InputError({path.string()}, "not the protocol of " + o.input + ": " + why);
+    std::fprintf(stderr, "fala analyze: note: %s ignored: %s\n", path.string().c_str(), why.c_str());
+    return std::nullopt;
+  }
+  const stimuli::Protocol p = stimuli::loadProtocol(path);
+  analysis::ProtocolInfo info;
+  info.source = path.string();
+  info.hash = p.hash;
+  info.verified = verified;
+  for (const stimuli::Condition& c : p.conditions) info.conditions.emplace_back(c.id, kindName(c.kind));
+  for (const stimuli::Item& item : p.items) {
+    std::string phones;
+    for (const std::string& ph : item.transcription.phoneSequence()) phones += ph;
+    info.item_phones[item.id] = phones;
+  }
+  info.items = static_cast<int>(p.items.size());
+  return info;
+}
+
+void runAnalyze(AnalyzeOptions o) {
   const analysis::TrialSet trials = analysis::readTrials(o.input);
+  o.analysis.protocol = findProtocol(o, trials);
   const analysis::Analysis result = analysis::runAnalysis(trials, o.analysis);
   analysis::writeReport(result, o.outDir);
-  std::printf("fala analyze: %zu trials, %zu subjects, reference %s; report in %s\n", result.design.trials(),
-              result.design.subjects.size(), result.design.conditions.front().c_str(), o.outDir.c_str());
+  std::printf("fala analyze: %zu trials, %zu subjects, reference %s (%s); report in %s\n",
+              result.design.trials(), result.design.subjects.size(),
+              result.reference_present ? result.options.reference.c_str() : "absent",
+              result.reference_from.c_str(), o.outDir.c_str());
   for (const auto& s : result.skipped) std::fprintf(stderr, "fala analyze: note: %s\n", s.c_str());
 }
 
@@ -31,13 +91,20 @@ void setup(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd =
       app.add_subcommand("analyze", "Analyse an intelligibility study: tables, tests, GLMM, report");
-  cmd->add_option("trials", o->input, "Trials CSV (subject,condition,snr_db,item,correct[,response,…])")
+  cmd->add_option("input", o->input,
+                  "Study database (fala session … --db) or trials CSV "
+                  "(subject,condition,snr_db,item,correct[,response,…])")
       ->required();
   cmd->add_option("-o,--out", o->outDir, "Report folder")->required();
-  cmd->add_option("--reference", o->analysis.reference,
-                  "Reference condition (default: the first condition in byte order)");
-  cmd->add_option("--real-video", o->analysis.real_video, "Real-video condition for the share of its gain")
-      ->capture_default_str();
+  cmd->add_option(
+      "--reference", o->analysis.reference,
+      "Reference condition (default: the protocol's audio-only condition, else the first in byte order)");
+  cmd->add_option(
+      "--protocol", o->protocol,
+      "The study's protocol (default for a database: protocol.toml beside it, if its hash matches)");
+  cmd->add_option(
+      "--real-video", o->analysis.real_video,
+      "Real-video condition for the share of its gain (default: the protocol's video condition, else AV)");
   cmd->add_option("--bootstrap", o->analysis.bootstrap_resamples, "Bootstrap resamples")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));

@@ -39,16 +39,31 @@ TEST(AnalysisCli, BadRowNamesLineAndColumnAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "report" / "results.json"));
 }
 
-TEST(AnalysisCli, MissingReferenceIsAnInputError) {
+TEST(AnalysisCli, MissingReferenceIsNamedAndTheRestIsReported) {
   SimulationModel m;
   m.subjects = 2;
   m.items = 3;
   const fs::path dir = fala::test::scratchDir("analyze-cli-ref");
   fala::test::writeText(dir / "trials.csv", trialsToCsv(simulateTrials(m)));
-  const auto r = fala::test::runFala(
-      {"analyze", (dir / "trials.csv").string(), "-o", (dir / "report").string(), "--reference", "audio"});
+  const auto r =
+      fala::test::runFala({"analyze", (dir / "trials.csv").string(), "-o", (dir / "report").string(),
+                           "--reference", "audio", "--bootstrap", "20"});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("reference condition \"audio\" (--reference) is not in the data"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("reference absent"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(dir / "report" / "results.json"));
+  EXPECT_TRUE(fs::exists(dir / "report" / "fig14_percent_correct.png"));
+}
+
+TEST(AnalysisCli, EmptyCsvIsAnInputError) {
+  const fs::path dir = fala::test::scratchDir("analyze-cli-empty");
+  fala::test::writeText(dir / "trials.csv", "subject,condition,snr_db,item,correct\n");
+  const auto r =
+      fala::test::runFala({"analyze", (dir / "trials.csv").string(), "-o", (dir / "report").string()});
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("reference condition \"audio\" is not in the data"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("trials.csv: no trials"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "report" / "results.json"));
 }
 
 }  // namespace

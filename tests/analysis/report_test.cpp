@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
 
 #include <nlohmann/json.hpp>
 
@@ -98,12 +99,94 @@ TEST(AnalysisReport, OnlyTheReferenceConditionStillGivesTables) {
   EXPECT_TRUE(anyContains(a.skipped, "only the reference condition"));
 }
 
-TEST(AnalysisReport, EmptyDataAndAbsentReferenceAreInputErrors) {
-  EXPECT_THROW(runAnalysis(parseTrialsCsv("subject,condition,snr_db,item,correct\n", "e.csv"), quick()),
-               InputError);
+TEST(AnalysisReport, EmptyDataIsAnInputErrorNamingTheFile) {
+  try {
+    runAnalysis(parseTrialsCsv("subject,condition,snr_db,item,correct\n", "e.csv"), quick());
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("e.csv: no trials", 0), 0u) << e.what();
+  }
+}
+
+TEST(AnalysisReport, AbsentReferenceSkipsItsComparisonsAndTheRestRuns) {
   AnalysisOptions o = quick();
-  o.reference = "audio";
-  EXPECT_THROW(runAnalysis(simulateTrials(smallModel(7)), o), InputError);
+  o.reference = "AO";
+  const Analysis a = runAnalysis(simulateTrials(smallModel(7)), o);
+  EXPECT_FALSE(a.reference_present);
+  EXPECT_TRUE(anyContains(a.skipped,
+                          "reference condition \"AO\" (--reference) is not in the data "
+                          "(conditions: A, AV, TH); did you mean \"A\"?"))
+      << (a.skipped.empty() ? "" : a.skipped.front());
+  // What needs no reference still runs: tables, the GLMM (baseline A), fits, confusions.
+  EXPECT_EQ(a.tables.percent_correct.size(), 15u);
+  EXPECT_FALSE(a.tables.per_subject.empty());
+  EXPECT_TRUE(a.tables.gains.empty());
+  EXPECT_TRUE(a.paired.entries.empty());
+  ASSERT_TRUE(a.glmm.has_value());
+  EXPECT_EQ(a.glmm->linear.fixed_effects[1].term, "conditionAV");
+  ASSERT_EQ(a.psychometric.size(), 3u);
+  for (const auto& f : a.psychometric) {
+    EXPECT_FALSE(f.guess_fixed) << f.condition;  // nothing says which condition is audio only
+    EXPECT_FALSE(f.benefit_db) << f.condition;
+  }
+  EXPECT_TRUE(a.confusions.has_value());
+  const auto j = nlohmann::json::parse(resultsJson(a));
+  EXPECT_TRUE(j["reference"].is_null());
+  EXPECT_EQ(j["reference_requested"], "AO");
+  EXPECT_EQ(j["baseline"], "A");
+}
+
+TEST(AnalysisReport, ReadmeDocumentsEveryResultsJsonKey) {
+  const Analysis a = runAnalysis(simulateTrials(smallModel(8)), quick());
+  const fs::path dir = fala::test::scratchDir("report-readme") / "out";
+  writeReport(a, dir);
+  const std::string readme = readFile(dir / "README.md");
+  std::vector<std::string> missing;
+  // Every object key anywhere in results.json appears in the README as `key` (or inside a `…` list).
+  std::function<void(const nlohmann::json&)> walk = [&](const nlohmann::json& v) {
+    if (v.is_object()) {
+      for (const auto& [key, value] : v.items()) {
+        const bool quoted = readme.find("`" + key + "`") != std::string::npos ||
+                            readme.find("`" + key + "[]`") != std::string::npos ||
+                            readme.find("`" + key + ",") != std::string::npos ||
+                            readme.find(" " + key + ",") != std::string::npos ||
+                            readme.find(" " + key + "`") != std::string::npos ||
+                            readme.find("{`" + key) != std::string::npos;
+        if (!quoted) missing.push_back(key);
+        walk(value);
+      }
+    } else if (v.is_array()) {
+      for (const auto& e : v) walk(e);
+    }
+  };
+  walk(nlohmann::json::parse(readFile(dir / "results.json")));
+  std::sort(missing.begin(), missing.end());
+  missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+  EXPECT_TRUE(missing.empty()) << "undocumented keys: " << ::testing::PrintToString(missing);
+  // Every file the report wrote is listed.
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    std::string name = entry.path().filename().string();
+    if (name == "README.md") continue;
+    if (name.rfind("confusion_", 0) == 0) name = "confusion_<condition>_<snr>dB";
+    const auto dot = name.find('.');
+    EXPECT_NE(readme.find("`" + name.substr(0, dot)), std::string::npos) << name;
+  }
+}
+
+TEST(AnalysisReport, EveryPlotIsPngAndSvg) {
+  const Analysis a = runAnalysis(simulateTrials(smallModel(9)), quick());
+  const fs::path dir = fala::test::scratchDir("report-plots") / "out";
+  writeReport(a, dir);
+  int pngs = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".png") continue;
+    ++pngs;
+    fs::path svg = entry.path();
+    svg.replace_extension(".svg");
+    EXPECT_TRUE(fs::exists(svg)) << svg;
+    EXPECT_NE(readFile(svg).find("<svg"), std::string::npos) << svg;
+  }
+  EXPECT_EQ(pngs, 3 + 15);  // Fig. 14, gains, psychometric; a heatmap per condition × SNR
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // overall and for phonetic features and viseme classes of the consonants.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,9 @@ const std::vector<ConsonantFeatures>& consonantFeatures();
 inline constexpr const char* kFeatures[] = {"item",   "consonant", "vowel", "place",
                                             "manner", "voicing",   "viseme"};
 
-/// The value of a feature for an item or response name ("none" stays "none";
-/// a name whose first code point is not in the table gives "other").
+/// The value of a feature for an item or response name in IPA ("none" stays
+/// "none"; a name that is not C V C V with the same consonant twice, or whose
+/// consonant is not in the table, gives "other").
 std::string featureValue(const std::string& name, const std::string& feature);
 
 struct ConfusionMatrix {
@@ -55,8 +57,11 @@ struct ConfusionAnalysis {
   std::vector<Accuracy> accuracy;
 };
 
-/// Needs the responses (Design::response non-empty); the caller checks.
-ConfusionAnalysis analyseConfusions(const Design& design);
+/// Needs the responses (Design::response non-empty); the caller checks. `phones`
+/// maps item ids to their IPA phones (a protocol's "lhalha" → "ʎaʎɐ") for the
+/// features; names not in it are taken as IPA already (the paper's "papɐ").
+ConfusionAnalysis analyseConfusions(const Design& design,
+                                    const std::map<std::string, std::string>& phones = {});
 
 /// T(x; y) in bits of a count matrix (rows x, columns y), and H(x).
 InformationTransfer transmittedInformation(const std::vector<std::vector<double>>& counts);

@@ -49,6 +49,11 @@ struct PsychometricOptions {
   double max_guess = 0.8, max_lapse = 0.1;
   int bootstrap_resamples = 1000;
   uint64_t seed = 1;
+  /// Conditions whose γ is fixed at `chance` (the audio-only ones); none given: the design's first
+  /// condition (the reference).
+  std::optional<std::vector<std::string>> fixed_guess;
+  bool benefits =
+      true;  ///< the visual benefit against the design's first condition (false: it is not the reference)
 };
 
 /// Maximum-likelihood fit (NLopt BOBYQA from a grid of starts, best kept).

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,9 +20,28 @@
 
 namespace fala::analysis {
 
+/// What a study's protocol says about its conditions and items. The command
+/// reads it from the protocol file (analysis does not parse protocols).
+struct ProtocolInfo {
+  std::string source;     ///< the protocol file
+  std::string hash;       ///< sha256 of its bytes
+  bool verified = false;  ///< the hash equals the study database's protocol_hash
+  /// (id, kind) in protocol order; kind is "audio-only", "video" or "talking-head".
+  std::vector<std::pair<std::string, std::string>> conditions;
+  /// item id → its phones in IPA without stress marks ("lhalha" → "ʎaʎɐ"), for the phonetic features.
+  std::map<std::string, std::string> item_phones;
+  int items = 0;  ///< answer buttons besides "none of the above"
+};
+
 struct AnalysisOptions {
-  std::string reference;          ///< reference condition; empty = the first in byte order
-  std::string real_video = "AV";  ///< condition whose gain the talking heads' gains are shares of
+  /// Reference condition. Empty: the protocol's (first) audio-only condition, else the first in byte order.
+  std::string reference;
+  /// Condition whose gain the talking heads' gains are shares of. Empty: the protocol's video condition, else
+  /// "AV".
+  std::string real_video;
+  /// Guess rate γ of the audio-only psychometric fits. Empty: 1/(items + 1) of the protocol, else 1/28.
+  std::optional<double> chance;
+  std::optional<ProtocolInfo> protocol;
   int bootstrap_resamples = 2000;
   uint64_t seed = 1;         ///< bootstrap seeds derive from it
   bool tables_only = false;  ///< only the descriptive tables (the benchmark's baseline)
@@ -31,7 +51,11 @@ struct AnalysisOptions {
 
 struct Analysis {
   std::string source;
-  AnalysisOptions options;
+  std::string format;                ///< of the input: "csv", "study-db" or "generated"
+  std::optional<StudyRecord> study;  ///< from a study database
+  AnalysisOptions options;           ///< as resolved: reference, real_video and chance filled in
+  std::string reference_from;        ///< how the reference was chosen
+  bool reference_present = true;     ///< false: the reference is not in the data (its comparisons skipped)
   Design design;
   Tables tables;
   PairedTests paired;
@@ -42,7 +66,8 @@ struct Analysis {
 };
 
 /// Runs every analysis on the trials. Throws InputError only when nothing can be
-/// analysed (no trials, an absent reference).
+/// analysed (no trials). An absent reference skips what compares against it
+/// (gains, paired tests, benefits, GLMM contrasts) and says so in `skipped`.
 Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options);
 
 /// The results as JSON text (the keys are documented in docs/analysis.md).

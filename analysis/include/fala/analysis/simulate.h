@@ -34,7 +34,7 @@ struct SimulationModel {
   uint64_t seed = 1;
 };
 
-/// Draws the trials (deterministic for a seed with the same C++ standard library).
+/// Draws the trials: the same for a seed on every platform (fala/analysis/random.h).
 TrialSet simulateTrials(const SimulationModel& model);
 
 }  // namespace fala::analysis

@@ -37,18 +37,23 @@ struct PercentCorrectRow {
   int subjects = 0;    ///< subjects with at least one trial in the cell
 };
 
+/// One subject's cell. No bootstrap interval: a subject-cluster resample of one subject is that subject.
 struct SubjectRow {
   std::string subject, condition;
   double snr_db = 0.0;
   Count count;
   double percent = 0.0, rau = 0.0;
+  Interval wilson;  ///< percent
 };
 
+/// One item's cell, pooled over subjects.
 struct ItemRow {
   std::string item, condition;
   double snr_db = 0.0;
   Count count;
-  double percent = 0.0;
+  double percent = 0.0, rau = 0.0;
+  Interval wilson;     ///< percent
+  Interval bootstrap;  ///< percent; subject-cluster percentile interval (the cells' resamples)
 };
 
 /// Gain of a condition over the reference at one SNR.
@@ -68,6 +73,7 @@ struct TableOptions {
   uint64_t seed = 1;
   double level = 0.95;
   std::string real_video = "AV";  ///< the condition whose gain the talking heads' gains are a share of
+  bool gains = true;  ///< gains over the design's first condition (false: it is not the reference)
 };
 
 struct Tables {
@@ -83,5 +89,10 @@ Tables computeTables(const Design& design, const TableOptions& options);
 /// Subject-cluster bootstrap: resamples subjects with replacement and returns,
 /// per cell, the sorted resampled percents (cells without trials in a resample are skipped).
 std::vector<std::vector<double>> bootstrapCellPercents(const Design& design, int resamples, uint64_t seed);
+
+/// The same for any per-subject counts: counts[subject][unit] → per unit the sorted resampled percents.
+/// Resample b draws the same subjects for the same seed whatever the units.
+std::vector<std::vector<double>> bootstrapPercents(const std::vector<std::vector<Count>>& counts,
+                                                   int resamples, uint64_t seed);
 
 }  // namespace fala::analysis

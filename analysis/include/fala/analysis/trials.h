@@ -1,6 +1,6 @@
-// The analysis input: one record per answered trial, from a tidy CSV (and,
-// once the sessions store exists, from its SQLite database — readTrials()
-// dispatches on the file type, so a reader is one more entry there).
+// The analysis input: one record per answered trial, from a tidy CSV or from
+// a fala study database (the sessions' SQLite store, docs/database.md, read
+// with sqlite3 directly: analysis depends only on core).
 #pragma once
 
 #include <filesystem>
@@ -24,10 +24,18 @@ struct Trial {
   int line = 0;                 ///< where the trial was read (1-based line of the input; 0 = generated)
 };
 
+/// The study row of a fala study database.
+struct StudyRecord {
+  int schema_version = 0;
+  std::string study_id, protocol_hash, manifest_hash, created_utc, fala_version;
+};
+
 struct TrialSet {
   std::vector<Trial> trials;
-  std::string source;        ///< path or a description ("simulated, seed 7")
-  bool hasResponse = false;  ///< every trial carries a response
+  std::string source;                ///< path or a description ("simulated, seed 7")
+  std::string format;                ///< "csv", "study-db" or "generated"
+  bool hasResponse = false;          ///< every trial carries a response
+  std::optional<StudyRecord> study;  ///< from a study database
 };
 
 /// The columns of the sessions issue's export; required ones are marked in the docs.
@@ -39,8 +47,19 @@ inline constexpr std::string_view kRequiredColumns[] = {"subject", "condition", 
 /// the line and the column of the first bad field.
 TrialSet parseTrialsCsv(std::string_view text, const std::string& file);
 
-/// Reads a trials file, choosing the reader by its type (".csv"; other
-/// extensions are rejected with a message naming the supported ones).
+/// Reads the live answers (undone = 0) of a fala study database, schema
+/// version 1, read-only, in the order of `fala session export` (subject
+/// enrolment, then trial). Throws InputError naming the file for a file that is
+/// not SQLite, an SQLite file that is not a fala study, a schema version this
+/// fala does not know, or a bad value (naming the responses row id and column).
+TrialSet readStudyDatabase(const std::filesystem::path& path);
+
+/// True when the file starts with the SQLite 3 header.
+bool isSqliteFile(const std::filesystem::path& path);
+
+/// Reads a trials file: a study database (recognised by its SQLite header,
+/// whatever its extension) or a CSV (".csv", ".txt"); other files are rejected
+/// with a message naming the supported inputs.
 TrialSet readTrials(const std::filesystem::path& path);
 
 /// Writes trials as a CSV with the columns of the sessions issue's export

@@ -1,0 +1,178 @@
+// `fala analyze <study.db>` through the binary on a study made by
+// `fala session simulate` (the experiment's own schedule, observers and store):
+// the same results as its `fala session export` CSV, the protocol's audio-only
+// condition as the default reference, and located errors for other databases.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "fala/core/files.h"
+
+#include "support/test_support.h"
+
+namespace fala::analysis {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Items with their IPA (the phonetic features need "lhalha" → ʎ, "xaxa" → ʃ, "rara" → ʁ).
+const std::pair<const char*, const char*> kItems[] = {
+    {"papa", "ˈpapɐ"}, {"pipi", "ˈpipɪ"}, {"tata", "ˈtatɐ"}, {"lala", "ˈlalɐ"}, {"lhalha", "ˈʎaʎɐ"},
+    {"xaxa", "ˈʃaʃɐ"}, {"rara", "ˈʁaʁɐ"}, {"fufu", "ˈfufʊ"}, {"kiki", "ˈkikɪ"}};
+const double kSnrs[] = {-24, -12, 0};
+// The audio-only condition is not the first in byte order ("face-…" < "voice").
+const std::pair<const char*, const char*> kConditions[] = {
+    {"voice", "kind = \"audio-only\""},
+    {"face-cdv", "kind = \"talking-head\"\nmodel = \"cdv\""},
+    {"face-civ", "kind = \"talking-head\"\nmodel = \"civ\""}};
+
+// A built stimulus set as `fala session` reads it: protocol.toml, manifest.json and
+// one file per stimulus (the simulation checks their sha256 but never plays them).
+fs::path writeStimulusSet(const fs::path& dir) {
+  std::string toml =
+      "[study]\nid = \"analyze-db-test\"\ntitle = \"Analysis of a study database\"\nseed = 11\n\n"
+      "[carrier]\ntext = \"Eu falo\"\ntranscription = \"ew ˈfalʊ\"\n\n";
+  for (const auto& [id, ipa] : kItems)
+    toml += "[[items]]\nid = \"" + std::string(id) + "\"\northography = \"" + id + "\"\ntranscription = \"" +
+            ipa + "\"\n\n";
+  toml +=
+      "[speech]\nsource = \"tts\"\n\n[noise]\nsnrs_db = [-24, -12, 0]\n\n"
+      "[levels]\npolicy = \"fixed-speech\"\nspeech_rms_dbfs = -30\n\n";
+  for (const auto& [id, keys] : kConditions)
+    toml += "[[conditions]]\nid = \"" + std::string(id) + "\"\n" + keys + "\n\n";
+  toml += "[session]\ninter_trial_interval_s = 0.2\n\n[output]\nnaming = \"{item}_{snr}_{condition}.mkv\"\n";
+  test::writeText(dir / "protocol.toml", toml);
+  json files = json::array();
+  for (const auto& [item, ipa] : kItems)
+    for (double snr : kSnrs)
+      for (const auto& [cond, keys] : kConditions) {
+        const std::string file =
+            std::string(item) + "_" + std::to_string(static_cast<int>(snr)) + "_" + cond + ".mkv";
+        test::writeText(dir / file, "stand-in clip " + file);
+        files.push_back({{"file", file},
+                         {"item", item},
+                         {"condition", cond},
+                         {"snr_db", snr},
+                         {"sha256", sha256File(dir / file)}});
+      }
+  test::writeText(dir / "manifest.json",
+                  json{{"protocol_hash", sha256File(dir / "protocol.toml")}, {"files", files}}.dump(2));
+  return dir;
+}
+
+json resultsOf(const fs::path& report) {
+  return json::parse(readFile(report / "results.json"));
+}
+
+struct Study {
+  fs::path dir, set, db, csv;
+  bool ok = false;
+};
+
+const Study& study() {
+  static const Study s = [] {
+    Study st;
+    st.dir = test::scratchDir("analyze-db");
+    st.set = writeStimulusSet(st.dir / "set");
+    st.db = st.set / "study.db";
+    st.csv = st.dir / "trials.csv";
+    const auto sim =
+        test::runFala({"session", "simulate", st.set.string(), "--subjects", "8", "--seed", "4"});
+    EXPECT_EQ(sim.exitCode, 0) << sim.err;
+    const auto ex = test::runFala({"session", "export", st.db.string(), "-o", st.csv.string()});
+    EXPECT_EQ(ex.exitCode, 0) << ex.err;
+    st.ok = sim.exitCode == 0 && ex.exitCode == 0;
+    return st;
+  }();
+  return s;
+}
+
+TEST(AnalyzeStudyDb, DatabaseAndItsExportGiveTheSameResults) {
+  const Study& s = study();
+  ASSERT_TRUE(s.ok);
+  const fs::path fromDb = s.dir / "report-db", fromCsv = s.dir / "report-csv";
+  const auto a = test::runFala({"analyze", s.db.string(), "-o", fromDb.string(), "--bootstrap", "200"});
+  ASSERT_EQ(a.exitCode, 0) << a.err;
+  // The CSV carries no protocol: give it the same one.
+  const auto b = test::runFala({"analyze", s.csv.string(), "-o", fromCsv.string(), "--bootstrap", "200",
+                                "--protocol", (s.set / "protocol.toml").string()});
+  ASSERT_EQ(b.exitCode, 0) << b.err;
+  json ra = resultsOf(fromDb), rb = resultsOf(fromCsv);
+  EXPECT_EQ(ra["input"]["format"], "study-db");
+  EXPECT_EQ(rb["input"]["format"], "csv");
+  EXPECT_EQ(ra["input"]["study"]["study_id"], "analyze-db-test");
+  EXPECT_EQ(ra["input"]["protocol"]["matches_study_database"], true);
+  EXPECT_EQ(ra["trials"], 8 * 9 * 3 * 3);
+  // Everything but the input's description is identical, to the byte.
+  for (json* r : {&ra, &rb}) r->erase("source"), r->erase("input");
+  EXPECT_EQ(ra.dump(1), rb.dump(1));
+  EXPECT_EQ(readFile(fromDb / "percent_correct.csv"), readFile(fromCsv / "percent_correct.csv"));
+  EXPECT_EQ(readFile(fromDb / "confusions.csv"), readFile(fromCsv / "confusions.csv"));
+}
+
+TEST(AnalyzeStudyDb, ReferenceDefaultsToTheProtocolsAudioOnlyCondition) {
+  const Study& s = study();
+  ASSERT_TRUE(s.ok);
+  const fs::path out = s.dir / "report-ref";
+  const auto r = test::runFala({"analyze", s.db.string(), "-o", out.string(), "--bootstrap", "50"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json j = resultsOf(out);
+  EXPECT_EQ(j["reference"], "voice");
+  EXPECT_NE(j["reference_from"].get<std::string>().find("audio-only condition of the protocol"),
+            std::string::npos);
+  EXPECT_EQ(j["conditions"], (json{"voice", "face-cdv", "face-civ"}));
+  EXPECT_DOUBLE_EQ(j["chance"].get<double>(), 1.0 / 10.0);  // 9 items + "none of the above"
+  // γ fixed for the audio-only condition only.
+  for (const auto& p : j["psychometric"])
+    EXPECT_EQ(p["guess_fixed"], p["condition"] == "voice") << p["condition"];
+  // The protocol's phones give the features: ʎ of "lhalha" is palatal, not the [l] of its spelling.
+  for (const auto& note : j["skipped"])
+    EXPECT_EQ(note.get<std::string>().find("phonetic features unknown"), std::string::npos) << note;
+  EXPECT_NE(r.out.find("reference voice"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "README.md"));
+}
+
+TEST(AnalyzeStudyDb, TheBareCsvNeedsItsReferenceNamedAndSaysWhatItLacks) {
+  const Study& s = study();
+  ASSERT_TRUE(s.ok);
+  const fs::path out = s.dir / "report-bare";
+  const auto r = test::runFala({"analyze", s.csv.string(), "-o", out.string(), "--bootstrap", "0"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const json j = resultsOf(out);
+  EXPECT_EQ(j["reference"], "face-cdv");  // the first in byte order: nothing says which is audio-only
+  EXPECT_NE(j["reference_from"].get<std::string>().find("no --reference and no protocol"), std::string::npos);
+  bool noted = false;
+  for (const auto& note : j["skipped"])
+    noted |= note.get<std::string>().find("phonetic features unknown for") != std::string::npos &&
+             note.get<std::string>().find("lhalha") != std::string::npos;
+  EXPECT_TRUE(noted) << j["skipped"].dump(1);
+}
+
+TEST(AnalyzeStudyDb, AnotherStudysProtocolIsRefused) {
+  const Study& s = study();
+  ASSERT_TRUE(s.ok);
+  const fs::path other = s.dir / "other.toml";
+  test::writeText(other, readFile(s.set / "protocol.toml") + "# changed\n");
+  const auto r = test::runFala(
+      {"analyze", s.db.string(), "-o", (s.dir / "report-other").string(), "--protocol", other.string()});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("other.toml: not the protocol of"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(s.dir / "report-other" / "results.json"));
+}
+
+TEST(AnalyzeStudyDb, NonStudyDatabasesAreNamedInTheError) {
+  const fs::path dir = test::scratchDir("analyze-db-bad");
+  test::writeText(dir / "results.db", "not sqlite at all");
+  auto r = test::runFala({"analyze", (dir / "results.db").string(), "-o", (dir / "r").string()});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("results.db: not an SQLite database"), std::string::npos) << r.err;
+  r = test::runFala({"analyze", (dir / "absent.db").string(), "-o", (dir / "r").string()});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("absent.db: no such file"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fala::analysis
