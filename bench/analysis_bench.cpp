@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 #include "fala/analysis/report.h"
@@ -57,6 +58,9 @@ int main() {
               a.glmm ? a.glmm->additive.evaluations : 0,
               a.glmm && a.glmm->factor ? a.glmm->factor->evaluations : 0);
   std::printf("  goal: whole report <= 10 s: %s\n", whole <= 10.0 ? "met" : "NOT met");
+  // Other processes skew the figures: the load average goes with them.
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) == 3) std::printf("  load average: %.2f %.2f %.2f\n", load[0], load[1], load[2]);
   std::error_code ec;
   fs::remove_all(dir, ec);
   return 0;

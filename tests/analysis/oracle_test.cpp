@@ -4,10 +4,10 @@
 
 #include <cstdio>
 #include <map>
-#include <random>
 
 #include "fala/analysis/design.h"
 #include "fala/analysis/psychometric.h"
+#include "fala/analysis/random.h"
 #include "fala/analysis/significance.h"
 #include "fala/analysis/simulate.h"
 #include "fala/analysis/tables.h"
@@ -30,11 +30,10 @@ std::string fmt(double v) {
 // Stand-alone vectors for the branches a balanced study rarely reaches.
 std::map<std::string, std::vector<double>> oracleVectors() {
   std::map<std::string, std::vector<double>> v;
-  std::mt19937_64 rng(17);
-  std::normal_distribution<double> normal(0.4, 1.0);
+  SplitMix64 rng(17);
   for (int n : {6, 13, 30, 49, 60}) {  // distinct values: exact below 50, normal approximation from 50
     auto& x = v["wilcoxon_exact_" + std::to_string(n)];
-    for (int i = 0; i < n; ++i) x.push_back(normal(rng));
+    for (int i = 0; i < n; ++i) x.push_back(0.4 + standardNormal(rng));
   }
   v["wilcoxon_ties_zeros"] = {1, -2, 2, 3, 0, 3, -1, 4, 5, 0, 2, 6, -3, 7, 1};
   v["wilcoxon_ties_only"] = {1, 2, 2, 3, -4, 5, 6, 6, 7, 8};
