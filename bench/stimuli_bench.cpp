@@ -74,6 +74,12 @@ std::string loadAverage() {
 struct Breakdown {
   double wall_s = 0, cpu_s = 0;
   std::vector<std::pair<std::string, double>> stages;
+  std::map<std::string, double> made;  ///< frames_rendered, frames_encoded, frames_reused, clips, clip_bytes
+  double stage(const std::string& name) const {
+    for (const auto& [n, s] : stages)
+      if (n == name) return s;
+    return 0;
+  }
 };
 
 Breakdown readBreakdown(const fs::path& errFile) {
@@ -88,6 +94,11 @@ Breakdown readBreakdown(const fs::path& errFile) {
     std::string name;
     double seconds = 0;
     while (s >> name >> seconds) b.stages.emplace_back(name, seconds);
+    std::string made;
+    std::getline(in, made);
+    std::istringstream m(made);
+    m >> name;  // "made:"
+    while (m >> name >> seconds) b.made[name] = seconds;
   }
   return b;
 }
@@ -105,6 +116,16 @@ void printBreakdown(const Breakdown& b, int jobs) {
     std::printf("    %-10s %7.1f s  %5.1f %%\n", name.c_str(), s, total > 0 ? 100 * s / total : 0.0);
   std::printf("    %-10s %7.1f s  (process CPU %.1f s over %.1f s wall: %.2f of 2 cores)\n", "total", total,
               b.cpu_s, b.wall_s, b.wall_s > 0 ? b.cpu_s / b.wall_s : 0.0);
+  auto made = [&b](const char* name) {
+    const auto it = b.made.find(name);
+    return it == b.made.end() ? 0.0 : it->second;
+  };
+  const double rendered = made("frames_rendered"), encoded = made("frames_encoded"), clips = made("clips");
+  std::printf("  frames: %.0f rendered (%.1f ms each), %.0f encoded (%.1f ms each), %.0f reused as packets\n",
+              rendered, rendered > 0 ? 1000 * b.stage("rendering") / rendered : 0.0, encoded,
+              encoded > 0 ? 1000 * b.stage("encoding") / encoded : 0.0, made("frames_reused"));
+  std::printf("  clips: %.0f muxed (%.1f ms each), %.0f MB in all\n", clips,
+              clips > 0 ? 1000 * b.stage("muxing") / clips : 0.0, made("clip_bytes") / 1e6);
 }
 
 }  // namespace

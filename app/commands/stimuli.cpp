@@ -30,19 +30,25 @@ struct BuildOptions {
   std::string shard = "1/1";
 };
 
-// Where the time went: worker-seconds per stage (summed over threads, so
-// they add up to about jobs × wall when the workers are always busy).
+// Where the time went: thread-seconds per stage (summed over threads, so
+// they add up to about jobs × wall when the workers are always busy), then
+// what the stages made. stimuli_bench reads these three lines.
 void printStages(const SetBuildReport& r) {
   std::fprintf(stderr, "  time: %.1f s wall, %.1f s CPU (%.2f cores busy); by stage, thread-seconds:\n",
                r.wall_s, r.cpu_s, r.wall_s > 0 ? r.cpu_s / r.wall_s : 0.0);
-  std::string line = "   ";
+  std::string stages = "   ", made = "    made:";
+  char buf[64];
   for (size_t k = 0; k < kStageCount; ++k) {
-    const auto stage = static_cast<Stage>(k);
-    char buf[64];
-    std::snprintf(buf, sizeof buf, " %s %.1f", stageName(stage), r.stages[stage]);
-    line += buf;
+    std::snprintf(buf, sizeof buf, " %s %.1f", stageName(static_cast<Stage>(k)),
+                  r.stages[static_cast<Stage>(k)]);
+    stages += buf;
   }
-  std::fprintf(stderr, "%s\n", line.c_str());
+  for (size_t k = 0; k < kTallyCount; ++k) {
+    const auto t = static_cast<Tally>(k);
+    std::snprintf(buf, sizeof buf, " %s %lld", tallyName(t), static_cast<long long>(r.stages[t]));
+    made += buf;
+  }
+  std::fprintf(stderr, "%s\n%s\n", stages.c_str(), made.c_str());
 }
 
 void runBuild(const BuildOptions& o) {

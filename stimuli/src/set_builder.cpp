@@ -99,8 +99,10 @@ SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observ
   {
     StageTimer timer(&report.stages, Stage::Rendering);
     for (size_t c = 0; c < p.conditions.size(); ++c)
-      if (p.conditions[c].kind == ConditionKind::AudioOnly)
+      if (p.conditions[c].kind == ConditionKind::AudioOnly) {
         x.stills[c] = stillFrame(p.conditions[c].still, x.stillFormat);
+        report.stages.count(Tally::FramesRendered);
+      }
   }
   if (!report.sharded) removeDeadWritersTemporaries(dir);
 

@@ -48,6 +48,8 @@ media::EncodedVideo stillVideo(const render::Image& still, const media::VideoFor
   media::VideoEncoder encoder(format);
   encoder.writeFrame(still.rgba);
   for (int64_t k = 1; k < count; ++k) encoder.repeatFrame();
+  tally(times, Tally::FramesEncoded);
+  tally(times, Tally::FramesReused, count - 1);
   return encoder.finish();
 }
 
@@ -68,6 +70,7 @@ media::EncodedVideo recordedVideo(const Protocol& p, size_t item, const Conditio
     for (media::VideoFrame f; reader.nextFrame(f);) source.push_back(std::move(f.rgba));
     if (source.empty()) throw InputError({path.string(), 0, ""}, "the recording has no video frames");
     sourceFps = info.fps.fps();
+    tally(times, Tally::FramesRendered, static_cast<int64_t>(source.size()));
   }
   StageTimer timer(times, Stage::Encoding);
   media::VideoEncoder encoder(format);
@@ -76,10 +79,13 @@ media::EncodedVideo recordedVideo(const Protocol& p, size_t item, const Conditio
     const double tau = format.fps.frameTime_s(k) - lead_s;
     const auto n = std::clamp<int64_t>(static_cast<int64_t>(std::floor(tau * sourceFps + 1e-9)), 0,
                                        static_cast<int64_t>(source.size()) - 1);
-    if (n == previous)
+    if (n == previous) {
       encoder.repeatFrame();  // held frames: the same pixels, encoded once
-    else
+      tally(times, Tally::FramesReused);
+    } else {
       encoder.writeFrame(source[static_cast<size_t>(n)]);
+      tally(times, Tally::FramesEncoded);
+    }
     previous = n;
   }
   return encoder.finish();

@@ -26,8 +26,25 @@ const char* stageName(Stage stage) {
   return "?";
 }
 
+const char* tallyName(Tally tally) {
+  switch (tally) {
+    case Tally::FramesRendered:
+      return "frames_rendered";
+    case Tally::FramesEncoded:
+      return "frames_encoded";
+    case Tally::FramesReused:
+      return "frames_reused";
+    case Tally::Clips:
+      return "clips";
+    case Tally::ClipBytes:
+      return "clip_bytes";
+  }
+  return "?";
+}
+
 void StageTimes::add(const StageTimes& other) {
   for (size_t k = 0; k < kStageCount; ++k) s_[k] += other.s_[k];
+  for (size_t k = 0; k < kTallyCount; ++k) n_[k] += other.n_[k];
 }
 
 double StageTimes::total_s() const {

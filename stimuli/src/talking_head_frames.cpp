@@ -33,6 +33,7 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
     const std::array<double, 12> flat = posture.flat();
     if (previous == flat) {
       encoder.repeatFrame();
+      tally(times, Tally::FramesReused);
       continue;
     }
     render::Image image;
@@ -42,6 +43,8 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
     }
     StageTimer timer(times, Stage::Encoding);
     encoder.writeFrame(image.rgba);
+    tally(times, Tally::FramesRendered);
+    tally(times, Tally::FramesEncoded);
     previous = flat;
   }
   StageTimer timer(times, Stage::Encoding);

@@ -45,6 +45,8 @@ void writeClip(const fs::path& path, const media::EncodedVideo& video, const med
   StageTimer timer(times, Stage::Muxing);
   removeStaleTemporaries(path);
   media::ClipWriter(path, video, audio).finish();
+  tally(times, Tally::Clips);
+  tally(times, Tally::ClipBytes, static_cast<int64_t>(fs::file_size(path)));
 }
 
 }  // namespace
