@@ -82,6 +82,13 @@ TEST_F(DefaultHeadMouth, InnerMouthShowsDarkAtTheATargetAndNotAtThePClosure) {
   EXPECT_GE(darkA, 3 * darkP + 1) << "dark px at [a] " << darkA << ", at [p] " << darkP;
   std::printf("mouth rectangle %dx%d px: dark px rest %zu, [p1] %zu, [a] %zu\n", r.width, r.height, darkRest,
               darkP, darkA);
+  // Regression (2026-12-12): the lips' voluntary components once subtracted the
+  // corner's jaw share from every lip vertex, so beside the midline the slit
+  // stayed open at a bilabial closure (118 dark px against 25 at rest). The
+  // closure must look at least as closed as the mouth at rest, within 0.2 % of
+  // the rectangle.
+  EXPECT_LE(static_cast<double>(darkP), static_cast<double>(darkRest) + 0.002 * r.width * r.height)
+      << "dark px at [p] " << darkP << ", at rest " << darkRest;
 }
 
 TEST_F(DefaultHeadMouth, MouthIsNarrowerAtUThanAtI) {

@@ -285,11 +285,6 @@ void FaceRig::buildRegions() {
       side[i] = (reachable[i] && d1[i] != d3[i]) ? (d1[i] < d3[i] ? 0 : 1) : (height >= 0 ? 0 : 1);
     }
   }
-  for (int c = 0; c < 2; ++c) {
-    const VertexRef corner = fiducials_[c == 0 ? kP2 : kP2Mirror];
-    cornerJawUpper_[c] = jawWeightAt(restPosition(corner), false);
-    cornerJawLower_[c] = jawWeightAt(restPosition(corner), true);
-  }
   for (int f = 0; f < kRigFiducialCount; ++f) fiducialSide_[f] = side[node(fiducials_[f])];
   buildLipWeights(side, reachable);
 }
@@ -317,7 +312,7 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
       w.jaw = jawWeightAt(pos, lowerSide);
       if (reachable[i]) {
         const LipSpheroid& sph = lowerSide ? lower_ : upper_;
-        w.r = lipFalloffR(sph.s(pos), sph.f);
+        w.r = lipFalloffR(sph.s(pos), sph.f, options_.innerFalloff);
         if (w.r > 0) {
           w.region = lowerSide ? 3 : 1;
           w.corner = glm::dot(pos - sph.centre, sph.ex) >= 0 ? 0 : 1;
@@ -400,20 +395,21 @@ void FaceRig::deform(const visemes::Posture& posture, HeadMesh& out) const {
   auto jawDisp = [&](const glm::dvec3& p) { return rotMinusI * (p - c) + translation; };
 
   // Voluntary lip components (§V.B): each fiducial's displacement less what the
-  // jaw already does to its vertex. P1's jaw share is normally 0 ("P1 alone").
-  auto jawShare = [&](RigFiducial f) {
-    return weights(fiducials_[f]).jaw * jawDisp(restPosition(fiducials_[f]));
-  };
-  const glm::dvec3 middleVol[4] = {{},
-                                   displacementModel(kP1, posture) - jawShare(kP1),
-                                   {},
-                                   displacementModel(kP3, posture) - jawShare(kP3)};
-  glm::dvec3 cornerVol[4][2];
+  // jaw does there, in the share the vertex itself follows the jaw: a vertex
+  // with R = 1 then lands on the interpolated fiducial targets whatever its jaw
+  // weight (near the corners the mandible blend band gives neighbouring lip
+  // vertices different jaw shares; subtracting the fiducial's own share left
+  // the slit open there at a bilabial closure). At a fiducial the two shares
+  // are the same. P1's jaw share is normally 0 ("P1 alone").
+  const glm::dvec3 middleTarget[4] = {
+      {}, displacementModel(kP1, posture), {}, displacementModel(kP3, posture)};
+  const glm::dvec3 middleJaw[4] = {
+      {}, jawDisp(restPosition(fiducials_[kP1])), {}, jawDisp(restPosition(fiducials_[kP3]))};
+  glm::dvec3 cornerTarget[2], cornerJaw[2];
   for (int ci = 0; ci < 2; ++ci) {
     const RigFiducial f = ci == 0 ? kP2 : kP2Mirror;
-    const glm::dvec3 target = displacementModel(f, posture), jd = jawDisp(restPosition(fiducials_[f]));
-    cornerVol[1][ci] = target - cornerJawUpper_[ci] * jd;
-    cornerVol[3][ci] = target - cornerJawLower_[ci] * jd;
+    cornerTarget[ci] = displacementModel(f, posture);
+    cornerJaw[ci] = jawDisp(restPosition(fiducials_[f]));
   }
 
   const glm::dmat3 rotation = rotMinusI + glm::dmat3(1.0);
@@ -436,8 +432,11 @@ void FaceRig::deform(const visemes::Posture& posture, HeadMesh& out) const {
       const VertexWeights& w = rig.weights[v];
       const glm::dvec3 rest = rig.restPositions[v];
       glm::dvec3 disp = w.jaw * jawDisp(rest);
-      if (w.region != 0)  // eq. 6
-        disp += w.r * (w.d * cornerVol[w.region][w.corner] + (1.0 - w.d) * middleVol[w.region]);
+      if (w.region != 0) {  // eq. 6 on the voluntary components
+        const glm::dvec3 corner = cornerTarget[w.corner] - w.jaw * cornerJaw[w.corner];
+        const glm::dvec3 middle = middleTarget[w.region] - w.jaw * middleJaw[w.region];
+        disp += w.r * (w.d * corner + (1.0 - w.d) * middle);
+      }
       if (disp != glm::dvec3(0.0)) {
         dst.positions[v] = glm::vec3(rest + disp);
         moved = true;

@@ -24,13 +24,13 @@ double lipInterpolationD(double d2, double di) {
   return (std::cos(std::numbers::pi * d2 / sum) + 1.0) / 2.0;
 }
 
-// Eq. 8. The paper's inside branch is kept literally: R = 1 on the inner
+// Eq. 8. With InnerFalloff::Printed the paper's inside branch is kept literally: R = 1 on the inner
 // spheroid (S = 1) and falls to 0 at its centre (S = 0), which matches its
 // text: the inner surface holds the points of maximum influence, influence
 // decays away from that surface on both sides, and ceases at the outer one.
-double lipFalloffR(double s, double f) {
+double lipFalloffR(double s, double f, InnerFalloff inside) {
   const double halfPi = std::numbers::pi / 2.0;
-  if (s <= 1.0) return std::cos((1.0 - std::max(s, 0.0)) * halfPi);
+  if (s <= 1.0) return inside == InnerFalloff::Full ? 1.0 : std::cos((1.0 - std::max(s, 0.0)) * halfPi);
   const double f2 = f * f;
   if (s >= f2) return 0.0;
   return std::cos((s - 1.0) / (f2 - 1.0) * halfPi);

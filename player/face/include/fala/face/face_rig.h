@@ -59,9 +59,16 @@ class TmjModel {
 
 /// Eq. 7: the corner/middle interpolation factor, 1 at P2 (d2 = 0), 0 at P_i.
 double lipInterpolationD(double d2, double di);
+/// Inside the inner spheroid (S < 1), eq. 8 as printed or full influence.
+enum class InnerFalloff {
+  Printed,  ///< R = cos((1 − S)π/2): 1 on the inner surface, 0 at the mouth centre
+  Full      ///< R = 1 everywhere inside: the whole lip moves with its fiducials
+};
+
 /// Eq. 8: the fall-off factor for S (eq. 5's left side) and scale F (F > 1):
-/// cos((1 − S)π/2) inside (S ≤ 1), cos((S − 1)/(F² − 1)·π/2) outside, 0 beyond F².
-double lipFalloffR(double s, double f);
+/// inside (S ≤ 1) cos((1 − S)π/2) or 1 (InnerFalloff), outside
+/// cos((S − 1)/(F² − 1)·π/2), 0 beyond F².
+double lipFalloffR(double s, double f, InnerFalloff inside = InnerFalloff::Printed);
 
 /// One lip spheroid pair (eq. 5) in the mouth frame: centre at the corners'
 /// midpoint, x along the corners' line.
@@ -80,6 +87,11 @@ struct RigOptions {
   /// planes, in mm (scaled by unitsPerMm). 0 gives the paper's sharp region.
   double blendHalfWidth_mm = 3.0;
   std::string sourceName;  ///< file named in errors (InputError location)
+  /// Eq. 8 inside the inner spheroid: as printed by default. Full gives the
+  /// lips' free edges along the slit (S ≈ x²/a², near 0 in the middle) the
+  /// whole lip motion; it closes the last hair-line beside the midline at a
+  /// bilabial closure (docs/face.md, "Lips").
+  InnerFalloff innerFalloff = InnerFalloff::Printed;
 };
 
 /// A vertex of the head: part and index.
@@ -151,7 +163,6 @@ class FaceRig {
   };
   Plane mandible_, upperLipPlane_, lowerLipPlane_, neck_;
   double blendHalfWidth_ = 0;
-  std::array<double, 2> cornerJawUpper_{}, cornerJawLower_{};  ///< jaw weight at P2, P2' per side
 
   // Per-part precomputation.
   struct PartRig {
