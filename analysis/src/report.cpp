@@ -327,7 +327,8 @@ void resolveOptions(const TrialSet& trials, Analysis& a) {
   }
   if (o.real_video.empty()) {
     const std::vector<std::string> video = protocolConditions(o, "video");
-    o.real_video = video.empty() ? "AV" : video.front();
+    // A protocol without a video condition has no real video (the empty name says so in the tables' note).
+    o.real_video = !video.empty() ? video.front() : (o.protocol ? std::string() : std::string("AV"));
   }
   if (!o.chance) o.chance = o.protocol && o.protocol->items > 0 ? 1.0 / (o.protocol->items + 1) : kChance28;
   if (std::find(conds.begin(), conds.end(), o.reference) == conds.end()) {
@@ -444,7 +445,7 @@ std::string resultsJson(const Analysis& a) {
   j["trials"] = d.trials();
   j["seed"] = a.options.seed;
   j["bootstrap_resamples"] = a.options.bootstrap_resamples;
-  j["real_video"] = a.options.real_video;
+  j["real_video"] = a.options.real_video.empty() ? json(nullptr) : json(a.options.real_video);
   const json t = tablesJson(a.tables);
   j["percent_correct"] = t["percent_correct"];
   j["gains"] = t["gains"];

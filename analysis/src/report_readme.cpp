@@ -55,7 +55,8 @@ Run and input:
 - `chance`: the guess rate γ fixed in the audio-only psychometric fits.
 - `conditions` (model order: the reference first, then byte order), `snrs_db`,
   `subjects`, `items`, `trials` (counts), `seed`, `bootstrap_resamples`,
-  `real_video` (the condition whose gain the talking heads' gains are shares of).
+  `real_video` (the condition whose gain the talking heads' gains are shares of;
+  null when the protocol has no video condition).
 
 Tables:
 

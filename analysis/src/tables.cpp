@@ -72,8 +72,10 @@ void addGains(const Design& d, const std::vector<PercentCorrectRow>& pc, const T
   const auto video = std::find(d.conditions.begin(), d.conditions.end(), o.real_video);
   const bool haveVideo = video != d.conditions.end() && video != d.conditions.begin();
   if (!haveVideo && d.conditions.size() > 1)
-    t.notes.push_back("share_of_real_video not computed: the real-video condition \"" + o.real_video +
-                      "\" is not a non-reference condition of the data");
+    t.notes.push_back(o.real_video.empty()
+                          ? "share_of_real_video not computed: the protocol has no video condition"
+                          : "share_of_real_video not computed: the real-video condition \"" + o.real_video +
+                                "\" is not a non-reference condition of the data");
   const size_t vi = haveVideo ? static_cast<size_t>(video - d.conditions.begin()) : 0;
   for (size_t c = 1; c < d.conditions.size(); ++c)
     for (size_t s = 0; s < nsnr; ++s) {

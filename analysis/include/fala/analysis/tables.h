@@ -72,7 +72,8 @@ struct TableOptions {
   int bootstrap_resamples = 2000;
   uint64_t seed = 1;
   double level = 0.95;
-  std::string real_video = "AV";  ///< the condition whose gain the talking heads' gains are a share of
+  std::string real_video =
+      "AV";           ///< the condition whose gain the talking heads' gains are a share of ("": none)
   bool gains = true;  ///< gains over the design's first condition (false: it is not the reference)
 };
 
