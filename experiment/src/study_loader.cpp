@@ -13,9 +13,12 @@ namespace {
 
 const char* kindName(stimuli::ConditionKind k) {
   switch (k) {
-    case stimuli::ConditionKind::AudioOnly: return "audio-only";
-    case stimuli::ConditionKind::Video: return "video";
-    case stimuli::ConditionKind::TalkingHead: return "talking-head";
+    case stimuli::ConditionKind::AudioOnly:
+      return "audio-only";
+    case stimuli::ConditionKind::Video:
+      return "video";
+    case stimuli::ConditionKind::TalkingHead:
+      return "talking-head";
   }
   return "audio-only";
 }
@@ -31,12 +34,13 @@ T field(const json& j, const char* key, const std::string& file, size_t index) {
 }
 
 std::vector<Stimulus> readManifest(const json& m, const std::string& file) {
-  if (!m.contains("files") || !m["files"].is_array()) throw InputError({file, 0, "files"}, "expected an array of stimulus files");
+  if (!m.contains("files") || !m["files"].is_array())
+    throw InputError({file, 0, "files"}, "expected an array of stimulus files");
   std::vector<Stimulus> out;
   for (size_t i = 0; i < m["files"].size(); ++i) {
     const json& f = m["files"][i];
     out.push_back({field<std::string>(f, "file", file, i), field<std::string>(f, "item", file, i),
-                   field<std::string>(f, "condition", file, i), field<double>(f, "snr_db", file, i),
+                   field<std::string>(f, "condition", file, i), field<double>(f, "target_snr_db", file, i),
                    field<std::string>(f, "sha256", file, i)});
   }
   return out;
@@ -57,8 +61,10 @@ void verifyStimuli(const fs::path& dir, const std::vector<Stimulus>& stimuli) {
     }
   }
   if (count > 0)
-    throw InputError({dir.string()}, std::to_string(count) + " stimulus file(s) do not match the manifest; the "
-                                         "session cannot start:" + problems +
+    throw InputError({dir.string()}, std::to_string(count) +
+                                         " stimulus file(s) do not match the manifest; the "
+                                         "session cannot start:" +
+                                         problems +
                                          "\nRebuild the set (fala stimuli build) or restore the files.");
 }
 
@@ -76,11 +82,13 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
     throw InputError({manifestPath.string()}, std::string("not valid JSON: ") + e.what());
   }
   info.protocol = stimuli::loadProtocol(dir / "protocol.toml");
-  const std::string protocolHash = m.value("protocol_hash", "");
+  // Keys of the manifest `fala stimuli build` writes (docs/stimuli.md, "Manifest").
+  const std::string protocolHash = m.value("protocol_sha256", "");
   if (protocolHash != info.protocol.hash)
-    throw InputError({manifestPath.string(), 0, "protocol_hash"},
+    throw InputError({manifestPath.string(), 0, "protocol_sha256"},
                      "the manifest was built from another protocol than " + (dir / "protocol.toml").string() +
-                         " (hash " + protocolHash.substr(0, 12) + " vs " + info.protocol.hash.substr(0, 12) + ")");
+                         " (hash " + protocolHash.substr(0, 12) + " vs " + info.protocol.hash.substr(0, 12) +
+                         ")");
   StudySpec& spec = info.spec;
   spec.info = {info.protocol.study.id, info.protocol.hash, sha256Hex(bytes)};
   spec.seed = info.protocol.study.seed;

@@ -78,6 +78,11 @@ SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observ
   const Protocol p = loadProtocol(o.protocol);
   if (observer.onProtocol) observer.onProtocol(p, o.shard);
   const fs::path& dir = o.outDir;
+  // The protocol travels with its set: sessions take their presentation
+  // settings and answer labels from dir/protocol.toml (checked against the
+  // manifest's protocol_hash), and the analysis its conditions and items.
+  fs::create_directories(dir);
+  writeFileAtomic(dir / "protocol.toml", readFile(o.protocol));
   std::vector<CleanSpeech> speech;
   {
     StageTimer timer(&report.stages, Stage::Speech);

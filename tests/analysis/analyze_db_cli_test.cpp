@@ -55,11 +55,11 @@ fs::path writeStimulusSet(const fs::path& dir) {
         files.push_back({{"file", file},
                          {"item", item},
                          {"condition", cond},
-                         {"snr_db", snr},
+                         {"target_snr_db", snr},
                          {"sha256", sha256File(dir / file)}});
       }
   test::writeText(dir / "manifest.json",
-                  json{{"protocol_hash", sha256File(dir / "protocol.toml")}, {"files", files}}.dump(2));
+                  json{{"protocol_sha256", sha256File(dir / "protocol.toml")}, {"files", files}}.dump(2));
   return dir;
 }
 

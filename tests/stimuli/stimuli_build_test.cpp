@@ -337,3 +337,26 @@ TEST(StimuliBuild, RebuildAfterAProtocolChangeRedoesTheFiles) {
   const auto v = runFala({"stimuli", "verify", out.string()});
   EXPECT_EQ(v.exitCode, 0) << v.out;
 }
+
+// Regression (2026-12-12): the build did not copy its protocol into the set, so
+// `fala session` (which reads <set>/protocol.toml) could not open a freshly
+// built set. The whole chain: build → simulate → export → analyze.
+TEST(StimuliBuild, ABuiltSetRunsSessionsAndAnalysisAsIs) {
+  const fs::path out = buildSmall("stimuli-chain");
+  const fs::path source = out.parent_path() / "small.toml";
+  ASSERT_TRUE(fs::exists(out / "protocol.toml"));
+  EXPECT_EQ(fala::readFile(out / "protocol.toml"), fala::readFile(source)) << "copied byte for byte";
+
+  const fs::path db = out / "study.db";
+  const auto sim = runFala({"session", "simulate", out.string(), "--subjects", "3", "--seed", "7"});
+  ASSERT_EQ(sim.exitCode, 0) << sim.err;
+  ASSERT_TRUE(fs::exists(db)) << "the default database is <set>/study.db";
+  const auto exp = runFala({"session", "export", db.string(), "-o", (out / "trials.csv").string()});
+  ASSERT_EQ(exp.exitCode, 0) << exp.err;
+  const std::string csv = fala::readFile(out / "trials.csv");
+  const size_t rows = static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n'));
+  EXPECT_EQ(rows, 1u + 3u * 8u) << "header + 3 subjects x 8 scored stimuli";
+  const auto an = runFala({"analyze", db.string(), "-o", (out / "report").string(), "--bootstrap", "50"});
+  ASSERT_EQ(an.exitCode, 0) << an.err;
+  EXPECT_TRUE(fs::exists(out / "report" / "results.json"));
+}

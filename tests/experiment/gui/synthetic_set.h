@@ -101,11 +101,11 @@ inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path&
         files.push_back({{"file", file},
                          {"item", item},
                          {"condition", cond},
-                         {"snr_db", snr},
+                         {"target_snr_db", snr},
                          {"sha256", sha256File(dir / file)}});
         clips.push_back(c);
       }
-  const nlohmann::json manifest = {{"protocol_hash", sha256File(dir / "protocol.toml")}, {"files", files}};
+  const nlohmann::json manifest = {{"protocol_sha256", sha256File(dir / "protocol.toml")}, {"files", files}};
   writeFileAtomic(dir / "manifest.json", manifest.dump(2));
   return clips;
 }
