@@ -1,7 +1,11 @@
 // Playback figures of the voting window (issue 5, "Figures"): a whole
 // 405-trial schedule (27 items × 5 SNRs × 3 conditions, as §VI) played in the
 // real window with auto-answers, under Xvfb with OpenAL Soft's null device:
-//   xvfb-run -a -s "-screen 0 1280x800x24" env ALSOFT_DRIVERS=null build/bench/playback_bench [clip_s]
+//   xvfb-run -a -s "-screen 0 1280x800x24" env ALSOFT_DRIVERS=null build/bench/playback_bench
+//       [--trials N] [--clip S] [--trace]
+// --trials stops after N answers (default: the whole 405-trial schedule, the
+// issue's figure); --clip sets the clip length (default 1.5 s); --trace prints
+// every frame that was late, dropped or off by more than 2 ms.
 // Prints mean and worst |frame presentation − k/fps| (goals: mean ≤ 1 ms,
 // worst ≤ one frame), late and dropped frames (goal 0), answer-to-disk
 // latency p50/p99 (goal p99 ≤ 50 ms), and same-run baselines: the frame period
@@ -38,12 +42,91 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+/// Where the frames that missed their time went wrong (docs/session-gui.md "Figures").
+void diagnose(const fala::experiment::VotingRunSummary& s, bool trace) {
+  using fala::experiment::FrameTiming;
+  std::vector<double> prepare, draw, swap, wait, wakeLate, frame0, others, loads = s.load_ms;
+  for (const FrameTiming& f : s.frames) {
+    prepare.push_back(f.prepare_ms);
+    draw.push_back(f.draw_ms);
+    swap.push_back(f.swap_ms);
+    wait.push_back(f.wait_ms);
+    wakeLate.push_back(f.wakeLate_ms);
+    (f.k == 0 ? frame0 : others).push_back(std::abs(f.shown_s - f.due_s) * 1000.0);
+  }
+  auto row = [](const char* name, const std::vector<double>& v) {
+    std::printf("  %-30s p50 %8.3f  p99 %8.3f  max %8.3f  mean %8.3f ms\n", name, percentile(v, 0.5),
+                percentile(v, 0.99), percentile(v, 1.0), mean(v));
+  };
+  std::printf("\nper-frame phases (%zu frames shown):\n", s.frames.size());
+  row("|offset| frame 0", frame0);
+  row("|offset| frames 1..", others);
+  row("fetch + upload", prepare);
+  row("draw (ImGui + glFinish)", draw);
+  row("wait for the audio clock", wait);
+  row("clock at swap start - target", wakeLate);
+  row("swap", swap);
+  row("clip load (in the interval)", loads);
+  // A frame off by more than 2 ms or preceded by drops: blame the phase that overran.
+  const double swap50 = percentile(swap, 0.5);
+  int bad = 0, byJump = 0, byLateDraw = 0, byLateWake = 0, byNotReady = 0, bySwap = 0, other = 0;
+  int badFrame0 = 0, skipped = 0;
+  for (const FrameTiming& f : s.frames) {
+    const double off_ms = (f.shown_s - f.due_s) * 1000.0;
+    if (std::abs(off_ms) <= 2.0 && f.skipped == 0) continue;
+    ++bad;
+    skipped += f.skipped;
+    if (f.k == 0) ++badFrame0;
+    const char* why = "other";
+    if (f.notReady > 0)
+      why = "decoder behind", ++byNotReady;
+    else if (f.clockJump_ms > 1.0)
+      why = "audio clock step", ++byJump;
+    else if (f.wakeLate_ms > 1.0 && f.wait_ms < 0.05)
+      why = "drawn too late", ++byLateDraw;
+    else if (f.wakeLate_ms > 1.0)
+      why = "woke late", ++byLateWake;
+    else if (f.swap_ms > swap50 + 1.0)
+      why = "swap slow", ++bySwap;
+    else
+      ++other;
+    if (trace)
+      std::printf(
+          "  play %3d k %2lld  off %+8.3f ms  skipped %d  notReady %d  prep %6.2f  draw %6.2f  wait %6.2f  "
+          "wakeLate %6.2f  swap %6.2f  clockJump %6.2f  -> %s\n",
+          f.play, static_cast<long long>(f.k), off_ms, f.skipped, f.notReady, f.prepare_ms, f.draw_ms,
+          f.wait_ms, f.wakeLate_ms, f.swap_ms, f.clockJump_ms, why);
+  }
+  std::printf(
+      "frames off by > 2 ms or after a drop: %d (frame 0: %d; %d frames dropped before them)\n"
+      "  causes: decoder behind %d, audio clock step %d, drawn too late %d, woke late %d, swap slow %d, "
+      "other %d\n",
+      bad, badFrame0, skipped, byNotReady, byJump, byLateDraw, byLateWake, bySwap, other);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   namespace fs = std::filesystem;
   using namespace fala;
-  const double clip_s = argc > 1 ? std::atof(argv[1]) : 1.5;
+  double clip_s = 1.5;
+  int maxTrials = 0;
+  bool trace = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--trials" && i + 1 < argc)
+      maxTrials = std::atoi(argv[++i]);
+    else if (a == "--clip" && i + 1 < argc)
+      clip_s = std::atof(argv[++i]);
+    else if (a == "--trace")
+      trace = true;
+    else if (!a.empty() && (std::isdigit(static_cast<unsigned char>(a[0])) || a[0] == '.'))
+      clip_s = std::atof(a.c_str());  // the former positional clip length
+    else {
+      std::fprintf(stderr, "usage: playback_bench [--trials N] [--clip S] [--trace]\n");
+      return 2;
+    }
+  }
   if (!std::getenv("DISPLAY")) {
     std::fprintf(stderr, "playback_bench: no DISPLAY; run under xvfb-run -a -s \"-screen 0 1280x800x24\"\n");
     return 2;
@@ -87,13 +170,25 @@ int main(int argc, char** argv) {
   experiment::Store store(dir / "study.db");
   experiment::VotingWindowOptions w;
   w.autoAnswer = true;
+  w.stopAfterAnswers = maxTrials;
   std::vector<double> offsets, maxima, commits, drawSwap, overshoot;
   int late = 0, dropped = 0, shown = 0, trials = 0;
+  double offsetSum_ms = 0;
+  double loadAvg[3] = {0, 0, 0};
+  getloadavg(loadAvg, 3);
+  const auto runStart = std::chrono::steady_clock::now();
   {
     const experiment::VotingRunSummary s = experiment::runVotingWindow(set, store, "BENCH01", w);
+    const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - runStart).count();
+    double loadAfter[3] = {0, 0, 0};
+    getloadavg(loadAfter, 3);
+    std::printf("played in %.1f s; load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", run_s,
+                loadAvg[0], loadAvg[1], loadAvg[2], loadAfter[0], loadAfter[1], loadAfter[2]);
+    diagnose(s, trace);
     for (const auto& r : s.reports) {
       ++trials;
       offsets.push_back(r.avOffsetMean_ms);
+      offsetSum_ms += r.avOffsetMean_ms * r.shownFrames;
       maxima.push_back(r.avOffsetMax_ms);
       late += r.lateFrames;
       dropped += r.droppedFrames;
@@ -103,14 +198,14 @@ int main(int argc, char** argv) {
     drawSwap.insert(drawSwap.end(), s.drawSwap_ms.begin(), s.drawSwap_ms.end());
     overshoot.insert(overshoot.end(), s.sleepOvershoot_ms.begin(), s.sleepOvershoot_ms.end());
   }
-  // Mean over frames: each trial's mean weighted by its frame count is the
-  // same here (equal clips), so the mean of trial means is the frame mean.
+  // Figures from the playback logs as stored with the trials; the mean is over frames.
   const double period_ms = 1000.0 / 30.0;
-  const double worst = *std::max_element(maxima.begin(), maxima.end());
+  const double worst = maxima.empty() ? 0 : *std::max_element(maxima.begin(), maxima.end());
+  const double meanOffset_ms = shown > 0 ? offsetSum_ms / shown : 0;
   std::printf("\nplayback of %d trials (%d frames shown), clips %.2f s at 30 fps, %s\n", trials, shown,
               clip_s, "Xvfb + OpenAL null device");
   std::printf("  |presentation - k/fps| mean   %8.3f ms   (goal <= 1 ms)     ratio to frame period %.4f\n",
-              mean(offsets), mean(offsets) / period_ms);
+              meanOffset_ms, meanOffset_ms / period_ms);
   std::printf("  |presentation - k/fps| worst  %8.3f ms   (goal <= %.1f ms)  ratio to frame period %.4f\n",
               worst, period_ms, worst / period_ms);
   std::printf("  late frames (> 1 period)      %8d\n", late);

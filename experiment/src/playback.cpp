@@ -5,9 +5,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fala/media/audio_player.h"
-#include "fala/media/frame_queue.h"
-
 namespace fala::experiment {
 namespace fs = std::filesystem;
 
@@ -40,7 +37,6 @@ PlaybackReport summarizePlayback(const std::vector<FrameRecord>& frames, media::
 struct AvClipPlayer::Impl {
   fs::path path;
   media::ClipInfo info;
-  media::AudioBuffer audio;
   std::unique_ptr<media::AudioPlayer> player;
   std::unique_ptr<media::FrameQueue> queue;
   bool queueUsed = false;  // a FrameQueue only goes forward: a replay needs a fresh one
@@ -54,21 +50,24 @@ struct AvClipPlayer::Impl {
   }
 };
 
-AvClipPlayer::AvClipPlayer(fs::path stimulusDir) : dir_(std::move(stimulusDir)) {}
+AvClipPlayer::AvClipPlayer(fs::path stimulusDir)
+    : dir_(std::move(stimulusDir)), device_(std::make_unique<media::AudioDeviceLease>()) {}
 AvClipPlayer::~AvClipPlayer() = default;
 
 void AvClipPlayer::load(const Stimulus& stimulus) {
+  const auto t0 = std::chrono::steady_clock::now();
   auto next = std::make_unique<Impl>();
   next->path = dir_ / stimulus.file;
-  {
-    media::ClipReader reader(next->path);
-    next->info = reader.info();
-    next->audio = reader.readAudio();
-  }
-  next->player = std::make_unique<media::AudioPlayer>(next->audio);
-  next->freshQueue();
+  // One opening of the file: its audio is read through a separate demuxer,
+  // and the reader then goes on decoding video ahead in the queue.
+  auto reader = std::make_unique<media::ClipReader>(next->path);
+  next->info = reader->info();
+  next->player = std::make_unique<media::AudioPlayer>(reader->readAudio());
+  next->queue = std::make_unique<media::FrameQueue>(std::move(reader), 8);
   impl_ = std::move(next);
   armed_ = false;
+  loads_ms_.push_back(
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
 }
 
 void AvClipPlayer::play() {
@@ -116,23 +115,28 @@ PlaybackReport AvClipPlayer::report() const {
 }
 
 double AvClipPlayer::clock_s() const {
-  return impl_ && impl_->audioStarted ? impl_->player->clock_s() : 0.0;
+  return impl_ && impl_->audioStarted ? impl_->player->position_s() : 0.0;
 }
 
-double AvClipPlayer::nextDue_s() const {
-  const int64_t k = impl_->lastHanded + 1;
-  return k < impl_->info.frameCount ? impl_->info.fps.frameTime_s(k) : -1.0;
+int64_t AvClipPlayer::frameCount() const {
+  return impl_->info.frameCount;
 }
 
-bool AvClipPlayer::nextFrame(media::VideoFrame& out) {
+double AvClipPlayer::frameTime_s(int64_t k) const {
+  return impl_->info.fps.frameTime_s(k);
+}
+
+int64_t AvClipPlayer::lastHanded() const {
+  return impl_->lastHanded;
+}
+
+media::FrameStatus AvClipPlayer::frame(int64_t k, media::VideoFrame& out, std::chrono::microseconds maxWait) {
   Impl& m = *impl_;
-  const double due = nextDue_s();
-  if (due < 0) return false;
+  if (k >= m.info.frameCount) return media::FrameStatus::End;
   m.queueUsed = true;
-  const double t = std::max(clock_s(), due);
-  if (m.queue->frameFor(t, out) != media::FrameStatus::New) return false;
-  m.lastHanded = out.index;
-  return true;
+  const media::FrameStatus s = m.queue->frameFor(m.info.fps.frameTime_s(k), out, maxWait);
+  if (s == media::FrameStatus::New) m.lastHanded = out.index;
+  return s;
 }
 
 void AvClipPlayer::presented(int64_t k, double clock) {

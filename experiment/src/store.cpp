@@ -5,11 +5,15 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <ctime>
+#include <mutex>
+#include <thread>
 
 #include "fala/core/error.h"
 #include "fala/core/version.h"
+
 #include "sqlite_util.h"
 
 namespace fala::experiment {
@@ -54,6 +58,76 @@ CREATE TABLE events (
   kind TEXT NOT NULL, detail TEXT NOT NULL);
 )sql";
 
+/// Checkpoints the WAL into the database file on a second connection and
+/// thread, so that an answer's commit never waits for a checkpoint (the main
+/// connection's automatic checkpoints are off). Requested when a commit leaves
+/// kCheckpointFrames or more in the WAL; after it, the next commit restarts the
+/// WAL at its start, so the file stops growing (≈ 1 MB) and is overwritten in
+/// place. A checkpoint cut by a crash is harmless: the WAL still holds every
+/// committed frame, and the next opening completes it.
+class Checkpointer {
+ public:
+  explicit Checkpointer(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+      sqlite3_close(db_);
+      db_ = nullptr;  // no background checkpoints: the main connection's last close checkpoints
+      return;
+    }
+    sqlite3_exec(db_, "PRAGMA synchronous=FULL", nullptr, nullptr, nullptr);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Checkpointer() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+    sqlite3_close(db_);
+  }
+  Checkpointer(const Checkpointer&) = delete;
+  Checkpointer& operator=(const Checkpointer&) = delete;
+
+  void request() {
+    {
+      std::lock_guard lock(mutex_);
+      pending_ = true;
+    }
+    wake_.notify_one();
+  }
+
+ private:
+  void run() {
+    std::unique_lock lock(mutex_);
+    for (;;) {
+      wake_.wait(lock, [this] { return pending_ || stop_; });
+      if (stop_) return;
+      pending_ = false;
+      lock.unlock();
+      // PASSIVE: copies what it can without waiting for the writer or readers.
+      sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+      lock.lock();
+    }
+  }
+
+  sqlite3* db_ = nullptr;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool pending_ = false, stop_ = false;
+  std::thread thread_;
+};
+
+// 4-KiB pages: about 80 answers with their playback logs. A checkpoint per
+// commit would cost each answer a second sync (the WAL header's, when the WAL
+// restarts); SQLite's own automatic checkpoint (1000 pages) runs inside the commit.
+constexpr int kCheckpointFrames = 256;
+
+/// After each commit of the main connection (in place of the automatic checkpoint).
+int afterCommit(void* checkpointer, sqlite3*, const char*, int walFrames) {
+  if (walFrames >= kCheckpointFrames) static_cast<Checkpointer*>(checkpointer)->request();
+  return SQLITE_OK;
+}
+
 bool validCode(const std::string& code) {
   if (code.empty() || code.size() > 32) return false;
   for (unsigned char c : code)
@@ -63,6 +137,30 @@ bool validCode(const std::string& code) {
 
 }  // namespace
 
+// Statements of the answer path, prepared once (after the schema exists).
+struct Store::Impl {
+  Impl(sqlite3* db, const std::string& path)
+      : insertResponse(
+            db,
+            "INSERT INTO responses(subject_id, session_id, trial, stimulus, item, condition, snr_db, "
+            "answer, correct, rt_from_end_ms, rt_from_start_ms, clip_start_utc, clip_end_utc, "
+            "answered_utc, replays, av_offset_mean_ms, av_offset_max_ms, late_frames, dropped_frames, "
+            "frame_log) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            path),
+        firstOpen(
+            db,
+            "SELECT min(trial) FROM schedule_trials t WHERE subject_id = ?1 AND NOT EXISTS "
+            "(SELECT 1 FROM responses r WHERE r.subject_id = ?1 AND r.trial = t.trial AND r.undone = 0)",
+            path),
+        trialCount(db, "SELECT count(*) FROM schedule_trials WHERE subject_id = ?", path),
+        insertEvent(db, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, ?, ?)", path),
+        begin(db, "BEGIN IMMEDIATE", path),
+        commit(db, "COMMIT", path),
+        checkpointer(path) {}
+  Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit;
+  Checkpointer checkpointer;
+};
+
 std::string utcNow() {
   using namespace std::chrono;
   const auto now = system_clock::now();
@@ -71,8 +169,8 @@ std::string utcNow() {
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[40];
-  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03lldZ", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
-                tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<long long>(ms));
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03lldZ", tm.tm_year + 1900, tm.tm_mon + 1,
+                tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<long long>(ms));
   return buf;
 }
 
@@ -90,14 +188,21 @@ Store::Store(const std::filesystem::path& path) : path_(path.string()) {
     exec("PRAGMA synchronous=FULL");
     exec("PRAGMA foreign_keys=ON");
     migrate();
+    impl_ = std::make_unique<Impl>(db_, path_);
+    // Replaces the automatic checkpoint (which would run inside a commit).
+    sqlite3_wal_hook(db_, afterCommit, &impl_->checkpointer);
   } catch (const SystemError& e) {
+    impl_.reset();
     sqlite3_close(db_);
     db_ = nullptr;
     throw InputError({path_}, std::string("not a usable fala study database: ") + e.what());
   }
 }
 
-Store::~Store() { sqlite3_close(db_); }
+Store::~Store() {
+  impl_.reset();       // finalizes the statements, stops the checkpointer
+  sqlite3_close(db_);  // the last connection checkpoints everything and removes the WAL
+}
 
 void Store::exec(const char* sql) const {
   char* err = nullptr;
@@ -117,7 +222,9 @@ void Store::migrate() {
     if (any.integer(0) != 0) throw InputError({path_}, "an SQLite database, but not a fala study database");
     exec("BEGIN IMMEDIATE");
     exec(kSchemaV1);
-    Statement(db_, "INSERT INTO meta VALUES ('schema_version', ?)", path_).bind(1, std::to_string(kSchemaVersion)).run();
+    Statement(db_, "INSERT INTO meta VALUES ('schema_version', ?)", path_)
+        .bind(1, std::to_string(kSchemaVersion))
+        .run();
     Statement(db_, "INSERT INTO meta VALUES ('created_by', ?)", path_).bind(1, versionLine()).run();
     exec("COMMIT");
     return;
@@ -125,8 +232,9 @@ void Store::migrate() {
   Statement v(db_, "SELECT value FROM meta WHERE key='schema_version'", path_);
   const int version = v.step() ? std::stoi(v.text(0)) : 0;
   if (version > kSchemaVersion)
-    throw InputError({path_}, "database schema version " + std::to_string(version) + " is newer than this fala (" +
-                                  std::to_string(kSchemaVersion) + "): use a newer fala");
+    throw InputError({path_}, "database schema version " + std::to_string(version) +
+                                  " is newer than this fala (" + std::to_string(kSchemaVersion) +
+                                  "): use a newer fala");
   if (version < 1) throw InputError({path_}, "database has no schema version: not a fala study database");
 }
 
@@ -143,7 +251,11 @@ void Store::bindStudy(const StudyInfo& s) {
     return;
   }
   Statement(db_, "INSERT INTO study VALUES (1, ?, ?, ?, ?, ?)", path_)
-      .bind(1, s.studyId).bind(2, s.protocolHash).bind(3, s.manifestHash).bind(4, utcNow()).bind(5, versionLine())
+      .bind(1, s.studyId)
+      .bind(2, s.protocolHash)
+      .bind(3, s.manifestHash)
+      .bind(4, utcNow())
+      .bind(5, versionLine())
       .run();
 }
 
@@ -158,7 +270,10 @@ int64_t Store::subject(const std::string& code) {
     throw InputError({"", 0, "--subject"}, "subject code '" + code +
                                                "' must be a pseudonymous code of letters, digits, '-' or '_' "
                                                "(at most 32), never a name");
-  Statement(db_, "INSERT OR IGNORE INTO subjects(code, created_utc) VALUES (?, ?)", path_).bind(1, code).bind(2, utcNow()).run();
+  Statement(db_, "INSERT OR IGNORE INTO subjects(code, created_utc) VALUES (?, ?)", path_)
+      .bind(1, code)
+      .bind(2, utcNow())
+      .run();
   Statement q(db_, "SELECT id FROM subjects WHERE code = ?", path_);
   q.bind(1, code).step();
   return q.integer(0);
@@ -183,11 +298,21 @@ void Store::saveSchedule(int64_t subjectId, const Schedule& s) {
   exec("BEGIN IMMEDIATE");
   try {
     Statement(db_, "INSERT INTO schedules VALUES (?, ?, ?, ?)", path_)
-        .bind(1, subjectId).bind(2, std::to_string(s.seed)).bind(3, blocks).bind(4, utcNow()).run();
+        .bind(1, subjectId)
+        .bind(2, std::to_string(s.seed))
+        .bind(3, blocks)
+        .bind(4, utcNow())
+        .run();
     Statement ins(db_, "INSERT INTO schedule_trials VALUES (?, ?, ?, ?, ?, ?, ?, ?)", path_);
     for (const ScheduledTrial& t : s.trials) {
-      ins.bind(1, subjectId).bind(2, t.index).bind(3, t.block).bind(4, t.stimulus.file).bind(5, t.stimulus.item)
-          .bind(6, t.stimulus.condition).bind(7, t.stimulus.snr_db).bind(8, t.stimulus.sha256);
+      ins.bind(1, subjectId)
+          .bind(2, t.index)
+          .bind(3, t.block)
+          .bind(4, t.stimulus.file)
+          .bind(5, t.stimulus.item)
+          .bind(6, t.stimulus.condition)
+          .bind(7, t.stimulus.snr_db)
+          .bind(8, t.stimulus.sha256);
       ins.run();
       ins.reset();
     }
@@ -201,7 +326,8 @@ void Store::saveSchedule(int64_t subjectId, const Schedule& s) {
 Schedule Store::loadSchedule(int64_t subjectId) const {
   Schedule s;
   Statement head(db_, "SELECT seed, block_order FROM schedules WHERE subject_id = ?", path_);
-  if (!head.bind(1, subjectId).step()) throw Error("internal: no schedule stored for subject " + std::to_string(subjectId));
+  if (!head.bind(1, subjectId).step())
+    throw Error("internal: no schedule stored for subject " + std::to_string(subjectId));
   s.seed = std::stoull(head.text(0));
   const std::string blocks = head.text(1);
   for (size_t pos = 0; pos < blocks.size();) {
@@ -209,8 +335,10 @@ Schedule Store::loadSchedule(int64_t subjectId) const {
     s.blockOrder.push_back(blocks.substr(pos, comma - pos));
     pos = comma + 1;
   }
-  Statement q(db_, "SELECT trial, block, stimulus, item, condition, snr_db, sha256 FROM schedule_trials "
-                   "WHERE subject_id = ? ORDER BY trial", path_);
+  Statement q(db_,
+              "SELECT trial, block, stimulus, item, condition, snr_db, sha256 FROM schedule_trials "
+              "WHERE subject_id = ? ORDER BY trial",
+              path_);
   q.bind(1, subjectId);
   while (q.step())
     s.trials.push_back({static_cast<int>(q.integer(0)), static_cast<int>(q.integer(1)),
@@ -227,12 +355,23 @@ int64_t Store::beginSession(int64_t subjectId, const std::string& mode) {
     while (stale.step()) interrupted.push_back(stale.integer(0));
     for (int64_t id : interrupted) {
       Statement(db_, "UPDATE sessions SET status = 'interrupted' WHERE id = ?", path_).bind(1, id).run();
-      Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'interrupted', "
-                     "'session ended without closing (crash, kill or power cut); found on next start')", path_)
-          .bind(1, id).bind(2, utcNow()).run();
+      Statement(db_,
+                "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'interrupted', "
+                "'session ended without closing (crash, kill or power cut); found on next start')",
+                path_)
+          .bind(1, id)
+          .bind(2, utcNow())
+          .run();
     }
-    Statement(db_, "INSERT INTO sessions(subject_id, mode, status, started_utc, fala_version) VALUES (?, ?, 'running', ?, ?)",
-              path_).bind(1, subjectId).bind(2, mode).bind(3, utcNow()).bind(4, versionLine()).run();
+    Statement(db_,
+              "INSERT INTO sessions(subject_id, mode, status, started_utc, fala_version) VALUES (?, ?, "
+              "'running', ?, ?)",
+              path_)
+        .bind(1, subjectId)
+        .bind(2, mode)
+        .bind(3, utcNow())
+        .bind(4, versionLine())
+        .run();
     const int64_t id = sqlite3_last_insert_rowid(db_);
     exec("COMMIT");
     return id;
@@ -244,44 +383,79 @@ int64_t Store::beginSession(int64_t subjectId, const std::string& mode) {
 
 void Store::endSession(int64_t sessionId, const std::string& status) {
   Statement(db_, "UPDATE sessions SET status = ?, ended_utc = ? WHERE id = ?", path_)
-      .bind(1, status).bind(2, utcNow()).bind(3, sessionId).run();
+      .bind(1, status)
+      .bind(2, utcNow())
+      .bind(3, sessionId)
+      .run();
 }
 
 int Store::firstUnanswered(int64_t subjectId) const {
-  Statement q(db_, "SELECT min(trial) FROM schedule_trials t WHERE subject_id = ?1 AND NOT EXISTS "
-                   "(SELECT 1 FROM responses r WHERE r.subject_id = ?1 AND r.trial = t.trial AND r.undone = 0)", path_);
-  q.bind(1, subjectId).step();
-  if (!q.isNull(0)) return static_cast<int>(q.integer(0));
-  Statement n(db_, "SELECT count(*) FROM schedule_trials WHERE subject_id = ?", path_);
+  Statement& q = impl_->firstOpen;
+  q.bind(1, subjectId);
+  const bool open = q.step() && !q.isNull(0);
+  const int first = open ? static_cast<int>(q.integer(0)) : 0;
+  q.reset();  // ends the read: a statement left open would hold back the checkpoints
+  if (open) return first;
+  Statement& n = impl_->trialCount;
   n.bind(1, subjectId).step();
-  return static_cast<int>(n.integer(0));
+  const int count = static_cast<int>(n.integer(0));
+  n.reset();
+  return count;
 }
 
 void Store::recordResponse(const Response& r) {
-  // One statement in autocommit mode is one durable transaction (WAL +
-  // synchronous=FULL): when this returns, the answer survives a power cut.
-  Statement ins(db_, "INSERT INTO responses(subject_id, session_id, trial, stimulus, item, condition, snr_db, answer, "
-                     "correct, rt_from_end_ms, rt_from_start_ms, clip_start_utc, clip_end_utc, answered_utc, replays, "
-                     "av_offset_mean_ms, av_offset_max_ms, late_frames, dropped_frames, frame_log) "
-                     "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)", path_);
-  ins.bind(1, r.subjectId).bind(2, r.sessionId).bind(3, r.trial).bind(4, r.stimulus.file).bind(5, r.stimulus.item)
-      .bind(6, r.stimulus.condition).bind(7, r.stimulus.snr_db).bind(8, r.answer).bind(9, r.correct ? 1 : 0)
-      .bind(10, r.rtFromEnd_ms).bind(11, r.rtFromStart_ms).bind(12, r.clipStartUtc).bind(13, r.clipEndUtc)
-      .bind(14, r.answeredUtc).bind(15, r.replays).bind(16, r.avOffsetMean_ms).bind(17, r.avOffsetMax_ms)
-      .bind(18, r.lateFrames).bind(19, r.droppedFrames).bind(20, r.frameLog);
+  // One transaction: the row and its playback log are written to the WAL and
+  // synced once (synchronous=FULL) before COMMIT returns, so when this
+  // returns the answer survives a crash or power cut.
+  Statement& ins = impl_->insertResponse;
+  ins.bind(1, r.subjectId)
+      .bind(2, r.sessionId)
+      .bind(3, r.trial)
+      .bind(4, r.stimulus.file)
+      .bind(5, r.stimulus.item)
+      .bind(6, r.stimulus.condition)
+      .bind(7, r.stimulus.snr_db)
+      .bind(8, r.answer)
+      .bind(9, r.correct ? 1 : 0)
+      .bind(10, r.rtFromEnd_ms)
+      .bind(11, r.rtFromStart_ms)
+      .bind(12, r.clipStartUtc)
+      .bind(13, r.clipEndUtc)
+      .bind(14, r.answeredUtc)
+      .bind(15, r.replays)
+      .bind(16, r.avOffsetMean_ms)
+      .bind(17, r.avOffsetMax_ms)
+      .bind(18, r.lateFrames)
+      .bind(19, r.droppedFrames)
+      .bind(20, r.frameLog);
+  impl_->begin.run();
+  impl_->begin.reset();
   try {
     ins.run();
-  } catch (const SystemError& e) {
-    if (sqlite3_extended_errcode(db_) == SQLITE_CONSTRAINT_UNIQUE)
-      throw Error("trial " + std::to_string(r.trial) + " of this subject is already answered");
+  } catch (const SystemError&) {
+    const bool duplicate = sqlite3_extended_errcode(db_) == SQLITE_CONSTRAINT_UNIQUE;
+    ins.reset();
+    exec("ROLLBACK");
+    if (duplicate) throw Error("trial " + std::to_string(r.trial) + " of this subject is already answered");
     throw;
   }
+  ins.reset();
+  try {
+    impl_->commit.run();
+  } catch (...) {
+    impl_->commit.reset();
+    if (!sqlite3_get_autocommit(db_)) exec("ROLLBACK");
+    throw;
+  }
+  impl_->commit.reset();
 }
 
 int Store::undoLast(int64_t subjectId, int64_t sessionId) {
   exec("BEGIN IMMEDIATE");
   try {
-    Statement q(db_, "SELECT id, trial, answer FROM responses WHERE subject_id = ? AND undone = 0 ORDER BY id DESC LIMIT 1",
+    Statement q(db_,
+                "SELECT id, trial, answer FROM responses WHERE subject_id = ? AND undone = 0 ORDER BY id "
+                "DESC LIMIT 1",
                 path_);
     if (!q.bind(1, subjectId).step()) {
       exec("ROLLBACK");
@@ -292,7 +466,8 @@ int Store::undoLast(int64_t subjectId, int64_t sessionId) {
     const std::string answer = q.text(2);
     Statement(db_, "UPDATE responses SET undone = 1 WHERE id = ?", path_).bind(1, id).run();
     Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'undo', ?)", path_)
-        .bind(1, sessionId).bind(2, utcNow())
+        .bind(1, sessionId)
+        .bind(2, utcNow())
         .bind(3, "trial " + std::to_string(trial) + " answer '" + answer + "' withdrawn (response id " +
                      std::to_string(id) + ")")
         .run();
@@ -305,16 +480,25 @@ int Store::undoLast(int64_t subjectId, int64_t sessionId) {
 }
 
 void Store::logEvent(int64_t sessionId, const std::string& kind, const std::string& detail) {
-  Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, ?, ?)", path_)
-      .bind(1, sessionId).bind(2, utcNow()).bind(3, kind).bind(4, detail).run();
+  Statement& ins = impl_->insertEvent;
+  ins.bind(1, sessionId).bind(2, utcNow()).bind(3, kind).bind(4, detail);
+  try {
+    ins.run();
+  } catch (...) {
+    ins.reset();
+    throw;
+  }
+  ins.reset();
 }
 
 std::vector<TrialRow> Store::trials() const {
-  Statement q(db_, "SELECT s.code, r.session_id, r.trial, r.stimulus, r.item, r.condition, r.snr_db, r.answer, "
-                   "r.correct, r.rt_from_end_ms, r.rt_from_start_ms, r.replays, r.av_offset_mean_ms, "
-                   "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id "
-                   "FROM responses r JOIN subjects s ON s.id = r.subject_id WHERE r.undone = 0 "
-                   "ORDER BY s.id, r.trial", path_);
+  Statement q(db_,
+              "SELECT s.code, r.session_id, r.trial, r.stimulus, r.item, r.condition, r.snr_db, r.answer, "
+              "r.correct, r.rt_from_end_ms, r.rt_from_start_ms, r.replays, r.av_offset_mean_ms, "
+              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id "
+              "FROM responses r JOIN subjects s ON s.id = r.subject_id WHERE r.undone = 0 "
+              "ORDER BY s.id, r.trial",
+              path_);
   std::vector<TrialRow> out;
   while (q.step()) {
     TrialRow row;
@@ -362,12 +546,14 @@ std::string trialsCsv(const std::vector<TrialRow>& rows) {
     out += csvField(row.subject) + ",";
     std::snprintf(num, sizeof num, "%lld,%d,", static_cast<long long>(row.session), r.trial);
     out += num;
-    out += csvField(r.stimulus.file) + "," + csvField(r.stimulus.item) + "," + csvField(r.stimulus.condition) + ",";
+    out += csvField(r.stimulus.file) + "," + csvField(r.stimulus.item) + "," +
+           csvField(r.stimulus.condition) + ",";
     std::snprintf(num, sizeof num, "%g,", r.stimulus.snr_db);
     out += num;
     out += csvField(r.answer) + ",";
     std::snprintf(num, sizeof num, "%d,%.1f,%.1f,%d,%.3f,%.3f,%d,%d\n", r.correct ? 1 : 0, r.rtFromEnd_ms,
-                  r.rtFromStart_ms, r.replays, r.avOffsetMean_ms, r.avOffsetMax_ms, r.lateFrames, r.droppedFrames);
+                  r.rtFromStart_ms, r.replays, r.avOffsetMean_ms, r.avOffsetMax_ms, r.lateFrames,
+                  r.droppedFrames);
     out += num;
   }
   return out;

@@ -2,6 +2,8 @@
 // Screens and keys: docs/session-gui.md.
 #include "fala/experiment/voting_window.h"
 
+#include <sys/prctl.h>
+
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
@@ -9,6 +11,8 @@
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -33,9 +37,24 @@ struct KeyPress {
   int key = 0, mods = 0;
 };
 std::deque<KeyPress> gKeys;
+// Set by every input callback: idle screens are redrawn only after input.
+std::atomic<bool> gInput{false};
 
 void keyCallback(GLFWwindow*, int key, int, int action, int mods) {
+  gInput = true;
   if (action == GLFW_PRESS) gKeys.push_back({key, mods});
+}
+void mouseButtonCallback(GLFWwindow*, int, int, int) {
+  gInput = true;
+}
+void cursorCallback(GLFWwindow*, double, double) {
+  gInput = true;
+}
+void scrollCallback(GLFWwindow*, double, double) {
+  gInput = true;
+}
+void charCallback(GLFWwindow*, unsigned int) {
+  gInput = true;
 }
 
 std::string glfwErrorText() {
@@ -74,7 +93,12 @@ class Gui {
     glfwMakeContextCurrent(window_);
     // No vsync: frames are paced by the audio clock, and Xvfb has no vblank.
     glfwSwapInterval(0);
-    glfwSetKeyCallback(window_, keyCallback);  // before ImGui, which chains to it
+    // Before ImGui, which chains to them.
+    glfwSetKeyCallback(window_, keyCallback);
+    glfwSetMouseButtonCallback(window_, mouseButtonCallback);
+    glfwSetCursorPosCallback(window_, cursorCallback);
+    glfwSetScrollCallback(window_, scrollCallback);
+    glfwSetCharCallback(window_, charCallback);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
     ImGuiIO& io = ImGui::GetIO();
@@ -82,6 +106,14 @@ class Gui {
     loadFont(io);
     ImGui::StyleColorsDark();
     ImGui::GetStyle().FrameRounding = 4;
+    // The window background is not drawn by ImGui (a blended full-window quad
+    // costs llvmpipe more than the rest of the frame) but cleared to the colour
+    // it would have given over the clear colour.
+    const ImVec4 bg = ImGui::GetStyle().Colors[ImGuiCol_WindowBg];
+    for (int c = 0; c < 3; ++c) {
+      const float under = c == 2 ? 0.12f : 0.10f;
+      clear_[c] = (&bg.x)[c] * bg.w + under * (1 - bg.w);
+    }
     ImGui_ImplGlfw_InitForOpenGL(window_, true);
     ImGui_ImplOpenGL3_Init("#version 330 core");
     glGenTextures(1, &texture_);
@@ -103,6 +135,8 @@ class Gui {
   int textureHeight() const { return texH_; }
   bool hasFrame() const { return hasFrame_; }
   void clearFrame() { hasFrame_ = false; }
+  /// A rectangle cleared to black under this frame's widgets (the clip area).
+  void setBlackArea(const Rect& r) { black_ = r; }
 
   /// One upload per new frame: glTexSubImage2D into a texture of the clip's size.
   void upload(const media::VideoFrame& f) {
@@ -132,8 +166,17 @@ class Gui {
     int w = 0, h = 0;
     glfwGetFramebufferSize(window_, &w, &h);
     glViewport(0, 0, w, h);
-    glClearColor(0.10f, 0.10f, 0.12f, 1.0f);
+    glClearColor(clear_[0], clear_[1], clear_[2], 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
+    if (black_.w > 0 && black_.h > 0) {  // clears are memsets for llvmpipe: far cheaper than a quad
+      glEnable(GL_SCISSOR_TEST);
+      glScissor(static_cast<GLint>(black_.x), static_cast<GLint>(static_cast<float>(h) - black_.y - black_.h),
+                static_cast<GLsizei>(black_.w), static_cast<GLsizei>(black_.h));
+      glClearColor(0, 0, 0, 1);
+      glClear(GL_COLOR_BUFFER_BIT);
+      glDisable(GL_SCISSOR_TEST);
+    }
+    black_ = {};
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
   /// The back buffer as RGBA8, row 0 at the top (call before swapping).
@@ -171,7 +214,14 @@ class Gui {
   GLuint texture_ = 0;
   int texW_ = 0, texH_ = 0;
   bool hasFrame_ = false;
+  float clear_[3] = {0.10f, 0.10f, 0.12f};
+  Rect black_;
 };
+
+/// ImGui draw callback: the clip is opaque, so it is drawn without blending.
+void blendOff(const ImDrawList*, const ImDrawCmd*) {
+  glDisable(GL_BLEND);
+}
 
 // ---- texts (pt-BR for the subject, English for the operator) ----
 
@@ -235,13 +285,14 @@ struct Drawer {
   std::string trialScreen(bool& replayClicked) {
     const PanelLayout l = layout();
     ImDrawList* dl = ImGui::GetWindowDrawList();
-    dl->AddRectFilled(ImVec2(l.clipArea.x, l.clipArea.y),
-                      ImVec2(l.clipArea.x + l.clipArea.w, l.clipArea.y + l.clipArea.h),
-                      IM_COL32(0, 0, 0, 255));
+    gui.setBlackArea(l.clipArea);
     const bool showFrame = gui.hasFrame() && flow.screen() != Screen::InterTrial;
-    if (showFrame)
+    if (showFrame) {
+      dl->AddCallback(blendOff, nullptr);
       dl->AddImage(gui.texture(), ImVec2(l.clip.x, l.clip.y),
                    ImVec2(l.clip.x + l.clip.w, l.clip.y + l.clip.h));
+      dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+    }
     progressBar(l);
     const bool open = flow.screen() == Screen::Answering;
     std::string clicked;
@@ -273,7 +324,8 @@ struct Drawer {
     ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
     ImGui::Begin("##voting", nullptr,
                  ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
-                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse);
+                     ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoScrollWithMouse |
+                     ImGuiWindowFlags_NoBackground);
     switch (flow.screen()) {
       case Screen::Instructions:
         message("Instruções", instructionsText(set.protocol), true);
@@ -361,21 +413,190 @@ void hookButtons(const PanelLayout& l, const StudySpec& spec) {
 
 // ---- pacing ----
 
-/// Sleeps until the audio clock reaches `due_s`: long sleeps while far, short
-/// yields in the last millisecond (never a spin of the whole frame).
-void waitForClock(const AvClipPlayer& player, double due_s, std::vector<double>& overshoot_ms) {
-  for (;;) {
-    const double left = due_s - player.clock_s();
-    if (left <= 0) return;
-    if (left > 0.0015) {
-      const auto wake = SteadyClock::now() + std::chrono::duration<double>(left - 0.001);
-      std::this_thread::sleep_until(wake);
-      overshoot_ms.push_back(std::chrono::duration<double, std::milli>(SteadyClock::now() - wake).count());
+/// Median of the last `n` values added (robust against a single slow frame).
+class RecentMedian {
+ public:
+  RecentMedian(size_t n, double initial) : n_(n), initial_(initial) {}
+  void add(double v) {
+    values_.push_back(v);
+    if (values_.size() > n_) values_.pop_front();
+  }
+  double get() const {
+    if (values_.empty()) return initial_;
+    std::vector<double> v(values_.begin(), values_.end());
+    std::nth_element(v.begin(), v.begin() + static_cast<ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  }
+
+ private:
+  size_t n_;
+  double initial_;
+  std::deque<double> values_;
+};
+
+/// Presents the frames of the clip being played, one per step
+/// (docs/session-gui.md, "A/V sync"): as soon as frame k − 1 is on screen,
+/// frame k is taken from the decode-ahead queue, uploaded and drawn; the
+/// thread then sleeps until the audio clock is one swap duration short of
+/// k / fps and swaps, so that the swap returns at k / fps. The audio clock
+/// read right after the swap returns is the frame's presentation time.
+class FramePacer {
+ public:
+  FramePacer(AvClipPlayer& player, Gui& gui, VotingRunSummary& sum) : player_(player), gui_(gui), sum_(sum) {}
+
+  /// A new play of a clip begins (frame 0 not drawn yet).
+  void newPlay() {
+    ++play_;
+    lastShown_ = -1;
+    notReady_ = 0;
+  }
+
+  /// One step while the clip plays: presents the next frame (drawing the
+  /// window with `draw`), or waits a little for the decoder or the audio's end.
+  template <class Draw>
+  void step(Draw&& draw) {
+    FrameTiming ft;
+    const auto t0 = SteadyClock::now();
+    int64_t k = 0;
+    if (player_.armed()) {
+      // Pre-roll: frame 0 is decoded and drawn before the audio starts, then
+      // shown when the clock reaches 0 (the audio's first sample heard).
+      if (!player_.firstFrame(frame_)) {
+        player_.startAudio();  // a clip without frames: the audio alone
+        return;
+      }
+      k = 0;
+      ft.prepare_ms = msSince(t0);
+      gui_.upload(frame_);
+      finishDrawing(draw, ft);
+      player_.startAudio();
     } else {
-      std::this_thread::yield();
+      const int64_t next = player_.lastHanded() + 1;
+      if (next >= player_.frameCount()) {  // every frame handed out: the audio's tail plays
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        return;
+      }
+      // Frames that can no longer be on screen before their successor is due are dropped.
+      const double now = player_.clock_s();
+      const double lead = prepare_.get() + swap_.get();
+      k = next;
+      while (k + 1 < player_.frameCount() && now + lead >= player_.frameTime_s(k + 1)) ++k;
+      // Wait for the decoder at most until the frame has to be drawn.
+      const double budget_s = std::max(0.0, player_.frameTime_s(k) - lead - now);
+      const media::FrameStatus st =
+          player_.frame(k, frame_, std::chrono::microseconds(static_cast<int64_t>(budget_s * 1e6)));
+      if (st != media::FrameStatus::New) {
+        if (st == media::FrameStatus::NotReady) ++notReady_;
+        return;  // decoder behind: the next step decides again (the frame may be dropped then)
+      }
+      const auto t1 = SteadyClock::now();
+      gui_.upload(frame_);
+      ft.prepare_ms = msSince(t0);
+      finishDrawing(draw, ft);
+      prepare_.add(std::chrono::duration<double>(SteadyClock::now() - t1).count());
+    }
+    const double due_s = player_.frameTime_s(k);
+    const double target_s = due_s - swap_.get();
+    const auto waitStart = SteadyClock::now();
+    ft.clockJump_ms = waitForClock(target_s);
+    ft.wakeLate_ms = (player_.clock_s() - target_s) * 1000.0;
+    const auto swapStart = SteadyClock::now();
+    const double beforeSwap = player_.clock_s();
+    glfwSwapBuffers(gui_.window());
+    const double shown = player_.clock_s();
+    const double swap_s = std::chrono::duration<double>(SteadyClock::now() - swapStart).count();
+    player_.presented(k, shown);
+    swap_.add(swap_s);
+
+    ft.play = play_;
+    ft.k = k;
+    ft.due_s = due_s;
+    ft.shown_s = shown;
+    ft.wait_ms = std::chrono::duration<double, std::milli>(swapStart - waitStart).count();
+    ft.swap_ms = swap_s * 1000.0;
+    ft.clockJump_ms = std::max(ft.clockJump_ms, (shown - beforeSwap - swap_s) * 1000.0);
+    ft.skipped = static_cast<int>(k - lastShown_ - 1);
+    if (k == 0) ft.skipped = 0;
+    ft.notReady = notReady_;
+    notReady_ = 0;
+    lastShown_ = k;
+    sum_.frames.push_back(ft);
+    sum_.drawSwap_ms.push_back(ft.draw_ms + ft.swap_ms);
+  }
+
+ private:
+  static double msSince(SteadyClock::time_point t) {
+    return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
+  }
+
+  template <class Draw>
+  void finishDrawing(Draw&& draw, FrameTiming& ft) {
+    const auto t = SteadyClock::now();
+    draw();
+    // llvmpipe rasterizes at the flush: finish now, so that only the copy to
+    // the screen is left between the clock wait and the swap.
+    glFinish();
+    ft.draw_ms = msSince(t);
+  }
+
+  /// Sleeps until the audio clock reaches `target_s`: a timed sleep to just
+  /// short of it, then yields for the last fraction of a millisecond (no spin
+  /// over the frame). Returns the largest step of the clock beyond the wall
+  /// clock seen meanwhile (ms; 0 for a smooth clock).
+  double waitForClock(double target_s) {
+    double jump_ms = 0;
+    double lastClock = player_.clock_s(), lastWall = steadyMs();
+    for (;;) {
+      const double c = player_.clock_s();
+      const double w = steadyMs();
+      jump_ms = std::max(jump_ms, (c - lastClock) * 1000.0 - (w - lastWall));
+      lastClock = c;
+      lastWall = w;
+      const double left_s = target_s - c;
+      if (left_s <= 0) return jump_ms;
+      if (left_s > 0.0006) {
+        const auto wake = SteadyClock::now() + std::chrono::duration<double>(left_s - 0.0004);
+        std::this_thread::sleep_until(wake);
+        sum_.sleepOvershoot_ms.push_back(
+            std::chrono::duration<double, std::milli>(SteadyClock::now() - wake).count());
+      } else {
+        std::this_thread::yield();
+      }
     }
   }
-}
+
+  AvClipPlayer& player_;
+  Gui& gui_;
+  VotingRunSummary& sum_;
+  media::VideoFrame frame_;          // its pixel buffer circulates with the decoder's
+  RecentMedian prepare_{31, 0.008};  // fetch + upload + draw + finish, s
+  RecentMedian swap_{31, 0.0005};    // glfwSwapBuffers, s
+  int play_ = -1;
+  int64_t lastShown_ = -1;
+  int notReady_ = 0;
+};
+
+/// Timer slack of 1 ns for this thread while it paces frames (Linux: the
+/// default 50 µs would be added to every sleep); restored on exit.
+class TimerSlack {
+ public:
+  TimerSlack() {
+#ifdef __linux__
+    previous_ = prctl(PR_GET_TIMERSLACK, 0, 0, 0, 0);
+    if (previous_ > 0) prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
+#endif
+  }
+  ~TimerSlack() {
+#ifdef __linux__
+    if (previous_ > 0) prctl(PR_SET_TIMERSLACK, static_cast<unsigned long>(previous_), 0, 0, 0);
+#endif
+  }
+  TimerSlack(const TimerSlack&) = delete;
+  TimerSlack& operator=(const TimerSlack&) = delete;
+
+ private:
+  int previous_ = 0;
+};
 
 }  // namespace
 
@@ -399,14 +620,16 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
 
   Screen shown = Screen::Aborted;  // forces the first hook line
   bool shotTaken = false;
-  double drawEstimate_s = 0.004;  // draw + swap time, learnt as frames are shown
-  media::VideoFrame frame;
+  TimerSlack slack;
+  FramePacer pacer(player, gui, sum);
+  int inputFrames = 0;
+  auto lastDraw = SteadyClock::now() - std::chrono::seconds(1);
   while (!flow.finished()) {
-    const bool playing = flow.screen() == Screen::Playing;
-    if (playing)
-      glfwPollEvents();
-    else
-      glfwWaitEventsTimeout(0.01);  // idle screens: wake on input or every 10 ms
+    const Screen before = flow.screen();
+    if (before == Screen::Playing)
+      glfwPollEvents();  // once per frame: the pacer sleeps to each frame's time
+    else                 // idle screens: wake on input, and often enough for the inter-trial interval
+      glfwWaitEventsTimeout(before == Screen::InterTrial ? 0.002 : 0.02);
     if (glfwWindowShouldClose(gui.window())) {
       flow.windowClosed();
       break;
@@ -418,13 +641,18 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
     flow.tick();
     if (opt.autoAnswer) {
       const Screen s = flow.screen();
-      if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End)
+      if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End) {
         flow.proceed();
-      else if (s == Screen::Answering)
+      } else if (s == Screen::Answering) {
         flow.answer(flow.currentStimulus().item);
+        if (opt.stopAfterAnswers > 0 &&
+            static_cast<int>(flow.commitLatencies_ms().size()) >= opt.stopAfterAnswers)
+          flow.windowClosed();
+      }
       if (flow.finished()) break;
     }
-    if (flow.screen() != shown) {
+    const bool changed = flow.screen() != shown;
+    if (changed) {
       if (flow.screen() == Screen::Playing && shown != Screen::Paused && shown != Screen::ConfirmAbort)
         gui.clearFrame();
       if (opt.testHooks) {
@@ -433,67 +661,34 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
       }
       shown = flow.screen();
     }
+    if (flow.screen() == Screen::Playing && player.armed()) pacer.newPlay();
 
-    // Frame pacing (playback.h): the next frame is fetched and uploaded just
-    // before it is due, drawn, and swapped when the audio clock reaches it.
-    int64_t frameK = -1;
-    bool startAudio = false;
-    if (flow.screen() == Screen::Playing) {
-      if (player.armed()) {
-        if (player.firstFrame(frame)) {
-          gui.upload(frame);
-          frameK = 0;
-        }
-        startAudio = true;
-      } else {
-        const double due = player.nextDue_s();
-        const double ahead = due - player.clock_s();
-        if (due >= 0 && ahead > drawEstimate_s + 0.002) {
-          // Not yet: sleep towards the moment to prepare the frame (≤ 5 ms, to keep polling input).
-          std::this_thread::sleep_for(
-              std::chrono::duration<double>(std::min(ahead - drawEstimate_s - 0.002, 0.005)));
-          continue;
-        }
-        if (due >= 0 && player.nextFrame(frame)) {
-          gui.upload(frame);
-          frameK = frame.index;
-        } else if (due < 0) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(2));  // last frame shown; audio tail playing
-          continue;
-        } else {
-          continue;  // decoder behind: try again (the frame will be late or dropped)
-        }
-      }
-    }
-
-    const auto drawStart = SteadyClock::now();
-    gui.beginFrame();
     std::string clicked;
     bool replay = false;
-    drawer.draw(clicked, replay);
-    gui.endFrame();
-    // Finish the rasterization now (llvmpipe renders at the flush), so that
-    // only the copy to the screen is left between the clock wait and the swap.
-    if (frameK >= 0) glFinish();
+    auto draw = [&] {
+      gui.beginFrame();
+      drawer.draw(clicked, replay);
+      gui.endFrame();
+    };
+    if (flow.screen() == Screen::Playing) {
+      pacer.step(draw);  // draws, waits for the frame's time and swaps (or waits a little)
+      continue;          // the panel is disabled while the clip plays: no click to handle
+    }
+    // Idle screens are redrawn after input, on a change, and at least every 100 ms.
+    const bool input = gInput.exchange(false);
+    if (input) inputFrames = 2;  // ImGui sees a click on the frame after the button's release
+    if (!changed && inputFrames == 0 && SteadyClock::now() - lastDraw < std::chrono::milliseconds(100))
+      continue;
+    if (inputFrames > 0) --inputFrames;
+    lastDraw = SteadyClock::now();
+    draw();
     if (!shotTaken && !opt.screenshotPath.empty() && flow.screen() == Screen::Answering &&
         !flow.progress().practice) {
       gui.screenshot(opt.screenshotPath);
       shotTaken = true;
       if (opt.testHooks) std::fprintf(stderr, "fala-hook screenshot=%s\n", opt.screenshotPath.c_str());
     }
-    const double draw_s = std::chrono::duration<double>(SteadyClock::now() - drawStart).count();
-    if (startAudio)
-      player.startAudio();
-    else if (frameK >= 0)
-      waitForClock(player, player.framePeriod_s() * static_cast<double>(frameK), sum.sleepOvershoot_ms);
-    const auto swapStart = SteadyClock::now();
     glfwSwapBuffers(gui.window());
-    if (frameK >= 0) {
-      player.presented(frameK, player.clock_s());
-      const double took_s = draw_s + std::chrono::duration<double>(SteadyClock::now() - swapStart).count();
-      sum.drawSwap_ms.push_back(took_s * 1000.0);
-      drawEstimate_s = 0.9 * drawEstimate_s + 0.1 * took_s;
-    }
     if (!clicked.empty()) flow.answer(clicked);
     if (replay) flow.replay();
   }
@@ -501,6 +696,7 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
   sum.commit_ms = flow.commitLatencies_ms();
   sum.reports = flow.reports();
   sum.answered = static_cast<int>(sum.commit_ms.size());
+  sum.load_ms = player.loadTimes_ms();
   return sum;
 }
 

@@ -1,4 +1,5 @@
-// AudioPlayer: one OpenAL Soft device, context, source and static buffer.
+// AudioPlayer: one OpenAL Soft source and static buffer per player, on an
+// output device and context shared by every player of the process.
 #include "fala/media/audio_player.h"
 
 #include <AL/al.h>
@@ -6,10 +7,14 @@
 #include <AL/alext.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "fala/core/error.h"
@@ -20,18 +25,46 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// OpenAL's current context is process-wide; every call sequence of a player
-// runs under this lock with its own context made current.
-std::mutex& alMutex() {
-  static std::mutex m;
-  return m;
+double wall_s() {
+  return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
 
-// The device reports play offsets once per mixing period (tens of ms). Between
-// two reports the clock advances with the wall clock from the moment a report
-// was first seen — which is no earlier than the report itself, so this never
-// runs ahead of the speaker — and by at most this much, in case the device stalls.
-constexpr double kMaxExtrapolation_s = 0.1;
+/// The largest value added over the last ~3 s (12 buckets of 250 ms). Used
+/// for (time heard − wall clock): every report is at most the truth, so the
+/// largest recent one is the best estimate. The window lets the estimate come
+/// down when the device loses time (a real device's underrun) or runs slower
+/// than the wall clock (crystal drift: 100 ppm is 0.3 ms over the window).
+class RecentMax {
+ public:
+  void add(double value, double at_s) {
+    const int64_t id = bucketOf(at_s);
+    Bucket& b = buckets_[static_cast<size_t>(id % kBuckets)];
+    if (b.id != id) b = {id, value};
+    b.max = std::max(b.max, value);
+  }
+  /// False when nothing was added within the window before `at_s`.
+  bool get(double at_s, double& out) const {
+    const int64_t now = bucketOf(at_s);
+    bool any = false;
+    for (const Bucket& b : buckets_) {
+      if (b.id <= now - kBuckets || b.id > now) continue;
+      out = any ? std::max(out, b.max) : b.max;
+      any = true;
+    }
+    return any;
+  }
+  void clear() { buckets_.fill(Bucket{}); }
+
+ private:
+  static constexpr int64_t kBuckets = 12;
+  static constexpr double kBucket_s = 0.25;
+  static int64_t bucketOf(double t_s) { return static_cast<int64_t>(std::floor(t_s / kBucket_s)); }
+  struct Bucket {
+    int64_t id = std::numeric_limits<int64_t>::min() / 2;
+    double max = 0;
+  };
+  std::array<Bucket, kBuckets> buckets_{};
+};
 
 struct PcmUpload {
   ALenum format = 0;
@@ -56,60 +89,186 @@ PcmUpload uploadFormat(const AudioBuffer& audio, bool float32) {
   return up;
 }
 
+/// The process's output device and context, and the model of its clock.
+class SharedDevice {
+ public:
+  SharedDevice() {
+    device_ = alcOpenDevice(nullptr);
+    if (!device_) {
+      throw SystemError(
+          "no audio output device could be opened (OpenAL Soft); with no sound card, run with "
+          "ALSOFT_DRIVERS=null");
+    }
+    context_ = alcCreateContext(device_, nullptr);
+    if (!context_ || !alcMakeContextCurrent(context_)) {
+      if (context_) alcDestroyContext(context_);
+      alcCloseDevice(device_);
+      throw SystemError("OpenAL: cannot create an audio context");
+    }
+    if (alIsExtensionPresent("AL_SOFT_source_latency"))
+      getSourcedv_ = reinterpret_cast<LPALGETSOURCEDVSOFT>(alGetProcAddress("alGetSourcedvSOFT"));
+    if (getSourcedv_ && alcIsExtensionPresent(device_, "ALC_SOFT_device_clock")) {
+      getInteger64_ =
+          reinterpret_cast<LPALCGETINTEGER64VSOFT>(alcGetProcAddress(device_, "alcGetInteger64vSOFT"));
+    }
+    float32_ = alIsExtensionPresent("AL_EXT_FLOAT32");
+    if (getInteger64_) {
+      sample();
+      watcher_ = std::thread([this] { watch(); });
+    }
+  }
+  ~SharedDevice() {
+    stop_ = true;
+    if (watcher_.joinable()) watcher_.join();
+    alcMakeContextCurrent(nullptr);
+    alcDestroyContext(context_);
+    alcCloseDevice(device_);
+  }
+  SharedDevice(const SharedDevice&) = delete;
+  SharedDevice& operator=(const SharedDevice&) = delete;
+
+  /// OpenAL's current context is process-wide: AL calls and players' state go under this lock.
+  std::mutex& mutex() { return alMutex_; }
+  void makeCurrent() const {
+    if (alcGetCurrentContext() != context_) alcMakeContextCurrent(context_);
+  }
+  ALCdevice* device() const { return device_; }
+  LPALGETSOURCEDVSOFT getSourcedv() const { return getSourcedv_; }
+  bool deviceClock() const { return getInteger64_ != nullptr; }
+  bool float32() const { return float32_; }
+
+  /// Best estimate of (device time heard − wall clock) at wall time `now_s`
+  /// (ALC_SOFT_device_clock only; see audio_player.h).
+  double heardMinusWall(double now_s) {
+    std::lock_guard lock(envelopeMutex_);
+    double e = 0;
+    if (!envelope_.get(now_s, e)) {
+      sampleLocked();  // the watcher has not run for a whole window (a stalled process)
+      envelope_.get(wall_s(), e);
+    }
+    return e;
+  }
+
+ private:
+  void sample() {
+    std::lock_guard lock(envelopeMutex_);
+    sampleLocked();
+  }
+  void sampleLocked() {
+    ALCint64SOFT v[2] = {0, 0};  // device clock, output latency (ns)
+    getInteger64_(device_, ALC_DEVICE_CLOCK_LATENCY_SOFT, 2, v);
+    // The wall clock read after the report: the value can only be lower than the truth.
+    const double now = wall_s();
+    envelope_.add(static_cast<double>(v[0] - v[1]) * 1e-9 - now, now);
+  }
+  void watch() {
+    while (!stop_) {
+      sample();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  }
+
+  ALCdevice* device_ = nullptr;
+  ALCcontext* context_ = nullptr;
+  LPALGETSOURCEDVSOFT getSourcedv_ = nullptr;
+  LPALCGETINTEGER64VSOFT getInteger64_ = nullptr;  // ALC_SOFT_device_clock
+  bool float32_ = false;
+  std::mutex alMutex_;
+  std::mutex envelopeMutex_;
+  RecentMax envelope_;
+  std::atomic<bool> stop_{false};
+  std::thread watcher_;
+};
+
+std::shared_ptr<SharedDevice> acquireDevice() {
+  static std::mutex m;
+  static std::weak_ptr<SharedDevice> shared;
+  std::lock_guard lock(m);
+  if (std::shared_ptr<SharedDevice> d = shared.lock()) return d;
+  auto d = std::make_shared<SharedDevice>();
+  shared = d;
+  return d;
+}
+
 }  // namespace
 
+AudioDeviceLease::AudioDeviceLease() : device_(acquireDevice()) {}
+AudioDeviceLease::~AudioDeviceLease() = default;
+
 struct AudioPlayer::Impl {
-  ALCdevice* device = nullptr;
-  ALCcontext* context = nullptr;
+  std::shared_ptr<SharedDevice> dev;
   ALuint buffer = 0, source = 0;
-  LPALGETSOURCEDVSOFT getSourcedv = nullptr;
   int sampleRate = 0;
   double duration = 0.0;
-  // Clock state (guarded by alMutex()).
+  // Playback state (guarded by dev->mutex()).
   bool started = false;
-  bool stoppedByUser = false;
-  double raw = 0.0;             // last offset the device reported, seconds heard
-  Clock::time_point rawSeenAt;  // when `raw` was first seen
-  double clock = 0.0;           // last value returned (monotone)
+  bool stopped = false;
+  double sourceStart = 0;         // device time heard when sample 0 is heard (device clock)
+  bool sourceStartExact = false;  // read while the source had been mixed (offset > 0)
+  RecentMax own;                  // without a device clock: (offset − latency − wall) per report
+  bool ownValid = false;
+  double latency = 0;  // without a device clock: the last reported output latency
+  double last = 0;     // last position returned (monotone within a playback)
+  bool haveLast = false;
 
-  void makeCurrent() const {
-    if (alcGetCurrentContext() != context) alcMakeContextCurrent(context);
+  /// The device clock and the source offset, read together (AL_SEC_OFFSET_CLOCK_SOFT).
+  void readSourceStart() {
+    ALdouble v[2] = {0.0, 0.0};  // source offset (s), device clock (s)
+    dev->getSourcedv()(source, AL_SEC_OFFSET_CLOCK_SOFT, v);
+    ALint state = AL_STOPPED;
+    alGetSourcei(source, AL_SOURCE_STATE, &state);
+    if (state != AL_PLAYING) return;  // played out: keep the start read while it played
+    // Not yet mixed (offset 0): the source starts with the next mix, at the device clock now.
+    sourceStart = v[1] - v[0];
+    sourceStartExact = v[0] > 0.0;
   }
 
-  double deviceOffset() const {
-    if (getSourcedv) {
-      ALdouble v[2] = {0.0, 0.0};  // offset, latency (seconds)
-      getSourcedv(source, AL_SEC_OFFSET_LATENCY_SOFT, v);
-      return v[0] - v[1];
-    }
-    ALint samples = 0;
-    alGetSourcei(source, AL_SAMPLE_OFFSET, &samples);
-    return static_cast<double>(samples) / sampleRate;
-  }
-
-  /// Advances the clock from the device's report, or from the wall clock
-  /// while the report has not changed (see kMaxExtrapolation_s).
-  double update() {
-    if (!started) return clock;
-    const Clock::time_point now = Clock::now();
+  /// The position from the source's own reports (no device clock).
+  double ownPosition() {
     ALint state = AL_STOPPED;
     alGetSourcei(source, AL_SOURCE_STATE, &state);
     if (state == AL_PLAYING) {
-      const double reported = deviceOffset();
-      if (reported != raw) {
-        raw = reported;
-        rawSeenAt = now;
+      double offset = 0;
+      if (dev->getSourcedv()) {
+        ALdouble v[2] = {0.0, 0.0};  // offset, latency (s)
+        dev->getSourcedv()(source, AL_SEC_OFFSET_LATENCY_SOFT, v);
+        offset = v[0];
+        latency = v[1];
+      } else {
+        ALint samples = 0;
+        alGetSourcei(source, AL_SAMPLE_OFFSET, &samples);
+        offset = static_cast<double>(samples) / sampleRate;
+      }
+      const double now = wall_s();
+      if (offset > 0.0) {  // before the first mix the offset stays 0 while time passes
+        own.add(offset - latency - now, now);
+        ownValid = true;
       }
     }
-    double t = raw;
-    if (!stoppedByUser) {
-      // While playing: between reports. After the source stops: its tail still
-      // in the device buffer, heard on the wall clock until the end.
-      const double since = std::chrono::duration<double>(now - rawSeenAt).count();
-      t = raw + (state == AL_PLAYING ? std::min(since, kMaxExtrapolation_s) : since);
+    const double now = wall_s();
+    double e = 0;
+    if (ownValid && own.get(now, e)) return now + e;
+    if (ownValid) return duration;                     // no report for a whole window: the source has ended
+    return state == AL_PLAYING ? -latency : duration;  // not mixed yet, or played out unseen
+  }
+
+  /// The position heard now, monotone within the playback (call under dev->mutex()).
+  double position() {
+    if (!started) return 0.0;
+    if (stopped) return last;
+    double p = 0;
+    if (dev->deviceClock()) {
+      if (!sourceStartExact) readSourceStart();
+      const double now = wall_s();
+      p = now + dev->heardMinusWall(now) - sourceStart;
+    } else {
+      p = ownPosition();
     }
-    clock = std::max(clock, std::clamp(t, 0.0, duration));
-    return clock;
+    p = std::min(p, duration);
+    if (haveLast) p = std::max(p, last);
+    last = p;
+    haveLast = true;
+    return p;
   }
 };
 
@@ -117,23 +276,10 @@ AudioPlayer::AudioPlayer(const AudioBuffer& audio) : impl_(std::make_unique<Impl
   if (audio.frames() <= 0 || audio.sampleRate <= 0)
     throw std::invalid_argument("AudioPlayer: the buffer is empty");
   Impl& m = *impl_;
-  std::lock_guard lock(alMutex());
-  m.device = alcOpenDevice(nullptr);
-  if (!m.device) {
-    throw SystemError(
-        "no audio output device could be opened (OpenAL Soft); with no sound card, run with "
-        "ALSOFT_DRIVERS=null");
-  }
-  m.context = alcCreateContext(m.device, nullptr);
-  if (!m.context || !alcMakeContextCurrent(m.context)) {
-    if (m.context) alcDestroyContext(m.context);
-    alcCloseDevice(m.device);
-    throw SystemError("OpenAL: cannot create an audio context");
-  }
-  if (alIsExtensionPresent("AL_SOFT_source_latency")) {
-    m.getSourcedv = reinterpret_cast<LPALGETSOURCEDVSOFT>(alGetProcAddress("alGetSourcedvSOFT"));
-  }
-  const PcmUpload up = uploadFormat(audio, alIsExtensionPresent("AL_EXT_FLOAT32"));
+  m.dev = acquireDevice();
+  std::lock_guard lock(m.dev->mutex());
+  m.dev->makeCurrent();
+  const PcmUpload up = uploadFormat(audio, m.dev->float32());
   m.sampleRate = audio.sampleRate;
   m.duration = audio.duration_s();
   alGetError();
@@ -145,61 +291,71 @@ AudioPlayer::AudioPlayer(const AudioBuffer& audio) : impl_(std::make_unique<Impl
   alSourcei(m.source, AL_BUFFER, static_cast<ALint>(m.buffer));
   alSourcei(m.source, AL_SOURCE_RELATIVE, AL_TRUE);  // no 3-D panning: plain playback
   if (alGetError() != AL_NO_ERROR) {
+    if (m.source) alDeleteSources(1, &m.source);
+    if (m.buffer) alDeleteBuffers(1, &m.buffer);
     throw SystemError("OpenAL: cannot load " + std::to_string(bytes) + " bytes of audio");
   }
 }
 
 AudioPlayer::~AudioPlayer() {
   Impl& m = *impl_;
-  std::lock_guard lock(alMutex());
-  m.makeCurrent();
-  if (m.source) {
+  {
+    std::lock_guard lock(m.dev->mutex());
+    m.dev->makeCurrent();
     alSourceStop(m.source);
     alDeleteSources(1, &m.source);
+    alDeleteBuffers(1, &m.buffer);
   }
-  if (m.buffer) alDeleteBuffers(1, &m.buffer);
-  alcMakeContextCurrent(nullptr);
-  if (m.context) alcDestroyContext(m.context);
-  if (m.device) alcCloseDevice(m.device);
+  m.dev.reset();  // the last player closes the device
 }
 
 void AudioPlayer::start() {
   Impl& m = *impl_;
-  std::lock_guard lock(alMutex());
-  m.makeCurrent();
+  std::lock_guard lock(m.dev->mutex());
+  m.dev->makeCurrent();
   alSourceStop(m.source);
   alSourceRewind(m.source);
   m.started = true;
-  m.stoppedByUser = false;
-  m.raw = 0.0;
-  m.clock = 0.0;
-  m.rawSeenAt = Clock::now();
+  m.stopped = false;
+  m.haveLast = false;
+  m.own.clear();
+  m.ownValid = false;
+  m.sourceStartExact = false;
+  if (m.dev->getSourcedv()) {
+    ALdouble v[2] = {0.0, 0.0};
+    m.dev->getSourcedv()(m.source, AL_SEC_OFFSET_LATENCY_SOFT, v);
+    m.latency = v[1];
+  }
   alSourcePlay(m.source);
+  if (m.dev->deviceClock()) m.readSourceStart();
 }
 
 void AudioPlayer::stop() {
   Impl& m = *impl_;
-  std::lock_guard lock(alMutex());
-  m.makeCurrent();
-  m.update();
-  m.stoppedByUser = true;
-  m.raw = m.clock;
+  std::lock_guard lock(m.dev->mutex());
+  m.dev->makeCurrent();
+  m.position();
+  m.stopped = true;
   alSourceStop(m.source);
 }
 
 bool AudioPlayer::isPlaying() const {
   Impl& m = *impl_;
-  std::lock_guard lock(alMutex());
-  m.makeCurrent();
-  if (!m.started || m.stoppedByUser) return false;
-  return m.update() < m.duration;
+  std::lock_guard lock(m.dev->mutex());
+  m.dev->makeCurrent();
+  if (!m.started || m.stopped) return false;
+  return m.position() < m.duration;
+}
+
+double AudioPlayer::position_s() const {
+  Impl& m = *impl_;
+  std::lock_guard lock(m.dev->mutex());
+  m.dev->makeCurrent();
+  return m.position();
 }
 
 double AudioPlayer::clock_s() const {
-  Impl& m = *impl_;
-  std::lock_guard lock(alMutex());
-  m.makeCurrent();
-  return m.update();
+  return std::max(position_s(), 0.0);
 }
 
 double AudioPlayer::duration_s() const {
@@ -207,12 +363,16 @@ double AudioPlayer::duration_s() const {
 }
 
 bool AudioPlayer::latencyCompensated() const {
-  return impl_->getSourcedv != nullptr;
+  return impl_->dev->getSourcedv() != nullptr;
+}
+
+bool AudioPlayer::usesDeviceClock() const {
+  return impl_->dev->deviceClock();
 }
 
 std::string AudioPlayer::deviceName() const {
-  std::lock_guard lock(alMutex());
-  const ALCchar* name = alcGetString(impl_->device, ALC_DEVICE_SPECIFIER);
+  std::lock_guard lock(impl_->dev->mutex());
+  const ALCchar* name = alcGetString(impl_->dev->device(), ALC_DEVICE_SPECIFIER);
   return name ? name : "";
 }
 

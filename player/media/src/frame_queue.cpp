@@ -7,7 +7,10 @@
 namespace fala::media {
 
 FrameQueue::FrameQueue(const std::filesystem::path& clip, size_t capacity)
-    : reader_(std::make_unique<ClipReader>(clip)), info_(reader_->info()), capacity_(capacity) {
+    : FrameQueue(std::make_unique<ClipReader>(clip), capacity) {}
+
+FrameQueue::FrameQueue(std::unique_ptr<ClipReader> reader, size_t capacity)
+    : reader_(std::move(reader)), info_(reader_->info()), capacity_(capacity) {
   if (capacity_ < 1) throw std::invalid_argument("FrameQueue: capacity must be ≥ 1");
   worker_ = std::thread([this] { decodeLoop(); });
 }
@@ -24,6 +27,13 @@ FrameQueue::~FrameQueue() {
 void FrameQueue::decodeLoop() {
   for (;;) {
     VideoFrame frame;
+    {
+      std::lock_guard lock(mutex_);
+      if (!spare_.empty()) {
+        frame = std::move(spare_.back());
+        spare_.pop_back();
+      }
+    }
     bool more = false;
     try {
       more = reader_->nextFrame(frame);  // outside the lock: the consumer never waits on this
@@ -47,7 +57,7 @@ void FrameQueue::decodeLoop() {
   }
 }
 
-FrameStatus FrameQueue::frameFor(double t_s, VideoFrame& out, std::chrono::milliseconds maxWait) {
+FrameStatus FrameQueue::frameFor(double t_s, VideoFrame& out, std::chrono::microseconds maxWait) {
   const int64_t k =
       t_s < 0.0 ? -1 : static_cast<int64_t>(std::floor(t_s * info_.fps.num / info_.fps.den + 1e-9));
   const auto deadline = std::chrono::steady_clock::now() + maxWait;
@@ -70,7 +80,10 @@ FrameStatus FrameQueue::frameFor(double t_s, VideoFrame& out, std::chrono::milli
     }
     if (!queue_.empty()) {
       if (queue_.front().index > k) return FrameStatus::Same;  // a gap in the stream: keep the last frame
-      out = std::move(queue_.front());
+      std::swap(out, queue_.front());
+      // The consumer's previous buffer, now at the front, goes back to the decoder.
+      if (queue_.front().rgba.capacity() > 0 && spare_.size() < 4)
+        spare_.push_back(std::move(queue_.front()));
       queue_.pop_front();
       spaceFreed_.notify_all();
       lastHanded_ = k;

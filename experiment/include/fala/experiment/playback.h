@@ -2,13 +2,15 @@
 // play (docs/session-gui.md "A/V sync").
 //
 // Frame k of a clip is due when the audio clock (fala::media::AudioPlayer,
-// seconds heard) reaches k / fps. The window asks for the next frame a little
-// before it is due, uploads it once, draws, and swaps when the clock reaches
-// its time; the clock read just after the swap returns is the frame's
-// presentation time. Per frame: offset = |presentation − k / fps|; a frame is
-// late when presentation − k / fps > one frame period, dropped when never shown.
+// seconds heard) reaches k / fps. The window takes frame k from the
+// decode-ahead queue as soon as frame k − 1 is on screen, uploads it once,
+// draws, and swaps so that the swap returns when the clock reaches k / fps;
+// the clock read just after the swap returns is the frame's presentation
+// time. Per frame: offset = |presentation − k / fps|; a frame is late when
+// presentation − k / fps > one frame period, dropped when never shown.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -16,8 +18,10 @@
 #include <vector>
 
 #include "fala/experiment/stimulus.h"
+#include "fala/media/audio_player.h"
 #include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"
+#include "fala/media/frame_queue.h"
 
 namespace fala::experiment {
 
@@ -59,39 +63,53 @@ class ClipPlayer {
 /// media::FrameQueue. The window drives the frames (see the file comment).
 class AvClipPlayer : public ClipPlayer {
  public:
+  /// Opens (or shares) the audio output device for the player's lifetime, so
+  /// its clock is settled before the first clip (SystemError without one).
   explicit AvClipPlayer(std::filesystem::path stimulusDir);
   ~AvClipPlayer() override;
 
+  /// Opens the clip once: its audio, and the decoder, which starts decoding
+  /// ahead at once (so frame 0 is ready when the trial starts).
   void load(const Stimulus& stimulus) override;
   void play() override;
   bool playing() override;
   void stop() override;
   PlaybackReport report() const override;
 
-  /// play() was called but the audio waits for frame 0 to be on screen: the
-  /// window draws frame 0 (firstFrame), then calls startAudio() and swaps.
+  /// play() was called but the audio waits for frame 0 to be drawn: the
+  /// window draws frame 0 (firstFrame), calls startAudio(), and swaps when
+  /// the clock reaches 0.
   bool armed() const { return armed_; }
   /// Frame 0, waiting up to a second for the decoder. False if the clip has no frame.
   bool firstFrame(media::VideoFrame& out);
   void startAudio();
-  /// The audio clock, seconds (0 before startAudio).
+  /// The audio position heard (s, media::AudioPlayer::position_s): negative
+  /// from startAudio() until the first sample is heard; 0 before startAudio().
   double clock_s() const;
-  /// When the next frame not yet shown is due (s), or < 0 when none is left.
-  double nextDue_s() const;
-  /// The frame for audio time max(clock, next due): true with `out` set when a
-  /// new frame is to be shown (frames skipped on the way are dropped).
-  bool nextFrame(media::VideoFrame& out);
+  int64_t frameCount() const;
+  /// k / fps.
+  double frameTime_s(int64_t k) const;
+  /// The frame last handed out (-1: none yet in this play).
+  int64_t lastHanded() const;
+  /// Frame k (> lastHanded()) from the decode-ahead queue, waiting up to
+  /// `maxWait` for the decoder; frames before k never handed out are dropped.
+  /// New: `out` holds frame k. NotReady: not decoded in time. End: k is past the clip.
+  media::FrameStatus frame(int64_t k, media::VideoFrame& out, std::chrono::microseconds maxWait);
   /// The frame k handed out last appeared at audio time `clock_s`.
   void presented(int64_t k, double clock_s);
   double framePeriod_s() const;
   int width() const;
   int height() const;
+  /// How long each load() took (ms), for the benchmark.
+  const std::vector<double>& loadTimes_ms() const { return loads_ms_; }
 
  private:
   struct Impl;
   std::filesystem::path dir_;
+  std::unique_ptr<media::AudioDeviceLease> device_;
   std::unique_ptr<Impl> impl_;
   bool armed_ = false;
+  std::vector<double> loads_ms_;
 };
 
 }  // namespace fala::experiment

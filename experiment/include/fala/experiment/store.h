@@ -2,6 +2,9 @@
 // Every answer is committed before the next trial starts, so after a crash,
 // kill -9 or power cut the session resumes at the first unanswered trial with
 // no answer lost or duplicated. Schema: docs/database.md (versioned).
+// The answer path is one transaction (one WAL write and sync) through
+// statements prepared once; WAL checkpoints run on a background connection
+// after commits, never inside one (docs/database.md, "Durability and latency").
 #pragma once
 
 #include <cstdint>
@@ -29,9 +32,9 @@ struct StudyInfo {
 struct Response {
   int64_t subjectId = 0;
   int64_t sessionId = 0;
-  int trial = 0;            ///< schedule position
+  int trial = 0;  ///< schedule position
   Stimulus stimulus;
-  std::string answer;       ///< item id answered, or "none"
+  std::string answer;  ///< item id answered, or "none"
   bool correct = false;
   double rtFromEnd_ms = 0;  ///< answer time − clip end
   double rtFromStart_ms = 0;
@@ -41,7 +44,7 @@ struct Response {
   double avOffsetMax_ms = 0;
   int lateFrames = 0;
   int droppedFrames = 0;
-  std::string frameLog;        ///< JSON: per frame [k, audio clock at presentation] (may be empty)
+  std::string frameLog;  ///< JSON: per frame [k, audio clock at presentation] (may be empty)
 };
 
 /// A row of the tidy export.
@@ -84,8 +87,9 @@ class Store {
   /// The first schedule position without a (non-undone) answer; the schedule
   /// size when all are answered.
   int firstUnanswered(int64_t subjectId) const;
-  /// Commits one answer durably before returning. Throws if that trial is
-  /// already answered (never a duplicate).
+  /// Commits one answer durably before returning: the response row with its
+  /// playback log, in one transaction. Throws if that trial is already
+  /// answered (never a duplicate).
   void recordResponse(const Response& r);
   /// Marks the subject's last answer as undone (kept, flagged) and logs an
   /// event; returns its trial index, or -1 when there is none.
@@ -98,10 +102,12 @@ class Store {
   int countEvents(const std::string& kind) const;
 
  private:
+  struct Impl;
   void exec(const char* sql) const;
   void migrate();
   sqlite3* db_ = nullptr;
   std::string path_;
+  std::unique_ptr<Impl> impl_;  // prepared statements, the background checkpointer
 };
 
 /// Current UTC time as ISO 8601 with milliseconds.

@@ -24,10 +24,30 @@ struct VotingWindowOptions {
   /// Benchmarks only: pass every screen and answer the right item as soon as
   /// the panel opens, so a whole schedule plays unattended.
   bool autoAnswer = false;
+  /// Benchmarks only (with autoAnswer): stop (as an abort) after this many
+  /// test answers; 0 plays the whole schedule.
+  int stopAfterAnswers = 0;
 };
 
 /// Options with the test hooks taken from the environment.
 VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base);
+
+/// How one shown frame was prepared and presented (benchmark diagnostics).
+struct FrameTiming {
+  int play = 0;            ///< index of the clip play in this run (0-based)
+  int64_t k = 0;           ///< frame index
+  double due_s = 0;        ///< k / fps
+  double shown_s = 0;      ///< audio clock right after the swap returned
+  double prepare_ms = 0;   ///< from the previous frame's step to the texture uploaded (decoder wait included)
+  double draw_ms = 0;      ///< ImGui build and render, finished (glFinish)
+  double wait_ms = 0;      ///< waiting for the audio clock before the swap
+  double wakeLate_ms = 0;  ///< audio clock at the swap's start minus its target (> 0: late)
+  double swap_ms = 0;      ///< glfwSwapBuffers
+  double clockJump_ms =
+      0;             ///< largest step of the audio clock beyond the wall clock during the wait and swap
+  int skipped = 0;   ///< frames dropped just before this one
+  int notReady = 0;  ///< fetches that found this frame not yet decoded
+};
 
 struct VotingRunSummary {
   bool completed = false;                 ///< the schedule was finished (else aborted)
@@ -36,6 +56,8 @@ struct VotingRunSummary {
   std::vector<PlaybackReport> reports;    ///< one per committed answer
   std::vector<double> drawSwap_ms;        ///< draw + swap time of each frame shown
   std::vector<double> sleepOvershoot_ms;  ///< how late sleeps woke (same-run baseline)
+  std::vector<FrameTiming> frames;        ///< every frame shown, in order
+  std::vector<double> load_ms;            ///< each clip load (audio + decoder start), during the interval
 };
 
 /// Runs one subject's session (or resumes it) in a window until it ends or is aborted.

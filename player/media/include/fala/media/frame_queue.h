@@ -5,6 +5,8 @@
 // the current audio time t: frame k = floor(t × fps + 1e-9) (the 1e-9 frame
 // tolerance makes t = k / fps land on k). Frames before k that were never
 // handed out are dropped and counted; they are skipped, never shown late.
+// Pixel buffers circulate between the consumer and the decoder (the frame a
+// consumer passes in is given back for reuse), so playback allocates nothing.
 #pragma once
 
 #include <chrono>
@@ -16,6 +18,7 @@
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "fala/media/clip_reader.h"
 
@@ -33,6 +36,8 @@ class FrameQueue {
   /// Opens the clip (InputError as ClipReader) and starts decoding ahead, at
   /// most `capacity` frames (≥ 1) beyond what the consumer has taken.
   explicit FrameQueue(const std::filesystem::path& clip, size_t capacity = 8);
+  /// The same from a clip already opened (nothing decoded from it yet).
+  explicit FrameQueue(std::unique_ptr<ClipReader> reader, size_t capacity = 8);
   ~FrameQueue();
   FrameQueue(const FrameQueue&) = delete;
   FrameQueue& operator=(const FrameQueue&) = delete;
@@ -40,10 +45,11 @@ class FrameQueue {
   const ClipInfo& info() const { return info_; }
 
   /// The frame for audio time t_s (see the file comment). With maxWait > 0
-  /// the call waits up to that long for a frame not yet decoded (offline use;
-  /// a GUI passes 0). Rethrows a decoding error from the background thread.
+  /// the call waits up to that long for a frame not yet decoded. The buffer
+  /// `out` held before a New frame goes back to the decoder for reuse.
+  /// Rethrows a decoding error from the background thread.
   FrameStatus frameFor(double t_s, VideoFrame& out,
-                       std::chrono::milliseconds maxWait = std::chrono::milliseconds(0));
+                       std::chrono::microseconds maxWait = std::chrono::microseconds(0));
 
   int64_t dropped() const;       ///< frames skipped, never handed out
   int64_t presented() const;     ///< frames handed out with FrameStatus::New
@@ -60,6 +66,7 @@ class FrameQueue {
   mutable std::mutex mutex_;
   std::condition_variable spaceFreed_, frameAdded_;
   std::deque<VideoFrame> queue_;
+  std::vector<VideoFrame> spare_;  // buffers handed back by the consumer
   bool stop_ = false;
   bool finished_ = false;
   std::exception_ptr error_;
