@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include <glm/geometric.hpp>
@@ -241,6 +242,60 @@ TEST(DefaultHead, IsDeterministic) {
       EXPECT_EQ(again.mesh.parts[i].primitives[k].indices, head().mesh.parts[i].primitives[k].indices);
   }
   EXPECT_EQ(again.landmarks.p4.vertex, head().landmarks.p4.vertex);
+}
+
+/// Steps of the displacement, in mm, between neighbouring skin vertices beyond
+/// a mouth corner (more than `from_mm` past it along the corners' line), for a
+/// rounded-lips posture: the largest over edges joining the upper and lower
+/// lip regions, and the largest over edges within one region.
+struct Steps {
+  double across = 0, within = 0;
+};
+
+Steps stepsBeyondTheCorners(const RigOptions& options, double from_mm) {
+  const FaceRig rig(head().mesh, head().landmarks, options);
+  visemes::Posture rounded;  // mm from rest: [u]-like, corners in and forward, lips forward
+  rounded.p[0] = {0.0, 0.5, 4.0};
+  rounded.p[1] = {-7.0, 0.0, 5.0};
+  rounded.p[2] = {0.0, -1.0, 4.5};
+  rounded.p[3] = {0.0, -3.0, -0.5};
+  HeadMesh out;
+  rig.deform(rounded, out);
+  const MeshPart& rest = part("skin");
+  const LipSpheroid& mouth = rig.upperLip();
+  auto beyond = [&](uint32_t v) {
+    return std::abs(glm::dot(glm::dvec3(rest.positions[v]) - mouth.centre, mouth.ex)) - mouth.a > from_mm;
+  };
+  auto region = [&](uint32_t v) { return rig.weights({0, static_cast<int>(v)}).region; };
+  Steps steps;
+  for (const Primitive& prim : rest.primitives)
+    for (size_t t = 0; t + 2 < prim.indices.size(); t += 3)
+      for (int e = 0; e < 3; ++e) {
+        const uint32_t a = prim.indices[t + e], b = prim.indices[t + (e + 1) % 3];
+        if (!beyond(a) || !beyond(b) || region(a) == 0 || region(b) == 0) continue;
+        const glm::vec3 da = out.parts[0].positions[a] - rest.positions[a];
+        const glm::vec3 db = out.parts[0].positions[b] - rest.positions[b];
+        double& worst = region(a) == region(b) ? steps.within : steps.across;
+        worst = std::max(worst, static_cast<double>(glm::length(da - db)));
+      }
+  return steps;
+}
+
+// Regression (2026-12-12): the upper and lower lip regions met along the
+// corners' line beyond the corners with different displacements (their F_i
+// and d_i differ), and the step showed as creases from the mouth corners
+// across the cheeks. RigOptions::cornerBlend_mm mixes the two in a band there.
+TEST(DefaultHead, NoStepAcrossTheCornersLineBeyondTheMouth) {
+  RigOptions hard;
+  hard.cornerBlend_mm = 0.0;
+  const Steps band = stepsBeyondTheCorners(RigOptions{}, 3.0), split = stepsBeyondTheCorners(hard, 3.0);
+  std::printf(
+      "steps beyond the corners (mm): band across %.3f within %.3f; hard split across %.3f within %.3f\n",
+      band.across, band.within, split.across, split.within);
+  // Across the line the skin may change no faster than it does within a region
+  // (the spheroids' own fall-off), with 10 % slack; the hard split fails this.
+  EXPECT_LE(band.across, 1.1 * band.within);
+  EXPECT_GT(split.across, 1.1 * split.within) << "the test must catch the hard split";
 }
 
 }  // namespace

@@ -289,6 +289,21 @@ void FaceRig::buildRegions() {
   buildLipWeights(side, reachable);
 }
 
+double FaceRig::cornerBlendShare(const glm::dvec3& pos, bool lowerSide) const {
+  const double halfWidth = std::max(0.0, options_.cornerBlend_mm) * unitsPerMm_;
+  if (halfWidth <= 0) return 0.0;
+  const glm::dvec3 d = pos - upper_.centre;
+  const double beyond =
+      std::abs(glm::dot(d, upper_.ex)) - upper_.a;  // past the corner, along the corners' line
+  if (beyond <= 0) return 0.0;                      // between the corners the lips part
+  const double h = std::min(halfWidth, beyond);
+  const double y = glm::dot(d, upper_.ey);  // height over the corners' line
+  // Lower region's share: 1 at y <= −h, 0 at y >= h, smoothstep between.
+  const double t = std::clamp((h - y) / (2.0 * h), 0.0, 1.0);
+  const double lowerShare = t * t * (3.0 - 2.0 * t);
+  return lowerSide ? 1.0 - lowerShare : lowerShare;
+}
+
 void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bool>& reachable) {
   const glm::dvec3 corners[2] = {restPosition(fiducials_[kP2]), restPosition(fiducials_[kP2Mirror])};
   const glm::dvec3 p1 = restPosition(fiducials_[kP1]), p3 = restPosition(fiducials_[kP3]);
@@ -311,14 +326,20 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
       VertexWeights& w = rig.weights[v];
       w.jaw = jawWeightAt(pos, lowerSide);
       if (reachable[i]) {
-        const LipSpheroid& sph = lowerSide ? lower_ : upper_;
-        w.r = lipFalloffR(sph.s(pos), sph.f, options_.innerFalloff);
-        if (w.r > 0) {
-          w.region = lowerSide ? 3 : 1;
-          w.corner = glm::dot(pos - sph.centre, sph.ex) >= 0 ? 0 : 1;
-          w.d = lipInterpolationD(glm::length(pos - corners[w.corner]),
-                                  glm::length(pos - (lowerSide ? p3 : p1)));
+        const LipSpheroid& own = lowerSide ? lower_ : upper_;
+        const LipSpheroid& other = lowerSide ? upper_ : lower_;
+        const double x = glm::dot(pos - own.centre, own.ex);
+        w.corner = x >= 0 ? 0 : 1;
+        const glm::dvec3 ownP = lowerSide ? p3 : p1, otherP = lowerSide ? p1 : p3;
+        const double d2 = glm::length(pos - corners[w.corner]);
+        w.r = lipFalloffR(own.s(pos), own.f, options_.innerFalloff);
+        w.d = lipInterpolationD(d2, glm::length(pos - ownP));
+        w.otherShare = cornerBlendShare(pos, lowerSide);
+        if (w.otherShare > 0) {
+          w.otherR = lipFalloffR(other.s(pos), other.f, options_.innerFalloff);
+          w.otherD = lipInterpolationD(d2, glm::length(pos - otherP));
         }
+        if (w.r > 0 || w.otherShare * w.otherR > 0) w.region = lowerSide ? 3 : 1;
       }
     }
     offset += part.positions.size();
@@ -333,12 +354,13 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
   at(kP3) = {at(kP3).jaw, 3, 0, 1.0, 0.0};
   for (int c = 0; c < 2; ++c) {
     const RigFiducial f = c == 0 ? kP2 : kP2Mirror;
-    at(f) = {at(f).jaw, fiducialSide_[f] == 1 ? 3 : 1, c, 1.0, 1.0};
+    at(f) = {at(f).jaw, fiducialSide_[f] == 1 ? 3 : 1, c, 1.0,
+             1.0};  // otherShare 0: the band is 0 wide there
   }
   at(kP4) = {1.0, 0, 0, 0.0, 0.0};  // the chin follows the mandible only (eq. 2–3 place it exactly)
   for (PartRig& rig : parts_)
     for (uint32_t v = 0; v < rig.weights.size(); ++v)
-      if (rig.weights[v].jaw > 0 || rig.weights[v].r > 0) rig.active.push_back(v);
+      if (rig.weights[v].jaw > 0 || rig.weights[v].region != 0) rig.active.push_back(v);
 }
 
 VertexWeights FaceRig::weights(VertexRef v) const {
@@ -435,7 +457,14 @@ void FaceRig::deform(const visemes::Posture& posture, HeadMesh& out) const {
       if (w.region != 0) {  // eq. 6 on the voluntary components
         const glm::dvec3 corner = cornerTarget[w.corner] - w.jaw * cornerJaw[w.corner];
         const glm::dvec3 middle = middleTarget[w.region] - w.jaw * middleJaw[w.region];
-        disp += w.r * (w.d * corner + (1.0 - w.d) * middle);
+        glm::dvec3 lip = w.r * (w.d * corner + (1.0 - w.d) * middle);
+        if (w.otherShare > 0) {  // beyond a corner, in the band across the corners' line
+          const int otherRegion = 4 - w.region;
+          const glm::dvec3 otherMiddle = middleTarget[otherRegion] - w.jaw * middleJaw[otherRegion];
+          const glm::dvec3 otherLip = w.otherR * (w.otherD * corner + (1.0 - w.otherD) * otherMiddle);
+          lip = (1.0 - w.otherShare) * lip + w.otherShare * otherLip;
+        }
+        disp += lip;
       }
       if (disp != glm::dvec3(0.0)) {
         dst.positions[v] = glm::vec3(rest + disp);

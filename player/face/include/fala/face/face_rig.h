@@ -87,6 +87,13 @@ struct RigOptions {
   /// planes, in mm (scaled by unitsPerMm). 0 gives the paper's sharp region.
   double blendHalfWidth_mm = 3.0;
   std::string sourceName;  ///< file named in errors (InputError location)
+  /// Half-width, in mm, of the band across the corners' line beyond each mouth
+  /// corner in which the upper and lower lip regions' displacements are mixed
+  /// (a smoothstep of the height over that line). The band grows from 0 at the
+  /// corner (where the lips part) to this width one width out. The two regions
+  /// move differently (different F_i, d_i), so a hard split there shows as a
+  /// crease running from the corner across the cheek. 0: the paper's hard split.
+  double cornerBlend_mm = 5.0;
   /// Eq. 8 inside the inner spheroid: as printed by default. Full gives the
   /// lips' free edges along the slit (S ≈ x²/a², near 0 in the middle) the
   /// whole lip motion; it closes the last hair-line beside the midline at a
@@ -111,6 +118,13 @@ struct VertexWeights {
   int corner = 0;  ///< 0: P2 (left, x ≥ 0), 1: P2' (right)
   double r = 0;    ///< eq. 8
   double d = 0;    ///< eq. 7
+  /// Beyond the mouth corners only: the share (0..1) of the *other* lip
+  /// region's eq. 6 displacement, with that region's eq. 8 and 7 factors, in a
+  /// band across the corners' line (RigOptions::cornerBlend_mm); the own
+  /// region then takes 1 − otherShare. 0 everywhere else.
+  double otherShare = 0;
+  double otherR = 0;
+  double otherD = 0;
 };
 
 class FaceRig {
@@ -143,6 +157,8 @@ class FaceRig {
   void resolveFiducials(const Landmarks& lm);
   void buildRegions();
   void buildLipWeights(const std::vector<int>& side, const std::vector<bool>& reachable);
+  /// Share of the other lip region's displacement at a rest position (VertexWeights::otherShare).
+  double cornerBlendShare(const glm::dvec3& pos, bool lowerSide) const;
   glm::dvec3 displacementModel(RigFiducial f, const visemes::Posture& posture) const;
   double jawWeightAt(const glm::dvec3& p, bool lowerSide) const;
   glm::dvec3 restPosition(VertexRef v) const;
