@@ -24,18 +24,6 @@ struct AnalyzeOptions {
   analysis::AnalysisOptions analysis;
 };
 
-const char* kindName(stimuli::ConditionKind k) {
-  switch (k) {
-    case stimuli::ConditionKind::AudioOnly:
-      return "audio-only";
-    case stimuli::ConditionKind::Video:
-      return "video";
-    case stimuli::ConditionKind::TalkingHead:
-      return "talking-head";
-  }
-  return "audio-only";
-}
-
 // The study's protocol: --protocol, else the protocol.toml beside a study
 // database (the stimulus folder, where `fala session` keeps study.db by
 // default). The database records only the protocol's sha256, so a protocol is
@@ -65,7 +53,8 @@ std::optional<analysis::ProtocolInfo> findProtocol(const AnalyzeOptions& o,
   info.source = path.string();
   info.hash = p.hash;
   info.verified = verified;
-  for (const stimuli::Condition& c : p.conditions) info.conditions.emplace_back(c.id, kindName(c.kind));
+  for (const stimuli::Condition& c : p.conditions)
+    info.conditions.emplace_back(c.id, stimuli::conditionKindName(c.kind));
   for (const stimuli::Item& item : p.items) {
     std::string phones;
     for (const std::string& ph : item.transcription.phoneSequence()) phones += ph;

@@ -11,18 +11,6 @@ using nlohmann::json;
 
 namespace {
 
-const char* kindName(stimuli::ConditionKind k) {
-  switch (k) {
-    case stimuli::ConditionKind::AudioOnly:
-      return "audio-only";
-    case stimuli::ConditionKind::Video:
-      return "video";
-    case stimuli::ConditionKind::TalkingHead:
-      return "talking-head";
-  }
-  return "audio-only";
-}
-
 template <typename T>
 T field(const json& j, const char* key, const std::string& file, size_t index) {
   if (!j.contains(key)) throw InputError({file, 0, "files[" + std::to_string(index) + "]." + key}, "missing");
@@ -108,7 +96,8 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   spec.interTrialInterval_s = ss.interTrialInterval_s;
   spec.replayLimit = ss.replayLimit;
   spec.practiceItems = ss.practiceItems;
-  for (const stimuli::Condition& c : info.protocol.conditions) info.conditionKinds[c.id] = kindName(c.kind);
+  for (const stimuli::Condition& c : info.protocol.conditions)
+    info.conditionKinds[c.id] = stimuli::conditionKindName(c.kind);
   if (verifyFiles) verifyStimuli(dir, spec.stimuli);
   return info;
 }

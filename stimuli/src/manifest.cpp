@@ -29,9 +29,7 @@ json rowJson(const Protocol& p, const ManifestFile& f) {
           {"order", (f.item * p.noise.snrs_db.size() + f.snr) * p.conditions.size() + f.condition},
           {"item", p.items[f.item].id},
           {"condition", cond.id},
-          {"kind", th                                  ? "talking-head"
-                   : cond.kind == ConditionKind::Video ? "video"
-                                                       : "audio-only"},
+          {"kind", conditionKindName(cond.kind)},
           {"model", th ? json(cond.model) : json(nullptr)},
           {"head", th ? json(cond.head) : json(nullptr)},
           {"video_frames", f.videoFrames},

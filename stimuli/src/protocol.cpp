@@ -410,4 +410,16 @@ std::string stimulusFileName(const Protocol& protocol, const Item& item, double 
   return name;
 }
 
+const char* conditionKindName(ConditionKind kind) {
+  switch (kind) {
+    case ConditionKind::Video:
+      return "video";
+    case ConditionKind::TalkingHead:
+      return "talking-head";
+    case ConditionKind::AudioOnly:
+      break;
+  }
+  return "audio-only";
+}
+
 }  // namespace fala::stimuli

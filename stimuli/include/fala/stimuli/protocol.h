@@ -106,6 +106,8 @@ struct LevelSettings {
 };
 
 enum class ConditionKind { AudioOnly, Video, TalkingHead };
+/// The protocol's (and the manifest's) spelling: "audio-only", "video", "talking-head".
+const char* conditionKindName(ConditionKind kind);
 enum class StillFrame { NeutralFace, Blank };
 
 struct Condition {
