@@ -24,7 +24,8 @@ double parseFps(const std::string& text, const std::string& option) {
     ok = parseDouble(text, value);
   }
   if (!ok || !std::isfinite(value) || value <= 0 || value > 1000) {
-    throw InputError({"", 0, option}, "expected a frame rate such as 30, 29.97 or 30000/1001, got '" + text + "'");
+    throw InputError({"", 0, option},
+                     "expected a frame rate such as 30, 29.97 or 30000/1001, got '" + text + "'");
   }
   return value;
 }
@@ -39,6 +40,14 @@ visemes::VisemeModel loadModel(const std::string& nameOrPath) {
                                              "or the path of a model file (.toml)");
   }
   return visemes::VisemeModel::builtin(nameOrPath);
+}
+
+void addHeadOptions(CLI::App& cmd, HeadOptions& o) {
+  cmd.add_option("--head", o.head, "A glTF head (.glb/.gltf) with landmarks, or 'default'")
+      ->capture_default_str();
+  cmd.add_option("--landmarks", o.landmarks, "Landmarks JSON for the head (default: sidecar or glTF extras)");
+  cmd.add_option("-m,--model", o.model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
+  cmd.add_option("--phone-tier", o.phoneTier, "TextGrid tier with the phones");
 }
 
 }  // namespace fala::cli

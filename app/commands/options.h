@@ -3,6 +3,8 @@
 
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "fala/visemes/viseme.h"
 
 namespace fala::cli {
@@ -13,5 +15,17 @@ double parseFps(const std::string& text, const std::string& option = "--fps");
 
 /// A viseme model by name ("cdv", "civ") or by path to a model file (*.toml).
 visemes::VisemeModel loadModel(const std::string& nameOrPath);
+
+/// What the talking-head commands (render, preview) share: the head, its
+/// landmarks, the viseme model and the TextGrid tier with the phones.
+struct HeadOptions {
+  std::string head = "default";
+  std::string landmarks;
+  std::string model = "cdv";
+  std::string phoneTier;
+};
+
+/// Adds --head, --landmarks, -m/--model and --phone-tier to `cmd`, bound to `o`.
+void addHeadOptions(CLI::App& cmd, HeadOptions& o);
 
 }  // namespace fala::cli

@@ -26,8 +26,8 @@ namespace fala::cli {
 namespace {
 namespace fs = std::filesystem;
 
-struct Options {
-  std::string audio, phones, head = "default", landmarks, model = "cdv", size = "640x480", phoneTier;
+struct Options : HeadOptions {
+  std::string audio, phones, size = "640x480";
   bool exitAfterPlayback = false;
   std::string screenshot;  ///< PNG of the last drawn frame (also FALA_SCREENSHOT)
 };
@@ -123,13 +123,8 @@ void setup(CLI::App& app) {
   cmd->add_option("transcription", o->phones, "Its timed phones: TextGrid, .lab or phone-duration text")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--head", o->head, "A glTF head (.glb/.gltf) with landmarks, or 'default'")
-      ->capture_default_str();
-  cmd->add_option("--landmarks", o->landmarks,
-                  "Landmarks JSON for the head (default: sidecar or glTF extras)");
-  cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
+  addHeadOptions(*cmd, *o);
   cmd->add_option("--size", o->size, "Window size WIDTHxHEIGHT")->capture_default_str();
-  cmd->add_option("--phone-tier", o->phoneTier, "TextGrid tier with the phones");
   cmd->add_flag("--exit-after-playback", o->exitAfterPlayback,
                 "Quit when the audio has played once (for tests)");
   cmd->add_option("--screenshot", o->screenshot,

@@ -12,10 +12,8 @@
 namespace fala::cli {
 namespace {
 
-struct Options {
-  std::string audio, phones, head = "default", landmarks, model = "cdv", fps = "30", size = "640x480", out,
-                             frames;
-  std::string phoneTier;
+struct Options : HeadOptions {
+  std::string audio, phones, fps = "30", size = "640x480", out, frames;
 };
 
 void run(const Options& o) {
@@ -54,14 +52,9 @@ void setup(CLI::App& app) {
   cmd->add_option("--phones", o->phones, "Its timed phones: TextGrid, .lab or phone-duration text")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--head", o->head, "A glTF head (.glb/.gltf) with landmarks, or 'default'")
-      ->capture_default_str();
-  cmd->add_option("--landmarks", o->landmarks,
-                  "Landmarks JSON for the head (default: sidecar or glTF extras)");
-  cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
+  addHeadOptions(*cmd, *o);
   cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
-  cmd->add_option("--phone-tier", o->phoneTier, "TextGrid tier with the phones");
   cmd->add_option("-o,--out", o->out, "Output clip (.mkv)")->required();
   cmd->add_option("--frames", o->frames, "Also write every frame as PNG into this folder");
   cmd->callback([o] { run(*o); });
