@@ -17,7 +17,7 @@ TEST(Utf8, RejectsInvalidBytesWithOffset) {
   size_t at = 99;
   EXPECT_FALSE(decodeUtf8(std::string("ab\xC3", 3), &at).has_value());  // truncated sequence
   EXPECT_EQ(at, 2u);
-  EXPECT_FALSE(decodeUtf8("\xC0\xAF").has_value());  // overlong '/'
+  EXPECT_FALSE(decodeUtf8("\xC0\xAF").has_value());      // overlong '/'
   EXPECT_FALSE(decodeUtf8("\xED\xA0\x80").has_value());  // UTF-16 surrogate
 }
 
@@ -39,6 +39,13 @@ TEST(Split, Whitespace) {
   ASSERT_EQ(parts.size(), 3u);
   EXPECT_EQ(parts[1], "bc");
   EXPECT_EQ(trim("\t x y \r\n"), "x y");
+}
+
+TEST(Split, LinesKeepNumberingAndCarriageReturns) {
+  EXPECT_EQ(splitLines("a\nb"), (std::vector<std::string_view>{"a", "b"}));
+  EXPECT_EQ(splitLines("a\nb\n"), (std::vector<std::string_view>{"a", "b", ""}));
+  EXPECT_EQ(splitLines("a\r\n\nc"), (std::vector<std::string_view>{"a\r", "", "c"}));  // line 3 is "c"
+  EXPECT_EQ(splitLines(""), (std::vector<std::string_view>{""}));
 }
 
 }  // namespace

@@ -43,11 +43,7 @@ double number(std::string_view token, const char* what, const std::string& name,
 Transcription readLab(const std::string& utf8, const std::string& name, const ReadOptions& options) {
   std::vector<LabLine> lines;
   int lineNo = 0;
-  size_t pos = 0;
-  while (pos <= utf8.size()) {
-    const size_t nl = std::min(utf8.find('\n', pos), utf8.size());
-    const std::string_view line(utf8.data() + pos, nl - pos);
-    pos = nl + 1;
+  for (const std::string_view line : text::splitLines(utf8)) {
     ++lineNo;
     const auto f = text::splitWhitespace(line);
     if (f.empty()) continue;

@@ -20,11 +20,7 @@ Transcription readPhoneDurations(const std::string& utf8, const std::string& nam
   // and each boundary divided once, so times do not drift over long files.
   double clock_ms = 0;
   int lineNo = 0;
-  size_t pos = 0;
-  while (pos <= utf8.size()) {
-    const size_t nl = std::min(utf8.find('\n', pos), utf8.size());
-    const std::string_view line(utf8.data() + pos, nl - pos);
-    pos = nl + 1;
+  for (const std::string_view line : text::splitLines(utf8)) {
     ++lineNo;
     auto f = text::splitWhitespace(line);
     if (f.empty()) continue;

@@ -30,6 +30,11 @@ std::string_view trim(std::string_view s);
 /// Splits on runs of ASCII whitespace.
 std::vector<std::string_view> splitWhitespace(std::string_view s);
 
+/// The lines of `s` split at '\n' (a '\r' before it stays in the line; a
+/// final line without '\n' counts, so "a\nb" and "a\nb\n" give {"a", "b"} and
+/// {"a", "b", ""}). Line n (1-based, as errors report it) is element n − 1.
+std::vector<std::string_view> splitLines(std::string_view s);
+
 /// Joins with a separator.
 std::string join(const std::vector<std::string>& parts, std::string_view sep);
 
