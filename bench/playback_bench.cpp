@@ -2,10 +2,11 @@
 // 405-trial schedule (27 items × 5 SNRs × 3 conditions, as §VI) played in the
 // real window with auto-answers, under Xvfb with OpenAL Soft's null device:
 //   xvfb-run -a -s "-screen 0 1280x800x24" env ALSOFT_DRIVERS=null build/bench/playback_bench
-//       [--trials N] [--clip S] [--trace]
+//       [--trials N] [--clip S] [--trace] [--realtime]
 // --trials stops after N answers (default: the whole 405-trial schedule, the
 // issue's figure); --clip sets the clip length (default 1.5 s); --trace prints
-// every frame that was late, dropped or off by more than 2 ms.
+// every frame that was late, dropped or off by more than 2 ms; --realtime
+// plays at real-time priority (VotingWindowOptions::realtime).
 // Prints mean and worst |frame presentation − k/fps| (goals: mean ≤ 1 ms,
 // worst ≤ one frame), late and dropped frames (goal 0), answer-to-disk
 // latency p50/p99 (goal p99 ≤ 50 ms), and same-run baselines: the frame period
@@ -14,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -21,6 +23,7 @@
 #include <cstdlib>
 #include <numeric>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fala/experiment/store.h"
@@ -42,8 +45,58 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? 0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
+/// The machine's own stalls, measured beside the playback: a thread that
+/// sleeps 1 ms at a time and records every wake-up more than 5 ms late. On a
+/// virtual machine whose CPUs the host takes away (steal time), this thread
+/// stalls as the window does; it competes with nothing of the playback.
+class StallProbe {
+ public:
+  struct Stall {
+    double end_ms, length_ms;
+  };
+  StallProbe() : thread_([this] { run(); }) {}
+  ~StallProbe() { stop(); }
+  void stop() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  const std::vector<Stall>& stalls() const { return stalls_; }
+  int64_t wakeups() const { return wakeups_; }
+
+ private:
+  static double nowMs() {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+        .count();
+  }
+  void run() {
+    while (!stop_) {
+      const double t0 = nowMs();
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      const double t1 = nowMs();
+      ++wakeups_;
+      if (t1 - t0 - 1.0 > 5.0) stalls_.push_back({t1, t1 - t0 - 1.0});
+    }
+  }
+  std::atomic<bool> stop_{false};
+  std::vector<Stall> stalls_;
+  int64_t wakeups_ = 0;
+  std::thread thread_;
+};
+
+/// CPU time the hypervisor gave to others (/proc/stat "steal"), seconds.
+double stealSeconds() {
+  std::FILE* f = std::fopen("/proc/stat", "r");
+  if (!f) return 0;
+  unsigned long long v[8] = {};
+  const int n = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3],
+                            &v[4], &v[5], &v[6], &v[7]);
+  std::fclose(f);
+  return n == 8 ? static_cast<double>(v[7]) / static_cast<double>(sysconf(_SC_CLK_TCK)) : 0;
+}
+
 /// Where the frames that missed their time went wrong (docs/session-gui.md "Figures").
-void diagnose(const fala::experiment::VotingRunSummary& s, bool trace) {
+void diagnose(const fala::experiment::VotingRunSummary& s, const std::vector<StallProbe::Stall>& stalls,
+              bool trace) {
   using fala::experiment::FrameTiming;
   std::vector<double> prepare, draw, swap, wait, wakeLate, frame0, others, loads = s.load_ms;
   for (const FrameTiming& f : s.frames) {
@@ -58,7 +111,8 @@ void diagnose(const fala::experiment::VotingRunSummary& s, bool trace) {
     std::printf("  %-30s p50 %8.3f  p99 %8.3f  max %8.3f  mean %8.3f ms\n", name, percentile(v, 0.5),
                 percentile(v, 0.99), percentile(v, 1.0), mean(v));
   };
-  std::printf("\nper-frame phases (%zu frames shown):\n", s.frames.size());
+  std::printf("\nper-frame phases (%zu frames shown, %d of them redrawing the clip area only):\n",
+              s.frames.size(), s.partialFrames);
   row("|offset| frame 0", frame0);
   row("|offset| frames 1..", others);
   row("fetch + upload", prepare);
@@ -69,7 +123,8 @@ void diagnose(const fala::experiment::VotingRunSummary& s, bool trace) {
   row("clip load (in the interval)", loads);
   // A frame off by more than 2 ms or preceded by drops: blame the phase that overran.
   const double swap50 = percentile(swap, 0.5);
-  int bad = 0, byJump = 0, byLateDraw = 0, byLateWake = 0, byNotReady = 0, bySwap = 0, other = 0;
+  int bad = 0, byMachine = 0, byJump = 0, byLateDraw = 0, byLateWake = 0, byNotReady = 0, bySwap = 0,
+      other = 0;
   int badFrame0 = 0, skipped = 0;
   for (const FrameTiming& f : s.frames) {
     const double off_ms = (f.shown_s - f.due_s) * 1000.0;
@@ -78,7 +133,14 @@ void diagnose(const fala::experiment::VotingRunSummary& s, bool trace) {
     skipped += f.skipped;
     if (f.k == 0) ++badFrame0;
     const char* why = "other";
-    if (f.notReady > 0)
+    // The step's span: from its start (after the previous swap) to its swap's return.
+    const double begin_ms = f.at_ms - f.prepare_ms - f.draw_ms - f.wait_ms - f.swap_ms - 1.0;
+    bool machine = false;
+    for (const StallProbe::Stall& st : stalls)
+      machine = machine || (st.end_ms > begin_ms && st.end_ms - st.length_ms < f.at_ms && st.length_ms > 5.0);
+    if (machine)
+      why = "machine stalled", ++byMachine;
+    else if (f.notReady > 0)
       why = "decoder behind", ++byNotReady;
     else if (f.clockJump_ms > 1.0)
       why = "audio clock step", ++byJump;
@@ -99,9 +161,9 @@ void diagnose(const fala::experiment::VotingRunSummary& s, bool trace) {
   }
   std::printf(
       "frames off by > 2 ms or after a drop: %d (frame 0: %d; %d frames dropped before them)\n"
-      "  causes: decoder behind %d, audio clock step %d, drawn too late %d, woke late %d, swap slow %d, "
-      "other %d\n",
-      bad, badFrame0, skipped, byNotReady, byJump, byLateDraw, byLateWake, bySwap, other);
+      "  causes: the machine stalled meanwhile (stall probe) %d; otherwise: decoder behind %d, audio clock "
+      "step %d, drawn too late %d, woke late %d, swap slow %d, other %d\n",
+      bad, badFrame0, skipped, byMachine, byNotReady, byJump, byLateDraw, byLateWake, bySwap, other);
 }
 
 }  // namespace
@@ -112,6 +174,7 @@ int main(int argc, char** argv) {
   double clip_s = 1.5;
   int maxTrials = 0;
   bool trace = false;
+  bool realtime = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--trials" && i + 1 < argc)
@@ -120,10 +183,12 @@ int main(int argc, char** argv) {
       clip_s = std::atof(argv[++i]);
     else if (a == "--trace")
       trace = true;
+    else if (a == "--realtime")
+      realtime = true;
     else if (!a.empty() && (std::isdigit(static_cast<unsigned char>(a[0])) || a[0] == '.'))
       clip_s = std::atof(a.c_str());  // the former positional clip length
     else {
-      std::fprintf(stderr, "usage: playback_bench [--trials N] [--clip S] [--trace]\n");
+      std::fprintf(stderr, "usage: playback_bench [--trials N] [--clip S] [--trace] [--realtime]\n");
       return 2;
     }
   }
@@ -171,20 +236,36 @@ int main(int argc, char** argv) {
   experiment::VotingWindowOptions w;
   w.autoAnswer = true;
   w.stopAfterAnswers = maxTrials;
+  w.realtime = realtime;
   std::vector<double> offsets, maxima, commits, drawSwap, overshoot;
   int late = 0, dropped = 0, shown = 0, trials = 0;
   double offsetSum_ms = 0;
   double loadAvg[3] = {0, 0, 0};
   getloadavg(loadAvg, 3);
   const auto runStart = std::chrono::steady_clock::now();
+  const double steal0 = stealSeconds();
   {
+    StallProbe probe;
     const experiment::VotingRunSummary s = experiment::runVotingWindow(set, store, "BENCH01", w);
+    probe.stop();
+    const double steal_s = stealSeconds() - steal0;
     const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - runStart).count();
     double loadAfter[3] = {0, 0, 0};
     getloadavg(loadAfter, 3);
     std::printf("played in %.1f s; load average before %.2f %.2f %.2f, after %.2f %.2f %.2f\n", run_s,
                 loadAvg[0], loadAvg[1], loadAvg[2], loadAfter[0], loadAfter[1], loadAfter[2]);
-    diagnose(s, trace);
+    if (realtime)
+      std::printf("real-time priority while clips play: %s\n", s.realtime ? "granted" : "refused");
+    std::vector<double> stallLengths;
+    for (const auto& st : probe.stalls()) stallLengths.push_back(st.length_ms);
+    std::printf(
+        "machine stalls (a 1-ms sleep loop beside the playback waking > 5 ms late): %zu in %lld wake-ups, "
+        "max %.1f ms, %zu over one frame; steal time %.2f s (of %.1f s x 2 CPUs)\n",
+        stallLengths.size(), static_cast<long long>(probe.wakeups()), percentile(stallLengths, 1.0),
+        static_cast<size_t>(std::count_if(stallLengths.begin(), stallLengths.end(),
+                                          [](double v) { return v > 1000.0 / 30.0; })),
+        steal_s, run_s);
+    diagnose(s, probe.stalls(), trace);
     for (const auto& r : s.reports) {
       ++trials;
       offsets.push_back(r.avOffsetMean_ms);

@@ -2,6 +2,8 @@
 // Screens and keys: docs/session-gui.md.
 #include "fala/experiment/voting_window.h"
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 
 #define GL_GLEXT_PROTOTYPES 1
@@ -14,8 +16,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <thread>
@@ -120,6 +124,8 @@ class Gui {
   }
   ~Gui() {
     glDeleteTextures(1, &texture_);
+    if (cacheFbo_) glDeleteFramebuffers(1, &cacheFbo_);
+    if (cacheTex_) glDeleteTextures(1, &cacheTex_);
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();
@@ -156,18 +162,68 @@ class Gui {
     hasFrame_ = true;
   }
 
+  /// Draws into the window cache (a texture of the window's size) instead of
+  /// the window, until endCache().
+  void beginCache() {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    if (!cacheFbo_ || w != cacheW_ || h != cacheH_) {
+      if (!cacheFbo_) glGenFramebuffers(1, &cacheFbo_);
+      if (!cacheTex_) glGenTextures(1, &cacheTex_);
+      glBindTexture(GL_TEXTURE_2D, cacheTex_);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // drawn 1:1
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w, h, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+      glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, cacheTex_, 0);
+      cacheW_ = w;
+      cacheH_ = h;
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, cacheFbo_);
+  }
+  void endCache() { glBindFramebuffer(GL_FRAMEBUFFER, 0); }
+
+  /// A row span of the window, y from the top, x in [x0, x1).
+  struct Span {
+    int y = 0, x0 = 0, x1 = 0;
+  };
+  /// Keeps these spans of the cache, to recognise them in the back buffer later.
+  void sampleCache(std::vector<Span> spans) {
+    spans_ = std::move(spans);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, cacheFbo_);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    cacheRows_ = readSpans();
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+  }
+  /// Whether the back buffer still holds the cached spans (the last swap left
+  /// a frame of this play in it): then only the clip area needs drawing.
+  /// Swaps may leave anything in the back buffer (no GLX_EXT_buffer_age under
+  /// Xvfb), so this is checked before every partial frame, never assumed.
+  bool backBufferHoldsCache() {
+    if (spans_.empty()) return false;
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    glReadBuffer(GL_BACK);
+    return readSpans() == cacheRows_;
+  }
+  /// The cache's texture (rows bottom-up, as OpenGL renders them).
+  ImTextureID cacheTexture() const { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(cacheTex_)); }
+
   void beginFrame() {
     ImGui_ImplOpenGL3_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
   }
-  void endFrame() {
+  /// Renders the frame; `clearAll` false keeps what the back buffer holds
+  /// outside the black area (a partial frame: backBufferHoldsCache()).
+  void endFrame(bool clearAll = true) {
     ImGui::Render();
     int w = 0, h = 0;
     glfwGetFramebufferSize(window_, &w, &h);
     glViewport(0, 0, w, h);
-    glClearColor(clear_[0], clear_[1], clear_[2], 1.0f);
-    glClear(GL_COLOR_BUFFER_BIT);
+    if (clearAll) {
+      glClearColor(clear_[0], clear_[1], clear_[2], 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT);
+    }
     if (black_.w > 0 && black_.h > 0) {  // clears are memsets for llvmpipe: far cheaper than a quad
       glEnable(GL_SCISSOR_TEST);
       glScissor(static_cast<GLint>(black_.x), static_cast<GLint>(static_cast<float>(h) - black_.y - black_.h),
@@ -212,6 +268,22 @@ class Gui {
 
   GLFWwindow* window_ = nullptr;
   GLuint texture_ = 0;
+  GLuint cacheFbo_ = 0, cacheTex_ = 0;
+  int cacheW_ = 0, cacheH_ = 0;
+  std::vector<Span> spans_;
+  std::vector<uint8_t> cacheRows_;
+
+  /// The spans of the bound read buffer, RGB only (a window may have no alpha).
+  std::vector<uint8_t> readSpans() const {
+    std::vector<uint8_t> out, row;
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    for (const Span& sp : spans_) {
+      row.resize(static_cast<size_t>(sp.x1 - sp.x0) * 4);
+      glReadPixels(sp.x0, cacheH_ - 1 - sp.y, sp.x1 - sp.x0, 1, GL_RGBA, GL_UNSIGNED_BYTE, row.data());
+      for (size_t i = 0; i < row.size(); i += 4) out.insert(out.end(), row.begin() + i, row.begin() + i + 3);
+    }
+    return out;
+  }
   int texW_ = 0, texH_ = 0;
   bool hasFrame_ = false;
   float clear_[3] = {0.10f, 0.10f, 0.12f};
@@ -316,6 +388,48 @@ struct Drawer {
       ImGui::EndDisabled();
     }
     return clicked;
+  }
+
+  /// While the clip plays the panel cannot change (it is disabled, and the
+  /// progress moves between trials only), so it is drawn once per play into
+  /// the window cache, and each frame is the cached panel and the clip: two
+  /// opaque quads instead of ImGui's thousands of small triangles (the
+  /// rounded buttons and their text cost llvmpipe ~4× the rest of a frame).
+  /// With `partial`, the back buffer holds the cached panel already
+  /// (Gui::backBufferHoldsCache): only the clip area is drawn.
+  void playbackFrame(bool partial) {
+    const PanelLayout l = layout();
+    const ImVec2 size = ImGui::GetIO().DisplaySize;
+    ImDrawList* dl = ImGui::GetBackgroundDrawList();  // the whole window, no ImGui window
+    gui.setBlackArea(l.clipArea);
+    const float x0 = panelLeft(l);
+    dl->AddCallback(blendOff, nullptr);
+    if (!partial) dl->AddImage(gui.cacheTexture(), ImVec2(x0, 0), size, ImVec2(x0 / size.x, 1), ImVec2(1, 0));
+    if (gui.hasFrame())
+      dl->AddImage(gui.texture(), ImVec2(l.clip.x, l.clip.y),
+                   ImVec2(l.clip.x + l.clip.w, l.clip.y + l.clip.h));
+    dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
+  }
+
+  /// Where the part of the window drawn from the cache begins (pixels).
+  static float panelLeft(const PanelLayout& l) { return std::floor(l.clipArea.x + l.clipArea.w); }
+
+  /// Rows through the panel's texts and buttons and the window's margins,
+  /// by which a back buffer holding the cached panel is recognised.
+  std::vector<Gui::Span> cacheSpans() const {
+    const PanelLayout l = layout();
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(gui.window(), &w, &h);
+    const int x0 = static_cast<int>(panelLeft(l));
+    std::vector<Gui::Span> spans = {{2, 0, w}, {h - 3, 0, w}};
+    auto through = [&](const Rect& r) {
+      for (float f : {0.3f, 0.5f, 0.7f}) spans.push_back({static_cast<int>(r.y + f * r.h), x0, w});
+    };
+    through(l.progress);
+    for (size_t i = 0; i < l.items.size(); i += static_cast<size_t>(l.columns)) through(l.items[i]);
+    through(l.none);
+    if (set.spec.replayLimit > 0) through(l.replay);
+    return spans;
   }
 
   /// Draws the current screen; returns an answer or replay clicked with the mouse.
@@ -452,9 +566,10 @@ class FramePacer {
   }
 
   /// One step while the clip plays: presents the next frame (drawing the
-  /// window with `draw`), or waits a little for the decoder or the audio's end.
-  template <class Draw>
-  void step(Draw&& draw) {
+  /// window with `draw`; at the play's start `cache` draws the window cache
+  /// first), or waits a little for the decoder or the audio's end.
+  template <class Cache, class Draw>
+  void step(Cache&& cache, Draw&& draw) {
     FrameTiming ft;
     const auto t0 = SteadyClock::now();
     int64_t k = 0;
@@ -466,6 +581,7 @@ class FramePacer {
         return;
       }
       k = 0;
+      cache();
       ft.prepare_ms = msSince(t0);
       gui_.upload(frame_);
       finishDrawing(draw, ft);
@@ -509,6 +625,7 @@ class FramePacer {
     swap_.add(swap_s);
 
     ft.play = play_;
+    ft.at_ms = steadyMs();
     ft.k = k;
     ft.due_s = due_s;
     ft.shown_s = shown;
@@ -598,11 +715,44 @@ class TimerSlack {
   int previous_ = 0;
 };
 
+/// VotingWindowOptions::realtime: real-time priority (SCHED_FIFO) for this
+/// thread while a clip plays, normal priority otherwise. Refused without
+/// CAP_SYS_NICE or an rtprio limit: then one warning, and normal priority.
+class RealtimeWhilePlaying {
+ public:
+  explicit RealtimeWhilePlaying(bool wanted) : wanted_(wanted) {}
+  ~RealtimeWhilePlaying() { set(false); }
+  RealtimeWhilePlaying(const RealtimeWhilePlaying&) = delete;
+  RealtimeWhilePlaying& operator=(const RealtimeWhilePlaying&) = delete;
+
+  void set(bool playing) {
+    if (!wanted_ || playing == on_) return;
+    sched_param p{};
+    p.sched_priority = playing ? 10 : 0;
+    const int r = pthread_setschedparam(pthread_self(), playing ? SCHED_FIFO : SCHED_OTHER, &p);
+    if (r != 0 && playing) {
+      std::fprintf(stderr, "warning: real-time priority refused (%s); the clips play at normal priority\n",
+                   std::strerror(r));
+      wanted_ = false;
+      return;
+    }
+    on_ = playing;
+    granted_ = granted_ || playing;
+  }
+  bool granted() const { return granted_; }
+
+ private:
+  bool wanted_;
+  bool on_ = false;
+  bool granted_ = false;
+};
+
 }  // namespace
 
 VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base) {
   if (const char* h = std::getenv("FALA_TEST_HOOKS"); h && *h && std::string(h) != "0") base.testHooks = true;
   if (const char* s = std::getenv("FALA_SCREENSHOT"); s && *s) base.screenshotPath = s;
+  if (const char* r = std::getenv("FALA_REALTIME"); r && *r && std::string(r) != "0") base.realtime = true;
   return base;
 }
 
@@ -621,8 +771,10 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
   Screen shown = Screen::Aborted;  // forces the first hook line
   bool shotTaken = false;
   TimerSlack slack;
+  RealtimeWhilePlaying realtime(opt.realtime);
   FramePacer pacer(player, gui, sum);
   int inputFrames = 0;
+  int fullFrames = 0;  // frames of this play drawn whole
   auto lastDraw = SteadyClock::now() - std::chrono::seconds(1);
   while (!flow.finished()) {
     const Screen before = flow.screen();
@@ -671,9 +823,28 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
       gui.endFrame();
     };
     if (flow.screen() == Screen::Playing) {
-      pacer.step(draw);  // draws, waits for the frame's time and swaps (or waits a little)
-      continue;          // the panel is disabled while the clip plays: no click to handle
+      auto cache = [&] {
+        gui.beginCache();
+        draw();
+        gui.endCache();
+        gui.sampleCache(drawer.cacheSpans());
+        fullFrames = 0;
+      };
+      auto frame = [&] {
+        // The first frames of a play are drawn whole, so that every buffer a
+        // swap chain rotates through holds this play's panel.
+        const bool partial = fullFrames >= 3 && gui.backBufferHoldsCache();
+        if (!partial) ++fullFrames;
+        sum.partialFrames += partial ? 1 : 0;
+        gui.beginFrame();
+        drawer.playbackFrame(partial);
+        gui.endFrame(!partial);
+      };
+      realtime.set(true);
+      pacer.step(cache, frame);  // draws, waits for the frame's time and swaps (or waits a little)
+      continue;                  // the panel is disabled while the clip plays: no click to handle
     }
+    realtime.set(false);
     // Idle screens are redrawn after input, on a change, and at least every 100 ms.
     const bool input = gInput.exchange(false);
     if (input) inputFrames = 2;  // ImGui sees a click on the frame after the button's release
@@ -697,6 +868,7 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
   sum.reports = flow.reports();
   sum.answered = static_cast<int>(sum.commit_ms.size());
   sum.load_ms = player.loadTimes_ms();
+  sum.realtime = realtime.granted();
   return sum;
 }
 

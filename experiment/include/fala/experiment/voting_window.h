@@ -27,6 +27,10 @@ struct VotingWindowOptions {
   /// Benchmarks only (with autoAnswer): stop (as an abort) after this many
   /// test answers; 0 plays the whole schedule.
   int stopAfterAnswers = 0;
+  /// Real-time priority (SCHED_FIFO) for the window's thread while a clip
+  /// plays (env FALA_REALTIME=1); needs CAP_SYS_NICE or an rtprio limit,
+  /// else a warning and normal priority.
+  bool realtime = false;
 };
 
 /// Options with the test hooks taken from the environment.
@@ -35,6 +39,7 @@ VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base);
 /// How one shown frame was prepared and presented (benchmark diagnostics).
 struct FrameTiming {
   int play = 0;            ///< index of the clip play in this run (0-based)
+  double at_ms = 0;        ///< steady clock (ms since its epoch) when the swap returned
   int64_t k = 0;           ///< frame index
   double due_s = 0;        ///< k / fps
   double shown_s = 0;      ///< audio clock right after the swap returned
@@ -57,6 +62,8 @@ struct VotingRunSummary {
   std::vector<double> drawSwap_ms;        ///< draw + swap time of each frame shown
   std::vector<double> sleepOvershoot_ms;  ///< how late sleeps woke (same-run baseline)
   std::vector<FrameTiming> frames;        ///< every frame shown, in order
+  int partialFrames = 0;                  ///< frames that redrew the clip area only
+  bool realtime = false;                  ///< real-time priority was granted while clips played
   std::vector<double> load_ms;            ///< each clip load (audio + decoder start), during the interval
 };
 
