@@ -530,7 +530,10 @@ void hookButtons(const PanelLayout& l, const StudySpec& spec) {
 /// Median of the last `n` values added (robust against a single slow frame).
 class RecentMedian {
  public:
-  RecentMedian(size_t n, double initial) : n_(n), initial_(initial) {}
+  /// Starts as if `initial` had been seen a few times, so that the first
+  /// values (a cold first swap) do not steer the first frames alone.
+  RecentMedian(size_t n, double initial)
+      : n_(n), initial_(initial), values_(std::min<size_t>(n, 5), initial) {}
   void add(double v) {
     values_.push_back(v);
     if (values_.size() > n_) values_.pop_front();
