@@ -123,12 +123,18 @@ void diagnose(const fala::experiment::VotingRunSummary& s, const std::vector<Sta
   row("clip load (in the interval)", loads);
   // A frame off by more than 2 ms or preceded by drops: blame the phase that overran.
   const double swap50 = percentile(swap, 0.5);
-  int bad = 0, byMachine = 0, byJump = 0, byLateDraw = 0, byLateWake = 0, byNotReady = 0, bySwap = 0,
-      other = 0;
-  int badFrame0 = 0, skipped = 0;
+  int bad = 0, byMachine = 0, byCatchUp = 0, byJump = 0, byLateDraw = 0, byLateWake = 0, byNotReady = 0,
+      bySwap = 0, other = 0;
+  int badFrame0 = 0, skipped = 0, prevPlay = -1;
+  bool prevBad = false;
   for (const FrameTiming& f : s.frames) {
     const double off_ms = (f.shown_s - f.due_s) * 1000.0;
-    if (std::abs(off_ms) <= 2.0 && f.skipped == 0) continue;
+    const bool isBad = std::abs(off_ms) > 2.0 || f.skipped > 0;
+    const bool prevWasBad = prevBad;
+    prevBad = isBad;
+    const int prevPlayWas = prevPlay;
+    prevPlay = f.play;
+    if (!isBad) continue;
     ++bad;
     skipped += f.skipped;
     if (f.k == 0) ++badFrame0;
@@ -138,8 +144,11 @@ void diagnose(const fala::experiment::VotingRunSummary& s, const std::vector<Sta
     bool machine = false;
     for (const StallProbe::Stall& st : stalls)
       machine = machine || (st.end_ms > begin_ms && st.end_ms - st.length_ms < f.at_ms && st.length_ms > 5.0);
+    const bool afterLate = prevWasBad && prevPlayWas == f.play;
     if (machine)
       why = "machine stalled", ++byMachine;
+    else if (afterLate && f.wait_ms < 0.05)
+      why = "catching up after the previous frame", ++byCatchUp;
     else if (f.notReady > 0)
       why = "decoder behind", ++byNotReady;
     else if (f.clockJump_ms > 1.0)
@@ -161,9 +170,12 @@ void diagnose(const fala::experiment::VotingRunSummary& s, const std::vector<Sta
   }
   std::printf(
       "frames off by > 2 ms or after a drop: %d (frame 0: %d; %d frames dropped before them)\n"
-      "  causes: the machine stalled meanwhile (stall probe) %d; otherwise: decoder behind %d, audio clock "
-      "step %d, drawn too late %d, woke late %d, swap slow %d, other %d\n",
-      bad, badFrame0, skipped, byMachine, byNotReady, byJump, byLateDraw, byLateWake, bySwap, other);
+      "  causes: the machine stalled meanwhile (stall probe) %d, catching up after the previous frame %d; "
+      "otherwise: decoder behind %d, audio clock step %d, drawn too late %d, woke late %d, swap slow %d, "
+      "other "
+      "%d\n",
+      bad, badFrame0, skipped, byMachine, byCatchUp, byNotReady, byJump, byLateDraw, byLateWake, bySwap,
+      other);
 }
 
 }  // namespace

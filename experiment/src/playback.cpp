@@ -14,18 +14,18 @@ PlaybackReport summarizePlayback(const std::vector<FrameRecord>& frames, media::
   double sum_ms = 0;
   std::string log = "[";
   for (const FrameRecord& f : frames) {
-    if (f.shown_s < 0) {
+    if (!f.shown_s) {
       ++r.droppedFrames;
       continue;
     }
-    const double late_s = f.shown_s - fps.frameTime_s(f.k);  // > 0: after its time
+    const double late_s = *f.shown_s - fps.frameTime_s(f.k);  // > 0: after its time
     const double offset_ms = std::abs(late_s) * 1000.0;
     sum_ms += offset_ms;
     r.avOffsetMax_ms = std::max(r.avOffsetMax_ms, offset_ms);
     if (late_s > period_s) ++r.lateFrames;
     char entry[64];
     std::snprintf(entry, sizeof entry, "%s[%lld,%.2f]", r.shownFrames ? "," : "", static_cast<long long>(f.k),
-                  f.shown_s * 1000.0);
+                  *f.shown_s * 1000.0);
     log += entry;
     ++r.shownFrames;
   }

@@ -15,7 +15,7 @@ TEST(PlaybackLog, OffsetsLateAndDroppedFramesAgainstKOverFps) {
   // Frame k due at k/30 s; shown 1 ms late, 2 ms early, dropped, 40 ms late (> one period).
   f.push_back({0, 0.001});
   f.push_back({1, 1.0 / 30 - 0.002});
-  f.push_back({2, -1});
+  f.push_back({2, std::nullopt});
   f.push_back({3, 3.0 / 30 + 0.040});
   const PlaybackReport r = summarizePlayback(f, fps);
   EXPECT_EQ(r.shownFrames, 3);
@@ -27,6 +27,17 @@ TEST(PlaybackLog, OffsetsLateAndDroppedFramesAgainstKOverFps) {
   ASSERT_EQ(log.size(), 3u);  // dropped frames are absent
   EXPECT_EQ(log[2][0], 3);
   EXPECT_NEAR(log[2][1].get<double>(), 140.0, 0.01);  // ms of the audio clock
+}
+
+TEST(PlaybackLog, AFrameShownBeforeTheFirstSampleIsShownNotDropped) {
+  // Frame 0 swapped 0.3 ms before the clock reached 0 (the clock is negative until then).
+  const PlaybackReport r = summarizePlayback({{0, -0.0003}, {1, 1.0 / 30}}, {30, 1});
+  EXPECT_EQ(r.shownFrames, 2);
+  EXPECT_EQ(r.droppedFrames, 0);
+  EXPECT_NEAR(r.avOffsetMax_ms, 0.3, 1e-9);
+  const nlohmann::json log = nlohmann::json::parse(r.frameLog);
+  ASSERT_EQ(log.size(), 2u);
+  EXPECT_NEAR(log[0][1].get<double>(), -0.3, 0.01);
 }
 
 TEST(PlaybackLog, AFrameExactlyOnePeriodLateIsNotLate) {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,10 +36,12 @@ struct PlaybackReport {
   std::string frameLog;  ///< JSON [[k, presentation ms on the audio clock], …]; dropped frames absent
 };
 
-/// One frame's presentation: k and the audio clock when it appeared (s; < 0: never).
+/// One frame's presentation: k and the audio clock when it appeared (s; empty:
+/// never). A presentation may be at a negative clock: the clock is negative
+/// until the first sample is heard, and frame 0 is swapped to appear at 0.
 struct FrameRecord {
   int64_t k = 0;
-  double shown_s = -1;
+  std::optional<double> shown_s;
 };
 
 /// The report of a play from its frame records (pure; tested directly).
