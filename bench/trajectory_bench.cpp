@@ -61,11 +61,17 @@ int main() {
   const int64_t frames = motion::framesCovering(utterance.end_s(), fps);
 
   std::vector<visemes::Posture> postures;
-  const double synth_s = bestOf(5, [&] {
-    const auto track = visemes::assignVisemes(utterance, model);
-    const auto traj = motion::FiducialTrajectory::build(track);
-    postures = traj.sample(fps, frames);
-  });
+  auto synthesis = [&](motion::Timing timing) {
+    motion::TrajectoryOptions o;
+    o.timing = timing;
+    return bestOf(5, [&] {
+      const auto track = visemes::assignVisemes(utterance, model);
+      const auto traj = motion::FiducialTrajectory::build(track, o);
+      postures = traj.sample(fps, frames);
+    });
+  };
+  const double paper_s = synthesis(motion::Timing::Paper);
+  const double synth_s = synthesis(motion::Timing::Physiological);  // the default: its rows are written below
 
   std::string text;
   const double write_s = bestOf(5, [&] {
@@ -73,9 +79,10 @@ int main() {
     char row[512];
     for (int64_t k = 0; k < frames; ++k) {
       const auto& p = postures[static_cast<size_t>(k)];
-      const int n = std::snprintf(row, sizeof row, "%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
-                                  motion::frameTime(k, fps), p.p[0].x, p.p[0].y, p.p[0].z, p.p[1].x, p.p[1].y,
-                                  p.p[1].z, p.p[2].x, p.p[2].y, p.p[2].z, p.p[3].x, p.p[3].y, p.p[3].z);
+      const int n =
+          std::snprintf(row, sizeof row, "%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n",
+                        motion::frameTime(k, fps), p.p[0].x, p.p[0].y, p.p[0].z, p.p[1].x, p.p[1].y, p.p[1].z,
+                        p.p[2].x, p.p[2].y, p.p[2].z, p.p[3].x, p.p[3].y, p.p[3].z);
       text.append(row, static_cast<size_t>(n));
     }
   });
@@ -83,9 +90,11 @@ int main() {
   const double audio_s = utterance.end_s();
   std::printf("trajectory_bench: %.0f s of speech (%zu phones), %lld frames at %.0f fps\n", audio_s,
               utterance.phones.size(), static_cast<long long>(frames), fps);
-  std::printf("  synthesis (visemes + eq. 1 + sampling): %8.3f ms  = %10.0f x real time\n", synth_s * 1e3,
+  std::printf("  synthesis, physiological timing (default): %8.3f ms  = %10.0f x real time\n", synth_s * 1e3,
               audio_s / synth_s);
-  std::printf("  baseline (writing the same CSV rows):   %8.3f ms  = %10.0f x real time\n", write_s * 1e3,
+  std::printf("  synthesis, paper timing (eq. 1 only):      %8.3f ms  = %10.0f x real time\n", paper_s * 1e3,
+              audio_s / paper_s);
+  std::printf("  baseline (writing the same CSV rows):      %8.3f ms  = %10.0f x real time\n", write_s * 1e3,
               audio_s / write_s);
   std::printf("  synthesis / baseline time ratio: %.3f   (goal: synthesis >= 10000 x real time: %s)\n",
               synth_s / write_s, audio_s / synth_s >= 10000 ? "met" : "NOT met");

@@ -48,6 +48,21 @@ void addHeadOptions(CLI::App& cmd, HeadOptions& o) {
   cmd.add_option("--landmarks", o.landmarks, "Landmarks JSON for the head (default: sidecar or glTF extras)");
   cmd.add_option("-m,--model", o.model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
   cmd.add_option("--phone-tier", o.phoneTier, "TextGrid tier with the phones");
+  addTimingOption(cmd, o.timing);
+}
+
+motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model) {
+  motion::TrajectoryOptions t;
+  t.timing = motion::parseTiming(timing, "--timing");
+  t.restLipGap_mm = model.restLipGap_mm();
+  return t;
+}
+
+void addTimingOption(CLI::App& cmd, std::string& timing) {
+  cmd.add_option("--timing", timing,
+                 "Trajectory timing: physiological (contacts held, speeds within human limits;\n"
+                 "docs/trajectories.md) or paper (eq. 1 between the visemes' instants, as §IV)")
+      ->capture_default_str();
 }
 
 }  // namespace fala::cli

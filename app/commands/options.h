@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "fala/motion/trajectory.h"
 #include "fala/visemes/viseme.h"
 
 namespace fala::cli {
@@ -23,9 +24,16 @@ struct HeadOptions {
   std::string landmarks;
   std::string model = "cdv";
   std::string phoneTier;
+  std::string timing = "physiological";
 };
 
-/// Adds --head, --landmarks, -m/--model and --phone-tier to `cmd`, bound to `o`.
+/// --timing: "physiological" (default) or "paper"; InputError otherwise.
+motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model);
+
+/// Adds --timing to `cmd`, bound to `timing`.
+void addTimingOption(CLI::App& cmd, std::string& timing);
+
+/// Adds --head, --landmarks, -m/--model, --phone-tier and --timing to `cmd`, bound to `o`.
 void addHeadOptions(CLI::App& cmd, HeadOptions& o);
 
 }  // namespace fala::cli

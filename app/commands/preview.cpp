@@ -79,7 +79,8 @@ void run(const Options& o) {
   const media::AudioBuffer audio = media::readAudio(o.audio);
   const visemes::VisemeModel model = loadModel(o.model);
   compose::checkAudioCoversTranscription(audio, o.audio, phones, compose::ClipOptions{});
-  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(phones, model));
+  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(phones, model),
+                                                            trajectoryOptions(o.timing, model));
   const compose::Head head =
       compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt : std::optional<fs::path>(o.landmarks));
   const face::FaceRig rig(head.mesh, head.landmarks, face::RigOptions{.sourceName = head.name});

@@ -26,6 +26,7 @@ void run(const Options& o) {
   const visemes::VisemeModel model = loadModel(o.model);
   compose::ClipOptions clip;
   clip.fps = fps;
+  clip.trajectory = trajectoryOptions(o.timing, model);
   compose::checkAudioCoversTranscription(audio, o.audio, phones, clip);  // fail before the slow set-up
   if (!o.frames.empty()) clip.framesDir = o.frames;
   ProgressBar bar("render");
@@ -36,8 +37,9 @@ void run(const Options& o) {
       size);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
-  std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s\n", o.out.c_str(), audio.duration_s(),
-              size.width, size.height, fps.num, fps.den, model.name().c_str());
+  std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s, %s timing\n", o.out.c_str(),
+              audio.duration_s(), size.width, size.height, fps.num, fps.den, model.name().c_str(),
+              o.timing.c_str());
 }
 
 void setup(CLI::App& app) {

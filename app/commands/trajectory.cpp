@@ -1,12 +1,14 @@
 // `fala trajectory <transcription>`: fiducial-point trajectories sampled per frame, as CSV.
+#include "fala/motion/trajectory.h"
+
 #include <cstdio>
+
+#include "fala/core/files.h"
+#include "fala/phonetics/transcription_io.h"
 
 #include "commands/options.h"
 #include "commands/registry.h"
 #include "commands/tables.h"
-#include "fala/core/files.h"
-#include "fala/motion/trajectory.h"
-#include "fala/phonetics/transcription_io.h"
 
 namespace fala::cli {
 namespace {
@@ -16,6 +18,7 @@ struct Options {
   std::string fps = "30";
   std::string model = "cdv";
   std::string phoneTier;
+  std::string timing = "physiological";
   std::string out = "-";
 };
 
@@ -25,7 +28,8 @@ void run(const Options& o) {
   read.phoneTier = o.phoneTier;
   const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
   const visemes::VisemeModel model = loadModel(o.model);
-  const auto traj = motion::FiducialTrajectory::build(visemes::assignVisemes(t, model));
+  const auto traj =
+      motion::FiducialTrajectory::build(visemes::assignVisemes(t, model), trajectoryOptions(o.timing, model));
   const std::string text = trajectoryTable(traj, fps, motion::framesCovering(t.end_s(), fps));
   if (o.out == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
@@ -48,6 +52,7 @@ void setup(CLI::App& app) {
   cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
   cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
   cmd->add_option("--phone-tier", o->phoneTier, "TextGrid tier with the phones");
+  addTimingOption(*cmd, o->timing);
   cmd->add_option("-o,--out", o->out, "Output CSV ('-' for standard output)")->capture_default_str();
   cmd->callback([o] { run(*o); });
 }

@@ -32,6 +32,7 @@ json rowJson(const Protocol& p, const ManifestFile& f) {
           {"kind", conditionKindName(cond.kind)},
           {"model", th ? json(cond.model) : json(nullptr)},
           {"head", th ? json(cond.head) : json(nullptr)},
+          {"timing", th ? json(cond.timing) : json(nullptr)},
           {"video_frames", f.videoFrames},
           {"target_snr_db", m.targetSnr_db},
           {"measured_snr_db", m.masterSnr_db},

@@ -259,6 +259,7 @@ Condition readCondition(TableReader& t, const std::filesystem::path& baseDir) {
   } else {
     c.kind = ConditionKind::TalkingHead;
     c.model = t.optionalChoice("model", {"cdv", "civ"}, "cdv");
+    c.timing = t.optionalChoice("timing", {"physiological", "paper"}, "physiological");
     c.head = t.optionalString("head", "default");
     if (c.head != "default") c.headPath = baseDir / c.head;
     c.fps = t.optionalNumber("fps", c.fps, 1, 240);

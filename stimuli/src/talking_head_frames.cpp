@@ -24,8 +24,11 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
                                            const phonetics::Transcription& transcription,
                                            const visemes::VisemeModel& model,
                                            const media::VideoFormat& format, int64_t count,
+                                           const motion::TrajectoryOptions& trajectoryOptions,
                                            StageTimes* times) {
-  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model));
+  motion::TrajectoryOptions to = trajectoryOptions;
+  to.restLipGap_mm = model.restLipGap_mm();
+  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), to);
   media::VideoEncoder encoder(format);
   std::optional<std::array<double, 12>> previous;  // posture of frame k − 1, exactly
   for (int64_t k = 0; k < count; ++k) {

@@ -17,6 +17,12 @@ visemes::VisemeModel modelOf(const Protocol& p, const Condition& c) {
   return visemes::VisemeModel::load(p.path.parent_path() / c.model);
 }
 
+motion::TrajectoryOptions trajectoryOptionsOf(const Condition& c) {
+  motion::TrajectoryOptions o;
+  o.timing = motion::parseTiming(c.timing, "timing");
+  return o;
+}
+
 media::VideoFormat formatOf(const Condition& c) {
   media::VideoFormat format;
   format.width = c.width;
@@ -124,11 +130,12 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
     if (!sha) {
       if (!video || video->frames() != count) {
         const double lead_s = static_cast<double>(a.record.speechOffset) / a.record.sampleRate;
-        video = cond.kind == ConditionKind::Video
-                    ? recordedVideo(p, i, cond, lead_s, format, count, times)
-                    : renderTalkingHeadVideo(heads.get(cond, times),
-                                             shiftedTranscription(x.set.speech()[i].transcription, lead_s),
-                                             modelOf(p, cond), format, count, times);
+        video =
+            cond.kind == ConditionKind::Video
+                ? recordedVideo(p, i, cond, lead_s, format, count, times)
+                : renderTalkingHeadVideo(heads.get(cond, times),
+                                         shiftedTranscription(x.set.speech()[i].transcription, lead_s),
+                                         modelOf(p, cond), format, count, trajectoryOptionsOf(cond), times);
       }
       writeClip(x.dir / name, *video, a.master, times);
       sha = record(x, name, i, times);

@@ -3,17 +3,20 @@
 
 #include "fala/motion/trajectory.h"
 #include "fala/phonetics/transcription_io.h"
+
 #include "support/test_support.h"
 
 namespace fala::motion {
 namespace {
 
-TEST(ModelTrajectory, BilabialTargetsCloseTheLipsAndOthersDoNot) {
+TEST(ModelTrajectory, PaperTimingBilabialTargetsCloseTheLipsAndOthersDoNot) {
   const auto t = phonetics::readTranscription(test::sourceDir() / "data/demo/eu-falo-papa.TextGrid");
   for (const char* name : {"cdv", "civ"}) {
     const auto model = visemes::VisemeModel::builtin(name);
     const auto track = visemes::assignVisemes(t, model);
-    const auto traj = FiducialTrajectory::build(track);
+    TrajectoryOptions paper;
+    paper.timing = Timing::Paper;
+    const auto traj = FiducialTrajectory::build(track, paper);
     int closures = 0;
     for (const auto& s : track) {
       if (s.phone == phonetics::kPause) continue;

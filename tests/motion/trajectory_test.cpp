@@ -29,8 +29,17 @@ VisemeSegment seg(const std::string& phone, double start, double end, double ins
   s.start_s = start;
   s.end_s = end;
   s.target_s = start + instant * (end - start);
+  s.pointTarget_s.fill(s.target_s);
   s.target = target;
   return s;
+}
+
+// These are properties of the paper's timing (§IV, eq. 1 between the visemes'
+// instants); physiological_timing_test.cpp has the default timing's.
+TrajectoryOptions paperTiming() {
+  TrajectoryOptions o;
+  o.timing = Timing::Paper;
+  return o;
 }
 
 // sil p a p ɐ sil, as in "papa" with a p closure before its acoustic onset.
@@ -49,7 +58,7 @@ double maxAbsDiff(const Posture& a, const Posture& b) {
 
 TEST(Trajectory, PassesExactlyThroughEveryTarget) {
   const VisemeTrack track = papa();
-  const auto traj = FiducialTrajectory::build(track);
+  const auto traj = FiducialTrajectory::build(track, paperTiming());
   for (const VisemeSegment& s : track) {
     if (s.phone == phonetics::kPause) continue;
     EXPECT_EQ(maxAbsDiff(traj.at(s.target_s), s.target), 0.0) << s.phone << " at " << s.target_s;
@@ -57,7 +66,7 @@ TEST(Trajectory, PassesExactlyThroughEveryTarget) {
 }
 
 TEST(Trajectory, ZeroDerivativeAtTargets) {
-  const auto traj = FiducialTrajectory::build(papa());
+  const auto traj = FiducialTrajectory::build(papa(), paperTiming());
   for (const Knot& k : traj.knots()) {
     EXPECT_LT(maxAbsDiff(traj.velocity(k.t_s), Posture{}), 1e-9) << k.viseme;
     // Numerically too: the symmetric difference quotient is O(h·Δ/span²) for a
@@ -71,7 +80,7 @@ TEST(Trajectory, ZeroDerivativeAtTargets) {
 }
 
 TEST(Trajectory, C1ContinuousEverywhere) {
-  const auto traj = FiducialTrajectory::build(papa());
+  const auto traj = FiducialTrajectory::build(papa(), paperTiming());
   // Value and derivative continuity at every knot from both sides.
   const double h = 1e-7;
   for (const Knot& k : traj.knots()) {
@@ -89,7 +98,7 @@ TEST(Trajectory, C1ContinuousEverywhere) {
 }
 
 TEST(Trajectory, NoOvershootBetweenTwoTargets) {
-  const auto traj = FiducialTrajectory::build(papa());
+  const auto traj = FiducialTrajectory::build(papa(), paperTiming());
   const auto& ks = traj.knots();
   for (size_t i = 0; i + 1 < ks.size(); ++i) {
     for (int step = 0; step <= 200; ++step) {
@@ -112,16 +121,19 @@ TEST(Trajectory, MatchesEquationOneInTheMiddleOfAnInterval) {
   const FiducialTrajectory traj({Knot{1.0, L, "L"}, Knot{2.0, R, "R"}});
   const Posture mid = traj.at(1.25);
   for (int f = 0; f < 4; ++f)
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(mid.p[f][c], L.p[f][c] + (R.p[f][c] - L.p[f][c]) * 0.15625, 1e-12);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(mid.p[f][c], L.p[f][c] + (R.p[f][c] - L.p[f][c]) * 0.15625, 1e-12);
 }
 
 TEST(Trajectory, RestInLeadingAndTrailingSilence) {
-  const TrajectoryOptions o;
+  const TrajectoryOptions o = paperTiming();
   const auto traj = FiducialTrajectory::build(papa(), o);
   const double firstTarget = 0.30 - 0.3 * 0.08;
-  for (double t = 0.0; t <= firstTarget - o.anticipation_s; t += 0.001) EXPECT_EQ(maxAbsDiff(traj.at(t), Posture{}), 0.0) << t;
+  for (double t = 0.0; t <= firstTarget - o.anticipation_s; t += 0.001)
+    EXPECT_EQ(maxAbsDiff(traj.at(t), Posture{}), 0.0) << t;
   const double lastTarget = 0.63 + 0.5 * 0.15;
-  for (double t = lastTarget + o.release_s; t <= 1.2; t += 0.001) EXPECT_EQ(maxAbsDiff(traj.at(t), Posture{}), 0.0) << t;
+  for (double t = lastTarget + o.release_s; t <= 1.2; t += 0.001)
+    EXPECT_EQ(maxAbsDiff(traj.at(t), Posture{}), 0.0) << t;
   // And not at rest in between (the [a] target is far from rest).
   EXPECT_GT(maxAbsDiff(traj.at(0.465), Posture{}), 1.0);
 }
@@ -129,12 +141,12 @@ TEST(Trajectory, RestInLeadingAndTrailingSilence) {
 TEST(Trajectory, LongInnerPauseReturnsToRestShortOneIsBridged) {
   VisemeTrack withLong = {seg("a", 0.0, 0.2, 0.5, posture(4)), seg("sil", 0.2, 1.2, 0.5, Posture{}),
                           seg("a", 1.2, 1.4, 0.5, posture(4))};
-  const auto t1 = FiducialTrajectory::build(withLong);
+  const auto t1 = FiducialTrajectory::build(withLong, paperTiming());
   EXPECT_EQ(maxAbsDiff(t1.at(0.7), Posture{}), 0.0);  // rest in the middle of a 1-s pause
 
   VisemeTrack withShort = {seg("a", 0.0, 0.2, 0.5, posture(4)), seg("sil", 0.2, 0.3, 0.5, Posture{}),
                            seg("a", 0.3, 0.5, 0.5, posture(4))};
-  const auto t2 = FiducialTrajectory::build(withShort);
+  const auto t2 = FiducialTrajectory::build(withShort, paperTiming());
   EXPECT_EQ(maxAbsDiff(t2.at(0.25), posture(4)), 0.0);  // same target on both sides: held, never rest
 }
 
@@ -142,18 +154,21 @@ TEST(Trajectory, TargetsOutOfOrderAreMovedInsideTheirSegment) {
   // A 20-ms vowel with its target at 90 % followed by a [p] whose closure
   // (instant −0.5 of 100 ms) would come before it.
   VisemeTrack t = {seg("a", 0.10, 0.12, 0.9, posture(4)), seg("p", 0.12, 0.22, -0.5, posture(1))};
-  const auto traj = FiducialTrajectory::build(t);
+  const auto traj = FiducialTrajectory::build(t, paperTiming());
   ASSERT_GE(traj.knots().size(), 2u);
   for (size_t i = 1; i < traj.knots().size(); ++i) EXPECT_GT(traj.knots()[i].t_s, traj.knots()[i - 1].t_s);
-  const auto& moved = *std::find_if(traj.knots().begin(), traj.knots().end(), [](const Knot& k) { return k.viseme == "p"; });
+  const auto& moved =
+      *std::find_if(traj.knots().begin(), traj.knots().end(), [](const Knot& k) { return k.viseme == "p"; });
   EXPECT_TRUE(moved.moved);
   EXPECT_LE(moved.t_s, 0.22);
   EXPECT_GT(moved.t_s, 0.118);
 }
 
 TEST(Trajectory, EmptyOrSilentTrackIsRest) {
-  EXPECT_EQ(maxAbsDiff(FiducialTrajectory::build({}).at(0.3), Posture{}), 0.0);
-  EXPECT_EQ(maxAbsDiff(FiducialTrajectory::build({seg("sil", 0, 1, 0.5, Posture{})}).at(0.3), Posture{}), 0.0);
+  EXPECT_EQ(maxAbsDiff(FiducialTrajectory::build({}, paperTiming()).at(0.3), Posture{}), 0.0);
+  EXPECT_EQ(maxAbsDiff(FiducialTrajectory::build({seg("sil", 0, 1, 0.5, Posture{})}, paperTiming()).at(0.3),
+                       Posture{}),
+            0.0);
 }
 
 TEST(FrameTimes, TenMinutesAt2997AreExactlyKOverFps) {
@@ -176,9 +191,9 @@ TEST(FrameTimes, TenMinutesAt2997AreExactlyKOverFps) {
 }
 
 TEST(FrameTimes, VideoCoversTheAudioRoundedUp) {
-  EXPECT_EQ(framesCovering(1.0, 30), 30);       // exactly on a boundary
+  EXPECT_EQ(framesCovering(1.0, 30), 30);  // exactly on a boundary
   EXPECT_EQ(framesCovering(1.0001, 30), 31);
-  EXPECT_EQ(framesCovering(0.1, 30), 3);        // 0.1 × 30 = 3.0000000000000004
+  EXPECT_EQ(framesCovering(0.1, 30), 3);  // 0.1 × 30 = 3.0000000000000004
   EXPECT_EQ(framesCovering(0.0, 30), 0);
   EXPECT_THROW(framesCovering(1.0, 0), Error);
 }

@@ -48,7 +48,7 @@ TEST(TalkingHeadVideo, DecodesToTheFramesRenderedOneByOne) {
   compose::TalkingHead head(compose::loadHead("default"), {160, 120});
   head.setCullBackFaces(true);
   StageTimes times;
-  const media::EncodedVideo video = renderTalkingHeadVideo(head, t, model, format, count, &times);
+  const media::EncodedVideo video = renderTalkingHeadVideo(head, t, model, format, count, {}, &times);
   ASSERT_EQ(video.frames(), count);
   EXPECT_GT(times[Stage::Rendering], 0);
   EXPECT_GT(times[Stage::Encoding], 0);

@@ -138,6 +138,15 @@ std::vector<Broken> brokenCases() {
        "name = \"z9\"", "visemes[3].name"},
       {"invalid TOML", "kind = \"rest\"\nphones", "kind = \"rest\nphones", "kind = \"rest", ""},
       {"wrong format", "format = \"fala-visemes\"", "format = \"other\"", "format = \"other\"", "format"},
+      {"per-point instants of 3 values", "instant = -0.3\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+       "instant = -0.3\ninstants = [0.1, 0.2, 0.3]\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+       "instants = [0.1, 0.2, 0.3]", "visemes[1].instants"},
+      {"per-point instant outside [-1, 1]", "instant = -0.3\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+       "instant = -0.3\ninstants = [0.1, 0.2, 1.3, 0.4]\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+       "instants = [0.1, 0.2, 1.3, 0.4]", "visemes[1].instants[2]"},
+      {"unknown contact", "instant = -0.3\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+       "instant = -0.3\ncontact = \"lips\"\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+       "contact = \"lips\"", "visemes[1].contact"},
   };
 }
 
@@ -166,6 +175,43 @@ TEST(ModelFile, MalformedFilesNameFileLineAndKey) {
       if (!b.key.empty()) {
         EXPECT_EQ(e.where().key, b.key) << b.what << ": " << e.what();
       }
+    }
+  }
+}
+
+TEST(ModelFile, PerPointInstantsAndContactsAreRead) {
+  const auto dir = fala::test::scratchDir("visemes-instants");
+  const std::string text = replaced(
+      kValid, "instant = -0.3\nprovisional = true\n[[visemes]]\nname = \"p2\"",
+      "instant = -0.3\ninstants = [-0.2, 0.1, -0.3, 0.4]\ncontact = \"bilabial\"\nprovisional = true\n"
+      "[[visemes]]\nname = \"p2\"");
+  fala::test::writeText(dir / "tiny.toml", text);
+  const VisemeModel m = VisemeModel::load(dir / "tiny.toml");
+  const Viseme& p1 = m.viseme("p1");
+  EXPECT_EQ(p1.instants, (std::array<double, 4>{-0.2, 0.1, -0.3, 0.4}));
+  EXPECT_EQ(p1.contact, Viseme::Contact::Bilabial);
+  // Without `instants` every point takes `instant`; without `contact` there is none.
+  EXPECT_EQ(m.viseme("p2").instants, (std::array<double, 4>{-0.3, -0.3, -0.3, -0.3}));
+  EXPECT_EQ(m.viseme("p2").contact, Viseme::Contact::None);
+  // The track carries each point's target time.
+  phonetics::Transcription t;
+  t.phones = test::phones("sil p ˈa sil");
+  for (size_t i = 0; i < t.phones.size(); ++i)
+    t.phones[i].start_s = 0.1 * i, t.phones[i].end_s = 0.1 * (i + 1);
+  const VisemeTrack track = assignVisemes(t, m);
+  EXPECT_NEAR(track[1].pointTarget_s[0], 0.1 - 0.02, 1e-12);
+  EXPECT_NEAR(track[1].pointTarget_s[3], 0.1 + 0.04, 1e-12);
+  EXPECT_EQ(track[1].contact, Viseme::Contact::Bilabial);
+}
+
+TEST(ModelFile, BundledModelsMarkTheContacts) {
+  for (const char* name : {"cdv", "civ"}) {
+    const VisemeModel m = VisemeModel::builtin(name);
+    for (const Viseme& v : m.visemes()) {
+      const bool bilabial = v.phones == std::vector<std::string>{"p", "b", "m"};
+      const bool labiodental = v.phones == std::vector<std::string>{"f", "v"};
+      EXPECT_EQ(v.contact == Viseme::Contact::Bilabial, bilabial) << name << " " << v.name;
+      EXPECT_EQ(v.contact == Viseme::Contact::Labiodental, labiodental) << name << " " << v.name;
     }
   }
 }

@@ -95,7 +95,9 @@ void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string&
                              const phonetics::Transcription& transcription, const visemes::VisemeModel& model,
                              const fs::path& out, const ClipOptions& o) {
   checkAudioCoversTranscription(audio, audioName, transcription, o);
-  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model));
+  motion::TrajectoryOptions to = o.trajectory;
+  to.restLipGap_mm = model.restLipGap_mm();
+  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), to);
   media::VideoFormat format;
   format.width = renderer_.width();
   format.height = renderer_.height();

@@ -12,6 +12,7 @@
 #include <glm/geometric.hpp>
 
 #include "fala/core/error.h"
+#include "fala/face/lip_contact.h"
 
 namespace fala::face {
 
@@ -394,7 +395,9 @@ glm::dvec3 FaceRig::displacementModel(RigFiducial f, const visemes::Posture& pos
   return frame_.vectorToModel(mm * unitsPerMm_);
 }
 
-glm::dvec3 FaceRig::fiducialTarget(RigFiducial f, const visemes::Posture& posture) const {
+glm::dvec3 FaceRig::fiducialTarget(RigFiducial f, const visemes::Posture& aimed) const {
+  const visemes::Posture posture =
+      options_.lipContact ? resolveLipContact(aimed, options_.restLipGap_mm).posture : aimed;
   return restPosition(fiducials_[f]) + displacementModel(f, posture);
 }
 
@@ -402,7 +405,9 @@ TmjPose FaceRig::tmjPose(const visemes::Posture& posture) const {
   return tmj_.pose(posture.p[visemes::P4] * static_cast<double>(unitsPerMm_));
 }
 
-void FaceRig::deform(const visemes::Posture& posture, HeadMesh& out) const {
+void FaceRig::deform(const visemes::Posture& aimed, HeadMesh& out) const {
+  const visemes::Posture posture =
+      options_.lipContact ? resolveLipContact(aimed, options_.restLipGap_mm).posture : aimed;
   bool sameShape = out.parts.size() == rest_.parts.size();
   for (size_t p = 0; sameShape && p < rest_.parts.size(); ++p)
     sameShape = out.parts[p].positions.size() == rest_.parts[p].positions.size() &&

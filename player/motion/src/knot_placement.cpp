@@ -1,9 +1,12 @@
-// From a viseme track to the ordered knots of the trajectory: one knot per
-// spoken segment at its target instant, rest knots in the leading and trailing
-// silence and inside long pauses. Rules and their reasons: docs/trajectories.md.
+// The paper timing: from a viseme track to the ordered knots of the
+// trajectory, one knot per spoken segment at its target instant, rest knots in
+// the leading and trailing silence and inside long pauses. Rules and their
+// reasons: docs/trajectories.md.
 #include <algorithm>
 
 #include "fala/motion/trajectory.h"
+
+#include "timing_internal.h"
 
 namespace fala::motion {
 namespace {
@@ -13,9 +16,13 @@ using visemes::VisemeTrack;
 
 constexpr double kMinKnotGap_s = 1e-6;  // knots closer than this are not distinct
 
-bool isPause(const VisemeSegment& s) { return s.phone == phonetics::kPause; }
+bool isPause(const VisemeSegment& s) {
+  return s.phone == phonetics::kPause;
+}
 
-Knot restKnot(double t_s) { return Knot{t_s, Posture{}, "rest", false}; }
+Knot restKnot(double t_s) {
+  return Knot{t_s, Posture{}, "rest", false};
+}
 
 // The spoken segments' targets in order. A target that would not come after
 // the previous one (a negative relative instant after a short segment) is
@@ -78,7 +85,7 @@ void addPauseRest(const PauseSpan& pause, double prev_s, double next_s, const Tr
 
 }  // namespace
 
-FiducialTrajectory FiducialTrajectory::build(const VisemeTrack& track, const TrajectoryOptions& options) {
+FiducialTrajectory paperTrajectory(const VisemeTrack& track, const TrajectoryOptions& options) {
   std::vector<size_t> segmentOf;
   const std::vector<Knot> targets = speechTargets(track, segmentOf);
   if (targets.empty()) return FiducialTrajectory{};
@@ -91,7 +98,8 @@ FiducialTrajectory FiducialTrajectory::build(const VisemeTrack& track, const Tra
   for (size_t j = 0; j < targets.size(); ++j) {
     if (j > 0) {
       const PauseSpan pause = pauseBetween(track, segmentOf[j - 1], segmentOf[j]);
-      if (pause.duration_s >= options.longPause_s) addPauseRest(pause, targets[j - 1].t_s, targets[j].t_s, options, knots);
+      if (pause.duration_s >= options.longPause_s)
+        addPauseRest(pause, targets[j - 1].t_s, targets[j].t_s, options, knots);
     }
     knots.push_back(targets[j]);
   }

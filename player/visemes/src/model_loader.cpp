@@ -113,6 +113,32 @@ std::array<double, 12> readTarget(const Reader& r, const toml::node& n, const st
   return v;
 }
 
+// Per-point target instants P1..P4 (§IV: each point has its own zero-velocity instant).
+std::array<double, kFiducialCount> readInstants(const Reader& r, const toml::node& n,
+                                                const std::string& key) {
+  const auto* a = n.as_array();
+  if (!a || a->size() != kFiducialCount)
+    r.fail(&n, key,
+           "expected 4 fractions of the segment, one per point P1..P4" +
+               (a ? ", got " + std::to_string(a->size()) + " values" : std::string()));
+  std::array<double, kFiducialCount> v{};
+  for (size_t i = 0; i < v.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    v[i] = r.number(*a->get(i), k);
+    if (v[i] < -1.0 || v[i] > 1.0) r.fail(a->get(i), k, "expected a fraction of the segment in [-1, 1]");
+  }
+  return v;
+}
+
+Viseme::Contact readContact(const Reader& r, const toml::node& n, const std::string& key) {
+  const std::string s = r.string(n, key);
+  if (s == "none") return Viseme::Contact::None;
+  if (s == "bilabial") return Viseme::Contact::Bilabial;
+  if (s == "labiodental") return Viseme::Contact::Labiodental;
+  r.fail(&n, key, "expected \"none\", \"bilabial\" or \"labiodental\", got \"" + s + "\"");
+  return Viseme::Contact::None;
+}
+
 std::vector<std::pair<std::string, double>> readDerivedFrom(const Reader& r, const toml::node& n,
                                                             const std::string& key) {
   std::vector<std::pair<std::string, double>> out;
@@ -125,7 +151,9 @@ std::vector<std::pair<std::string, double>> readDerivedFrom(const Reader& r, con
 }
 
 Viseme readViseme(const Reader& r, const toml::table& t, const std::string& path) {
-  r.onlyKeys(t, path, {"name", "kind", "target", "instant", "provisional", "note", "derived_from"});
+  r.onlyKeys(
+      t, path,
+      {"name", "kind", "target", "instant", "instants", "contact", "provisional", "note", "derived_from"});
   Viseme v;
   v.name = r.string(r.require(t, path, "name"), path + ".name");
   if (v.name.empty()) r.fail(t.get("name"), path + ".name", "expected a non-empty viseme name");
@@ -136,6 +164,9 @@ Viseme readViseme(const Reader& r, const toml::table& t, const std::string& path
   v.instant = r.number(inst, path + ".instant");
   if (v.instant < -1.0 || v.instant > 1.0)
     r.fail(&inst, path + ".instant", "expected a fraction of the segment in [-1, 1]");
+  v.instants.fill(v.instant);
+  if (const toml::node* pi = t.get("instants")) v.instants = readInstants(r, *pi, path + ".instants");
+  if (const toml::node* c = t.get("contact")) v.contact = readContact(r, *c, path + ".contact");
   v.provisional = r.boolean(r.require(t, path, "provisional"), path + ".provisional");
   v.note = r.optString(t, path, "note");
   if (const toml::node* d = t.get("derived_from"))

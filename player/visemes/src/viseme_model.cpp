@@ -85,10 +85,27 @@ VisemeTrack assignVisemes(const phonetics::Transcription& transcription, const V
     const VisemeModel::Choice c = chooseViseme(*model.impl_, phones, i, marks, transcription.sourceFile);
     const Viseme& v = model.viseme(c.viseme);
     const phonetics::Phone& p = phones[i];
-    track.push_back(
-        {i, p.ipa, c.viseme, c.rule, p.start_s, p.end_s, p.start_s + v.instant * p.duration_s(), v.target});
+    VisemeSegment seg{i, p.ipa, c.viseme, c.rule, p.start_s, p.end_s, p.start_s + v.instant * p.duration_s()};
+    for (int k = 0; k < kFiducialCount; ++k)
+      seg.pointTarget_s[static_cast<size_t>(k)] =
+          p.start_s + v.instants[static_cast<size_t>(k)] * p.duration_s();
+    seg.contact = v.contact;
+    seg.target = v.target;
+    track.push_back(std::move(seg));
   }
   return track;
+}
+
+std::string_view contactName(Viseme::Contact contact) {
+  switch (contact) {
+    case Viseme::Contact::Bilabial:
+      return "bilabial";
+    case Viseme::Contact::Labiodental:
+      return "labiodental";
+    case Viseme::Contact::None:
+      break;
+  }
+  return "none";
 }
 
 }  // namespace fala::visemes

@@ -115,7 +115,9 @@ struct Condition {
   ConditionKind kind = ConditionKind::AudioOnly;
   StillFrame still = StillFrame::NeutralFace;  ///< audio-only
   std::string model = "cdv";                   ///< talking-head: cdv | civ
-  std::string head = "default";                ///< talking-head: glTF path (as written) or "default"
+  /// talking-head: how the trajectories are timed (docs/trajectories.md): "physiological" | "paper"
+  std::string timing = "physiological";
+  std::string head = "default";    ///< talking-head: glTF path (as written) or "default"
   std::filesystem::path headPath;  ///< head resolved against the protocol's folder (empty for "default")
   double fps = 30;                 ///< video and talking-head
   int width = 640, height = 480;   ///< video and talking-head frame size

@@ -7,6 +7,7 @@
 #include "fala/compose/talking_head.h"
 #include "fala/media/clip.h"
 #include "fala/media/encoded_video.h"
+#include "fala/motion/trajectory.h"
 #include "fala/phonetics/phone.h"
 #include "fala/stimuli/stage_times.h"
 #include "fala/visemes/viseme.h"
@@ -27,6 +28,7 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
                                            const phonetics::Transcription& transcription,
                                            const visemes::VisemeModel& model,
                                            const media::VideoFormat& format, int64_t count,
+                                           const motion::TrajectoryOptions& trajectory = {},
                                            StageTimes* times = nullptr);
 
 }  // namespace fala::stimuli

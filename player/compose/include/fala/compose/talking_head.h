@@ -13,6 +13,7 @@
 #include "fala/face/mesh.h"
 #include "fala/media/audio.h"
 #include "fala/media/clip.h"
+#include "fala/motion/trajectory.h"
 #include "fala/phonetics/phone.h"
 #include "fala/render/camera.h"
 #include "fala/render/image.h"
@@ -54,6 +55,8 @@ struct ClipOptions {
   /// segmentation tools), seconds.
   double audioShortTolerance_s = 0.010;
   Progress progress;
+  /// How the trajectories are timed (motion::Timing); the model's rest lip gap is filled in.
+  motion::TrajectoryOptions trajectory;
 };
 
 class TalkingHead {

@@ -99,6 +99,14 @@ struct RigOptions {
   /// whole lip motion; it closes the last hair-line beside the midline at a
   /// bilabial closure (docs/face.md, "Lips").
   InnerFalloff innerFalloff = InnerFalloff::Printed;
+  /// The lips stop each other: a posture whose lip aperture is negative (a
+  /// bilabial closure aims beyond contact) is deformed at contact
+  /// (resolveLipContact, lip_contact.h). false: the posture as given (the
+  /// paper's rig, where lips that aim past each other pass through).
+  bool lipContact = true;
+  /// Lip aperture at rest of the viseme model driving the rig, mm
+  /// (VisemeModel::restLipGap_mm): the aperture is restLipGap_mm + P1y − P3y.
+  double restLipGap_mm = 0.0;
 };
 
 /// A vertex of the head: part and index.
@@ -147,7 +155,8 @@ class FaceRig {
   TmjPose tmjPose(const visemes::Posture& posture) const;
   VertexRef fiducialVertex(RigFiducial f) const { return fiducials_[f]; }
   /// Where the fiducial vertex must be for a posture: rest + unitsPerMm × displacement
-  /// (P2' takes P2's displacement with x negated), model coordinates.
+  /// (P2' takes P2's displacement with x negated), model coordinates; the lips
+  /// stopped at contact first when RigOptions::lipContact (as deform does).
   glm::dvec3 fiducialTarget(RigFiducial f, const visemes::Posture& posture) const;
   VertexWeights weights(VertexRef v) const;
 

@@ -40,14 +40,25 @@ struct Viseme {
   std::vector<std::string> phones;  ///< IPA of the homophene group it serves
   Posture target;                   ///< articulatory target
   double instant = 0.5;             ///< target time as a fraction of the segment (may be < 0)
-  bool provisional = true;          ///< true until measured values replace it
-  std::string note;                 ///< provenance of the numbers
+  /// Target instant of each fiducial point P1..P4 (§IV finds each point's own
+  /// zero-velocity instant); all equal to `instant` unless the file says `instants`.
+  std::array<double, kFiducialCount> instants{0.5, 0.5, 0.5, 0.5};
+  /// A constriction the viseme makes by contact, held through its segment by the
+  /// physiological timing (docs/trajectories.md): Bilabial (lips touch, [p b m]),
+  /// Labiodental (lower lip at the upper incisors, [f v]); None otherwise.
+  enum class Contact { None, Bilabial, Labiodental };
+  Contact contact = Contact::None;
+  bool provisional = true;  ///< true until measured values replace it
+  std::string note;         ///< provenance of the numbers
   /// For a context-independent viseme: the context-dependent visemes (of
   /// the cdv model) it averages, with their weights. Empty otherwise.
   std::vector<std::pair<std::string, double>> derivedFrom;
 };
 
 struct VisemeSegment;
+
+/// "none", "bilabial" or "labiodental".
+std::string_view contactName(Viseme::Contact contact);
 
 /// A viseme set with its context rules, loaded from a TOML data file.
 class VisemeModel {
@@ -104,6 +115,9 @@ struct VisemeSegment {
   double start_s = 0;
   double end_s = 0;
   double target_s = 0;  ///< start_s + instant × duration
+  /// start_s + instants[p] × duration for each fiducial point P1..P4.
+  std::array<double, kFiducialCount> pointTarget_s{};
+  Viseme::Contact contact = Viseme::Contact::None;
   Posture target;
 };
 using VisemeTrack = std::vector<VisemeSegment>;
