@@ -23,13 +23,15 @@ echo "== 2/4 the stimulus set of protocols/demo.toml"
 $fala stimuli build protocols/demo.toml -o "$out/stimuli" --jobs "$(nproc)"
 
 echo "== 3/4 a simulated panel of $subjects subjects"
-db="$out/stimuli/study.db"  # the sessions' default: beside the set and its protocol.toml
+# simulate's default database, beside the set and its protocol.toml; real subjects' answers go to
+# study.db, and the two never share a database.
+db="$out/stimuli/simulated.db"
 rm -f "$db" "$db-wal" "$db-shm"
 $fala session simulate "$out/stimuli" --subjects "$subjects" --seed 1
-$fala session export "$db" -o "$out/trials.csv"
+$fala session export "$db" -o "$out/simulated-trials.csv"
 
-echo "== 4/4 the analysis report"
-$fala analyze "$db" -o "$out/report"
+echo "== 4/4 the analysis report (simulated subjects, so --include-simulated; the report says SIMULATED)"
+$fala analyze "$db" --include-simulated -o "$out/report"
 
 cat <<MSG
 
@@ -37,13 +39,15 @@ Done. What is where:
   $out/eu-falo-papa.mkv          the talking head speaking "Eu falo papa"
   $out/trajectory-cdv.png        its fiducial trajectories (context-dependent visemes)
   $out/stimuli/                  405 stimulus clips, manifest.csv / manifest.json
-  $db, $out/trials.csv
+  $db, $out/simulated-trials.csv
                                  the simulated panel's answers (SQLite; tidy CSV)
-  $out/report/index.html         the results: % correct against SNR (Fig. 14), gains, tests, GLMM
+  $out/report/index.html         the results of the SIMULATED panel: % correct against SNR (Fig. 14),
+                                 gains, tests, GLMM, SRTs and the visual benefit in dB
 
 To run a real session with a subject (a window; headphones on):
-  $fala session run $out/stimuli --subject S01 --db $out/my-study.db
-(the window plays each clip once and takes one answer; the operator can pause
+  $fala session run $out/stimuli --subject S01
+(the answers go to $out/stimuli/study.db, never to the simulated panel's database;
+the window plays each clip once and takes one answer; the operator can pause
 or abort at any time, and the same command resumes after a crash). Then:
-  $fala analyze $out/my-study.db --protocol $out/stimuli/protocol.toml -o $out/my-report
+  $fala analyze $out/stimuli/study.db -o $out/my-report
 MSG

@@ -31,6 +31,7 @@ using Eigen::VectorXd;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 double twoSidedNormalP(double z) {
+  if (std::isnan(z)) return std::nan("");  // Boost would throw "Random variate x is nan"
   return 2.0 * boost::math::cdf(boost::math::complement(boost::math::normal(), std::fabs(z)));
 }
 
@@ -324,6 +325,13 @@ double glmmDeviance(const GlmmProblem& p, const std::vector<double>& theta, cons
              Eigen::Map<const VectorXd>(beta.data(), static_cast<Eigen::Index>(beta.size())));
 }
 
+namespace {
+constexpr const char* kNotFinite =
+    "the model could not be fitted: the optimiser ended where the Laplace likelihood is not a number (NaN or "
+    "infinite). This happens when the data cannot identify the model: a condition or SNR answered all "
+    "right or all wrong (complete separation), or too few trials per subject and item";
+}  // namespace
+
 GlmmFit fitGlmm(const GlmmProblem& p) {
   if (p.rows() == 0 || p.cols() == 0) throw InputError({"glmm"}, "no trials to fit");
   checkRank(p);
@@ -344,6 +352,9 @@ GlmmFit fitGlmm(const GlmmProblem& p) {
   fit.sd_subject = x[0];
   fit.sd_item = x[1];
   fit.minus2loglik = dev(x[0], x[1], Eigen::Map<const VectorXd>(x.data() + 2, start.size()));
+  if (!std::isfinite(fit.minus2loglik) ||
+      !std::all_of(x.begin(), x.end(), [](double v) { return std::isfinite(v); }))
+    throw InputError({"glmm"}, kNotFinite);
   fit.aic = fit.minus2loglik + 2.0 * static_cast<double>(p.cols() + 2);
   const MatrixXd vRx = dev.rxVcov();
   VectorXd grad;
@@ -498,7 +509,8 @@ GlmmAnalysis analyseGlmm(const Design& d) {
   a.additive = fitGlmm(linearSnrProblem(d, false));
   a.interaction.df = static_cast<int>(a.linear.fixed_effects.size() - a.additive.fixed_effects.size());
   a.interaction.chisq = std::max(0.0, a.additive.minus2loglik - a.linear.minus2loglik);
-  a.interaction.p = a.interaction.df > 0
+  a.interaction.p = !std::isfinite(a.interaction.chisq) ? std::nan("")
+                    : a.interaction.df > 0
                         ? boost::math::cdf(boost::math::complement(boost::math::chi_squared(a.interaction.df),
                                                                    a.interaction.chisq))
                         : 1.0;

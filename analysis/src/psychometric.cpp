@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "fala/analysis/random.h"
@@ -12,8 +13,17 @@
 namespace fala::analysis {
 
 double psychometric(const PsychometricParams& p, double x) {
-  const double f = 1.0 / (1.0 + std::exp(-p.slope_per_db * (x - p.threshold_db)));
+  const double f = 1.0 / (1.0 + std::exp(-p.slope_per_db * (x - p.midpoint_db)));
   return p.guess + (1.0 - p.guess - p.lapse) * f;
+}
+
+std::optional<double> speechReceptionThreshold(const PsychometricParams& p, double percent) {
+  const double target = percent / 100.0;
+  const double span = 1.0 - p.guess - p.lapse;
+  if (!(target > p.guess) || !(target < 1.0 - p.lapse) || !(span > 0) || !(p.slope_per_db > 0))
+    return std::nullopt;
+  const double f = (target - p.guess) / span;  // F at the SRT, in (0, 1)
+  return p.midpoint_db + std::log(f / (1.0 - f)) / p.slope_per_db;
 }
 
 double psychometricNll(const PsychometricParams& p, const std::vector<PsychometricPoint>& data) {
@@ -101,6 +111,49 @@ std::vector<double> multiStart(Problem& prob, const Bounds& b, double& best) {
   return bestX;
 }
 
+// R's quantile(type = 7) of sorted values that may hold ±∞: a bound that falls on or next to an
+// infinite value is that infinity; NaN when the values hold a NaN.
+double quantileWithInfinities(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return std::nan("");
+  for (double v : sorted)
+    if (std::isnan(v)) return std::nan("");
+  const double h = (static_cast<double>(sorted.size()) - 1.0) * q;
+  const size_t lo = static_cast<size_t>(std::floor(h)), hi = std::min(lo + 1, sorted.size() - 1);
+  const double frac = h - static_cast<double>(lo);
+  if (std::isinf(sorted[lo]) || (frac > 0 && std::isinf(sorted[hi])))
+    return std::isinf(sorted[lo]) ? sorted[lo] : sorted[hi];
+  return quantileType7(sorted, q);
+}
+
+// The SRT of a refit: ±∞ where ψ never reaches the level (−∞: ψ is above it at every SNR).
+double srtOrInfinity(const PsychometricParams& p, double percent) {
+  if (const auto srt = speechReceptionThreshold(p, percent)) return *srt;
+  return percent / 100.0 <= p.guess ? -std::numeric_limits<double>::infinity()
+                                    : std::numeric_limits<double>::infinity();
+}
+
+std::optional<double> finite(double v) {
+  return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
+}
+
+std::string levelText(double percent) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g %%", percent);
+  return b;
+}
+
+// Why ψ of these parameters never equals the level.
+std::string srtUndefinedReason(const PsychometricParams& p, double percent) {
+  char b[200];
+  if (percent / 100.0 <= p.guess)
+    std::snprintf(b, sizeof b, "the guess rate γ = %.3f is at or above %s: ψ exceeds it at every SNR",
+                  p.guess, levelText(percent).c_str());
+  else
+    std::snprintf(b, sizeof b, "the ceiling 1 − λ = %.3f is at or below %s: ψ never reaches it",
+                  1.0 - p.lapse, levelText(percent).c_str());
+  return b;
+}
+
 }  // namespace
 
 PsychometricFit fitPsychometric(const std::vector<PsychometricPoint>& dataIn, bool guessFixed,
@@ -113,34 +166,67 @@ PsychometricFit fitPsychometric(const std::vector<PsychometricPoint>& dataIn, bo
   const Bounds b = bounds(fit.data, guessFixed, o);
   const std::vector<double> x = multiStart(prob, b, fit.nll);
   fit.params = unpack(x.data(), prob);
+  fit.srt_percent = o.srt_percent;
+  fit.srt_db = speechReceptionThreshold(fit.params, o.srt_percent);
+  if (!fit.srt_db) fit.srt_note = "SRT undefined: " + srtUndefinedReason(fit.params, o.srt_percent);
   return fit;
 }
 
 namespace {
 
-// Parametric bootstrap: binomial counts from the fitted ψ, refitted from the MLE.
+// Parametric bootstrap: binomial counts from the fitted ψ, refitted from the MLE; returns the SRT of
+// every refit (±∞ where undefined).
 void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed,
-               std::vector<double>& thresholds) {
+               std::vector<double>& srts) {
   SplitMix64 rng(seed);
   Problem prob{nullptr, fit.guess_fixed, o.chance};
   const Bounds b = bounds(fit.data, fit.guess_fixed, o);
-  std::vector<double> slopes;
+  std::vector<double> midpoints, slopes;
   std::vector<PsychometricPoint> sim = fit.data;
   for (int r = 0; r < o.bootstrap_resamples; ++r) {
     for (auto& d : sim) d.correct = binomial(rng, d.n, psychometric(fit.params, d.snr_db));
     prob.data = &sim;
-    std::vector<double> x = {fit.params.threshold_db, fit.params.slope_per_db, fit.params.lapse};
+    std::vector<double> x = {fit.params.midpoint_db, fit.params.slope_per_db, fit.params.lapse};
     if (!fit.guess_fixed) x.push_back(fit.params.guess);
     minimise(prob, b, x, false);
-    thresholds.push_back(x[0]);
+    midpoints.push_back(x[0]);
     slopes.push_back(x[1]);
+    srts.push_back(srtOrInfinity(unpack(x.data(), prob), o.srt_percent));
   }
   fit.bootstrap_resamples = o.bootstrap_resamples;
-  std::vector<double> t = thresholds;
-  std::sort(t.begin(), t.end());
+  if (srts.empty()) return;
+  std::sort(midpoints.begin(), midpoints.end());
   std::sort(slopes.begin(), slopes.end());
-  fit.threshold_lo = quantileType7(t, 0.025), fit.threshold_hi = quantileType7(t, 0.975);
+  fit.midpoint_lo = quantileType7(midpoints, 0.025), fit.midpoint_hi = quantileType7(midpoints, 0.975);
   fit.slope_lo = quantileType7(slopes, 0.025), fit.slope_hi = quantileType7(slopes, 0.975);
+  std::vector<double> sorted = srts;
+  std::sort(sorted.begin(), sorted.end());
+  fit.srt_lo = finite(quantileWithInfinities(sorted, 0.025));
+  fit.srt_hi = finite(quantileWithInfinities(sorted, 0.975));
+  const auto undefined = std::count_if(srts.begin(), srts.end(), [](double v) { return !std::isfinite(v); });
+  if (undefined > 0 && fit.srt_note.empty() && (!fit.srt_lo || !fit.srt_hi))
+    fit.srt_note = std::to_string(undefined) + " of " + std::to_string(srts.size()) +
+                   " bootstrap refits never reach " + levelText(o.srt_percent) +
+                   ": the CI bound beyond them is undefined";
+}
+
+// SRT(reference) − SRT(condition) and its CI from the replicate differences (resample r of each).
+void benefit(PsychometricFit& fit, const PsychometricFit& ref, const std::vector<double>& refSrts,
+             const std::vector<double>& srts) {
+  if (!fit.srt_db || !ref.srt_db) {
+    fit.benefit_note = "benefit undefined: the SRT of " + (!ref.srt_db ? ref.condition : fit.condition) +
+                       " is undefined";
+    return;
+  }
+  fit.benefit_db = *ref.srt_db - *fit.srt_db;
+  std::vector<double> diff;
+  for (size_t r = 0; r < refSrts.size() && r < srts.size(); ++r) diff.push_back(refSrts[r] - srts[r]);
+  if (diff.empty()) return;
+  std::sort(diff.begin(), diff.end(), [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; });
+  fit.benefit_lo = finite(quantileWithInfinities(diff, 0.025));
+  fit.benefit_hi = finite(quantileWithInfinities(diff, 0.975));
+  if (!fit.benefit_lo || !fit.benefit_hi)
+    fit.benefit_note = "benefit CI bound undefined: bootstrap refits whose ψ never reaches the SRT level";
 }
 
 }  // namespace
@@ -148,7 +234,7 @@ void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed
 std::vector<PsychometricFit> fitPsychometrics(const Design& d, const PsychometricOptions& o) {
   const auto counts = d.cellCounts();
   std::vector<PsychometricFit> fits;
-  std::vector<std::vector<double>> thresholds;
+  std::vector<std::vector<double>> srts;
   for (size_t c = 0; c < d.conditions.size(); ++c) {
     std::vector<PsychometricPoint> pts;
     for (size_t s = 0; s < d.snrs_db.size(); ++s) {
@@ -161,19 +247,12 @@ std::vector<PsychometricFit> fitPsychometrics(const Design& d, const Psychometri
                                      : c == 0;
     PsychometricFit fit = fitPsychometric(pts, fixed, o);
     fit.condition = d.conditions[c];
-    thresholds.emplace_back();
-    bootstrap(fit, o, o.seed + 1000003 * (c + 1), thresholds.back());
+    srts.emplace_back();
+    bootstrap(fit, o, o.seed + 1000003 * (c + 1), srts.back());
     fits.push_back(std::move(fit));
   }
   if (!o.benefits || fits.empty() || fits.front().condition != d.conditions.front()) return fits;
-  for (size_t k = 1; k < fits.size(); ++k) {
-    fits[k].benefit_db = fits[0].params.threshold_db - fits[k].params.threshold_db;
-    std::vector<double> diff;
-    for (size_t r = 0; r < thresholds[0].size() && r < thresholds[k].size(); ++r)
-      diff.push_back(thresholds[0][r] - thresholds[k][r]);
-    std::sort(diff.begin(), diff.end());
-    fits[k].benefit_lo = quantileType7(diff, 0.025), fits[k].benefit_hi = quantileType7(diff, 0.975);
-  }
+  for (size_t k = 1; k < fits.size(); ++k) benefit(fits[k], fits[0], srts[0], srts[k]);
   return fits;
 }
 

@@ -73,9 +73,11 @@ std::string optNum(const std::optional<double>& v) {
 
 std::string gainsCsv(const Tables& t) {
   std::string out = csvLine(
-      {"condition", "reference", "snr_db", "gain_pp", "relative_gain", "share_of_real_video", "rau_gain"});
+      {"condition", "reference", "snr_db", "gain_pp", "boot_lo", "boot_hi", "relative_gain", "share_of_real_video",
+       "rau_gain"});
   for (const auto& g : t.gains)
-    out += csvLine({g.condition, g.reference, num(g.snr_db), num(g.gain_pp), optNum(g.relative_gain),
+    out += csvLine({g.condition, g.reference, num(g.snr_db), num(g.gain_pp), num(g.bootstrap.lo),
+                    num(g.bootstrap.hi), optNum(g.relative_gain),
                     optNum(g.share_of_real_video), num(g.rau_gain)});
   return out;
 }
@@ -108,6 +110,7 @@ json tablesJson(const Tables& t) {
                      {"reference", g.reference},
                      {"snr_db", g.snr_db},
                      {"gain_pp", g.gain_pp},
+                     {"bootstrap_ci", {jnum(g.bootstrap.lo), jnum(g.bootstrap.hi)}},
                      {"relative_gain", jopt(g.relative_gain)},
                      {"share_of_real_video", jopt(g.share_of_real_video)},
                      {"rau_gain", g.rau_gain}});
@@ -142,6 +145,15 @@ void runGlmmStage(Analysis& a) {
   try {
     a.glmm = analyseGlmm(d);
     for (const auto& w : a.glmm->warnings) a.skipped.push_back(w);
+  } catch (const InputError& e) {
+    a.skipped.push_back(std::string("glmm skipped: ") + e.message());
+  } catch (const std::domain_error& e) {
+    // Boost.Math's distributions refuse a NaN ("Random variate x is nan"): say what it means.
+    a.skipped.push_back(std::string("glmm skipped: the model could not be fitted: a statistic of the fit is "
+                                    "not a number (") +
+                        e.what() +
+                        "), which happens when the data cannot identify the model (a condition or SNR "
+                        "answered all right or all wrong, or too few trials per subject and item)");
   } catch (const std::exception& e) {
     a.skipped.push_back(std::string("glmm skipped: ") + e.what());
   }
@@ -211,8 +223,11 @@ json psychometricJson(const std::vector<PsychometricFit>& fits) {
   json a = json::array();
   for (const auto& f : fits) {
     json j = {{"condition", f.condition},
-              {"threshold_db", f.params.threshold_db},
-              {"threshold_ci", {f.threshold_lo, f.threshold_hi}},
+              {"srt_percent", f.srt_percent},
+              {"srt_db", jopt(f.srt_db)},
+              {"srt_ci", {jopt(f.srt_lo), jopt(f.srt_hi)}},
+              {"midpoint_db", f.params.midpoint_db},
+              {"midpoint_ci", {f.midpoint_lo, f.midpoint_hi}},
               {"slope_per_db", f.params.slope_per_db},
               {"slope_ci", {f.slope_lo, f.slope_hi}},
               {"guess", f.params.guess},
@@ -221,21 +236,26 @@ json psychometricJson(const std::vector<PsychometricFit>& fits) {
               {"nll", f.nll},
               {"bootstrap_resamples", f.bootstrap_resamples}};
     j["benefit_db"] = jopt(f.benefit_db);
-    if (f.benefit_db) j["benefit_ci"] = {f.benefit_lo, f.benefit_hi};
+    j["benefit_ci"] = f.benefit_db ? json{jopt(f.benefit_lo), jopt(f.benefit_hi)} : json(nullptr);
+    json notes = json::array();
+    if (!f.srt_note.empty()) notes.push_back(f.srt_note);
+    if (!f.benefit_note.empty()) notes.push_back(f.benefit_note);
+    j["notes"] = notes;
     a.push_back(j);
   }
   return a;
 }
 
 std::string psychometricCsv(const std::vector<PsychometricFit>& fits) {
-  std::string out =
-      csvLine({"condition", "threshold_db", "threshold_lo", "threshold_hi", "slope_per_db", "slope_lo",
-               "slope_hi", "guess", "guess_fixed", "lapse", "nll", "benefit_db", "benefit_lo", "benefit_hi"});
+  std::string out = csvLine({"condition", "srt_percent", "srt_db", "srt_lo", "srt_hi", "benefit_db",
+                             "benefit_lo", "benefit_hi", "midpoint_db", "midpoint_lo", "midpoint_hi",
+                             "slope_per_db", "slope_lo", "slope_hi", "guess", "guess_fixed", "lapse", "nll"});
   for (const auto& f : fits)
-    out += csvLine({f.condition, num(f.params.threshold_db), num(f.threshold_lo), num(f.threshold_hi),
-                    num(f.params.slope_per_db), num(f.slope_lo), num(f.slope_hi), num(f.params.guess),
-                    f.guess_fixed ? "1" : "0", num(f.params.lapse), num(f.nll), optNum(f.benefit_db),
-                    f.benefit_db ? num(f.benefit_lo) : "NA", f.benefit_db ? num(f.benefit_hi) : "NA"});
+    out += csvLine({f.condition, num(f.srt_percent), optNum(f.srt_db), optNum(f.srt_lo), optNum(f.srt_hi),
+                    optNum(f.benefit_db), f.benefit_db ? optNum(f.benefit_lo) : "NA",
+                    f.benefit_db ? optNum(f.benefit_hi) : "NA", num(f.params.midpoint_db), num(f.midpoint_lo),
+                    num(f.midpoint_hi), num(f.params.slope_per_db), num(f.slope_lo), num(f.slope_hi),
+                    num(f.params.guess), f.guess_fixed ? "1" : "0", num(f.params.lapse), num(f.nll)});
   return out;
 }
 
@@ -364,16 +384,47 @@ void noteUnknownFeatures(Analysis& a) {
 
 }  // namespace
 
-Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options) {
+namespace {
+
+// The trials to analyse: the real subjects' only, unless simulated ones are asked for.
+TrialSet selectTrials(const TrialSet& in, Analysis& a) {
+  TrialSet out = in;
+  const size_t simulated = static_cast<size_t>(
+      std::count_if(in.trials.begin(), in.trials.end(), [](const Trial& t) { return t.simulated; }));
+  if (a.options.include_simulated) {
+    a.simulated_trials = simulated;
+    a.contains_simulated = simulated > 0;
+    return out;
+  }
+  std::erase_if(out.trials, [](const Trial& t) { return t.simulated; });
+  a.simulated_trials_excluded = simulated;
+  if (out.trials.empty() && simulated > 0)
+    throw InputError({in.source}, "only simulated subjects' answers (" + std::to_string(simulated) +
+                                      " trials of sessions with mode \"simulated\"): they are not analysed "
+                                      "unless asked (--include-simulated)");
+  if (simulated > 0)
+    a.skipped.push_back(std::to_string(simulated) +
+                        " trials of simulated subjects (sessions.mode \"simulated\") left out: only real "
+                        "subjects are analysed unless --include-simulated");
+  return out;
+}
+
+}  // namespace
+
+Analysis runAnalysis(const TrialSet& input, const AnalysisOptions& options) {
   Analysis a;
-  a.source = trials.source;
-  a.format = trials.format;
-  a.study = trials.study;
+  a.source = input.source;
+  a.format = input.format;
+  a.study = input.study;
   a.options = options;
-  if (trials.trials.empty())
+  if (input.trials.empty())
     throw InputError(
-        {trials.source},
+        {input.source},
         "no trials: expected at least one answered trial (subject,condition,snr_db,item,correct)");
+  const TrialSet trials = selectTrials(input, a);
+  if (!(options.srt_percent > 0.0 && options.srt_percent < 100.0))
+    throw InputError({"--srt-percent"}, "expected a percent correct strictly between 0 and 100, got " +
+                                            num(options.srt_percent));
   resolveOptions(trials, a);
   const AnalysisOptions& o = a.options;
   a.design = buildDesign(trials, a.reference_present ? o.reference : std::string());
@@ -397,6 +448,7 @@ Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options) {
   po.bootstrap_resamples = o.bootstrap_resamples;
   po.seed = o.seed;
   po.chance = *o.chance;
+  po.srt_percent = o.srt_percent;
   po.benefits = a.reference_present;
   // γ is fixed for audio-only conditions: the protocol's, else the reference.
   std::vector<std::string> fixed = protocolConditions(o, "audio-only");
@@ -405,6 +457,10 @@ Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options) {
   a.psychometric = fitPsychometrics(a.design, po);
   if (a.psychometric.size() < a.design.conditions.size())
     a.skipped.push_back("psychometric fit skipped for conditions with fewer than 2 SNRs");
+  for (const auto& f : a.psychometric) {
+    if (!f.srt_note.empty()) a.skipped.push_back("psychometric " + f.condition + ": " + f.srt_note);
+    if (!f.benefit_note.empty()) a.skipped.push_back("psychometric " + f.condition + ": " + f.benefit_note);
+  }
   const bool responses = std::none_of(a.design.response.begin(), a.design.response.end(),
                                       [](const std::string& r) { return r.empty(); });
   if (responses) {
@@ -423,6 +479,9 @@ std::string resultsJson(const Analysis& a) {
   json j;
   j["fala_version"] = versionLine();
   j["source"] = a.source;
+  j["contains_simulated"] = a.contains_simulated;
+  j["simulated_trials"] = a.simulated_trials;
+  j["simulated_trials_excluded"] = a.simulated_trials_excluded;
   json input = {{"format", a.format}, {"study", nullptr}, {"protocol", nullptr}};
   if (a.study)
     input["study"] = {{"schema_version", a.study->schema_version}, {"study_id", a.study->study_id},
@@ -445,6 +504,7 @@ std::string resultsJson(const Analysis& a) {
   j["trials"] = d.trials();
   j["seed"] = a.options.seed;
   j["bootstrap_resamples"] = a.options.bootstrap_resamples;
+  j["srt_percent"] = a.options.srt_percent;
   j["real_video"] = a.options.real_video.empty() ? json(nullptr) : json(a.options.real_video);
   const json t = tablesJson(a.tables);
   j["percent_correct"] = t["percent_correct"];

@@ -53,6 +53,12 @@ std::string f(double v, const char* format = "%.1f") {
   return b;
 }
 
+// Typographic minus for a number's leading "-" ("−16.8"), as printed in the tables.
+std::string minus(std::string s) {
+  for (size_t i = s.find('-'); i != std::string::npos; i = s.find('-', i + 3)) s.replace(i, 1, "\u2212");
+  return s;
+}
+
 std::string pText(std::optional<double> p) {
   if (!p) return "–";
   if (*p < 1e-4) return f(*p, "%.1e");
@@ -67,34 +73,95 @@ std::string figure(const PlotFile& plot) {
   return "";
 }
 
+std::string optF(const std::optional<double>& v, const char* format = "%.1f") {
+  return v ? f(*v, format) : "–";
+}
+
+// "−16.8 to −15.4" (Unicode minus signs); a bound that is undefined is "–".
+std::string range(const std::optional<double>& lo, const std::optional<double>& hi,
+                  const char* format = "%.1f") {
+  return minus(optF(lo, format)) + " to " + minus(optF(hi, format));
+}
+
 std::string percentTable(const Analysis& a) {
   std::string h =
       "<table><tr><th>condition</th><th>SNR (dB)</th><th>n</th><th>correct</th><th>%</th>"
       "<th>Wilson 95% CI</th><th>bootstrap 95% CI</th><th>RAU</th></tr>\n";
   for (const auto& r : a.tables.percent_correct)
-    h += "<tr><td>" + esc(r.condition) + "</td><td>" + f(r.snr_db, "%g") + "</td><td>" +
+    h += "<tr><td>" + esc(r.condition) + "</td><td>" + minus(f(r.snr_db, "%g")) + "</td><td>" +
          std::to_string(r.count.n) + "</td><td>" + std::to_string(r.count.correct) + "</td><td>" +
-         f(r.percent) + "</td><td>" + f(r.wilson.lo) + "–" + f(r.wilson.hi) + "</td><td>" +
-         f(r.bootstrap.lo) + "–" + f(r.bootstrap.hi) + "</td><td>" + f(r.rau) + "</td></tr>\n";
+         f(r.percent) + "</td><td>" + range(r.wilson.lo, r.wilson.hi) + "</td><td>" +
+         range(r.bootstrap.lo, r.bootstrap.hi) + "</td><td>" + f(r.rau) + "</td></tr>\n";
   return h + "</table>\n";
+}
+
+// "*" p < 0.05, "**" p < 0.01, "***" p < 0.001 (the Holm-adjusted p of the test).
+std::string stars(std::optional<double> p) {
+  if (!p) return "";
+  return *p < 0.001 ? "***" : *p < 0.01 ? "**" : *p < 0.05 ? "*" : "";
 }
 
 std::string gainsAndTests(const Analysis& a) {
   std::string h =
-      "<table><tr><th>condition</th><th>SNR (dB)</th><th>gain (pp)</th><th>relative gain</th>"
-      "<th>share of real video</th><th>Wilcoxon V</th><th>p (Holm)</th><th>t on RAU</th>"
-      "<th>p (Holm)</th></tr>\n";
+      "<table><tr><th>condition</th><th>SNR (dB)</th><th>gain (pp)</th><th>bootstrap 95% CI</th>"
+      "<th>relative gain</th><th>share of real video</th><th>Wilcoxon V</th><th>p (Holm)</th><th></th>"
+      "<th>t on RAU</th><th>p (Holm)</th><th></th></tr>\n";
   for (const auto& g : a.tables.gains) {
-    std::string w = "–", wp = "–", t = "–", tp = "–";
+    std::string w = "–", wp = "–", ws, t = "–", tp = "–", ts;
     for (const auto& e : a.paired.entries) {
       if (e.condition != g.condition || e.snr_db != g.snr_db) continue;
-      if (e.test == kWilcoxon) w = f(e.result.statistic, "%g"), wp = pText(e.p_holm);
-      if (e.test == kTTestRau) t = f(e.result.statistic, "%.2f"), tp = pText(e.p_holm);
+      if (e.test == kWilcoxon) w = f(e.result.statistic, "%g"), wp = pText(e.p_holm), ws = stars(e.p_holm);
+      if (e.test == kTTestRau)
+        t = minus(f(e.result.statistic, "%.2f")), tp = pText(e.p_holm), ts = stars(e.p_holm);
     }
-    h += "<tr><td>" + esc(g.condition) + "</td><td>" + f(g.snr_db, "%g") + "</td><td>" +
-         f(g.gain_pp, "%+.1f") + "</td><td>" + (g.relative_gain ? f(*g.relative_gain, "%.2f") : "–") +
-         "</td><td>" + (g.share_of_real_video ? f(*g.share_of_real_video, "%.2f") : "–") + "</td><td>" + w +
-         "</td><td>" + wp + "</td><td>" + t + "</td><td>" + tp + "</td></tr>\n";
+    h += "<tr><td>" + esc(g.condition) + "</td><td>" + minus(f(g.snr_db, "%g")) + "</td><td>" +
+         minus(f(g.gain_pp, "%+.1f")) + "</td><td>" + range(g.bootstrap.lo, g.bootstrap.hi) + "</td><td>" +
+         (g.relative_gain ? minus(f(*g.relative_gain, "%.2f")) : "–") + "</td><td>" +
+         (g.share_of_real_video ? minus(f(*g.share_of_real_video, "%.2f")) : "–") + "</td><td>" + w +
+         "</td><td>" + wp + "</td><td>" + ws + "</td><td>" + t + "</td><td>" + tp + "</td><td>" + ts +
+         "</td></tr>\n";
+  }
+  return h + "</table>\n<p>* p &lt; 0.05, ** p &lt; 0.01, *** p &lt; 0.001 after Holm's (1979) correction "
+             "within each test across SNRs and conditions; the marks on the plots are the Wilcoxon test's.</p>\n";
+}
+
+// Miller & Nicely (1955) relative information transfer per feature, condition and SNR.
+std::string transferTable(const ConfusionAnalysis& c, const Design& d) {
+  std::string h = "<table><tr><th>condition</th><th>SNR (dB)</th>";
+  for (const char* feature : kFeatures) h += std::string("<th>") + feature + "</th>";
+  h += "</tr>\n";
+  for (const auto& cond : d.conditions)
+    for (double snr : d.snrs_db) {
+      std::string row;
+      bool any = false;
+      for (const char* feature : kFeatures) {
+        std::string cell = "–";
+        for (const auto& t : c.transfer)
+          if (t.condition == cond && t.snr_db == snr && t.feature == feature) cell = f(t.relative, "%.2f"), any = true;
+        row += "<td>" + cell + "</td>";
+      }
+      if (any) h += "<tr><td>" + esc(cond) + "</td><td>" + minus(f(snr, "%g")) + "</td>" + row + "</tr>\n";
+    }
+  return h + "</table>\n";
+}
+
+// Per item: percent correct in each condition × SNR (pooled over subjects).
+std::string perItemTable(const Analysis& a) {
+  const Design& d = a.design;
+  std::string h = "<table><tr><th>item</th>";
+  for (const auto& cond : d.conditions)
+    for (double snr : d.snrs_db) h += "<th>" + esc(cond) + "<br>" + minus(f(snr, "%g")) + " dB</th>";
+  h += "</tr>\n";
+  for (const auto& item : d.items) {
+    h += "<tr><td>" + esc(item) + "</td>";
+    for (const auto& cond : d.conditions)
+      for (double snr : d.snrs_db) {
+        std::string cell = "–";
+        for (const auto& r : a.tables.per_item)
+          if (r.item == item && r.condition == cond && r.snr_db == snr) cell = f(r.percent, "%.0f");
+        h += "<td>" + cell + "</td>";
+      }
+    h += "</tr>\n";
   }
   return h + "</table>\n";
 }
@@ -113,15 +180,17 @@ std::string glmmTable(const GlmmAnalysis& g) {
 }
 
 std::string psychometricTable(const Analysis& a) {
-  std::string h =
-      "<table><tr><th>condition</th><th>threshold (dB)</th><th>95% CI</th><th>slope (1/dB)</th>"
-      "<th>guess γ</th><th>lapse λ</th><th>benefit (dB)</th><th>95% CI</th></tr>\n";
+  const std::string level = f(a.options.srt_percent, "%g");
+  std::string h = "<table><tr><th>condition</th><th>SRT<sub>" + level +
+                  "</sub> (dB)</th><th>95% CI</th><th>benefit (dB)</th><th>95% CI</th>"
+                  "<th>midpoint t (dB)</th><th>slope s (1/dB)</th><th>guess γ</th><th>lapse λ</th></tr>\n";
   for (const auto& p : a.psychometric)
-    h += "<tr><td>" + esc(p.condition) + "</td><td>" + f(p.params.threshold_db) + "</td><td>" +
-         f(p.threshold_lo) + "–" + f(p.threshold_hi) + "</td><td>" + f(p.params.slope_per_db, "%.3f") +
-         "</td><td>" + f(p.params.guess, "%.3f") + (p.guess_fixed ? " (fixed)" : "") + "</td><td>" +
-         f(p.params.lapse, "%.3f") + "</td><td>" + (p.benefit_db ? f(*p.benefit_db) : "–") + "</td><td>" +
-         (p.benefit_db ? f(p.benefit_lo) + "–" + f(p.benefit_hi) : "–") + "</td></tr>\n";
+    h += "<tr><td>" + esc(p.condition) + "</td><td>" + minus(optF(p.srt_db)) + "</td><td>" +
+         range(p.srt_lo, p.srt_hi) + "</td><td>" + (p.benefit_db ? minus(f(*p.benefit_db, "%+.1f")) : "–") +
+         "</td><td>" + (p.benefit_db ? range(p.benefit_lo, p.benefit_hi) : "–") + "</td><td>" +
+         minus(f(p.params.midpoint_db)) + "</td><td>" + f(p.params.slope_per_db, "%.3f") + "</td><td>" +
+         f(p.params.guess, "%.3f") + (p.guess_fixed ? " (fixed)" : "") + "</td><td>" +
+         f(p.params.lapse, "%.3f") + "</td></tr>\n";
   return h + "</table>\n";
 }
 
@@ -129,21 +198,32 @@ std::string psychometricTable(const Analysis& a) {
 
 std::string reportHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
   const Design& d = a.design;
-  std::string h =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>Intelligibility "
-      "results</title>\n"
-      "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
-      "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:2px "
-      "6px;text-align:right}"
-      "img{max-width:100%}figcaption{font-size:90%;color:#444}</style></head><body>\n";
-  h += "<h1>Results</h1>\n<p>" + std::to_string(d.subjects.size()) + " subjects, " +
-       std::to_string(d.items.size()) + " items, " + std::to_string(d.conditions.size()) + " conditions, " +
-       std::to_string(d.snrs_db.size()) + " SNRs: " + std::to_string(d.trials()) + " trials from " +
-       esc(a.source) + ". Reference condition: " +
+  const std::string title =
+      a.contains_simulated ? "Intelligibility results — SIMULATED data" : "Intelligibility results";
+  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + title +
+                  "</title>\n"
+                  "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
+                  "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:2px "
+                  "6px;text-align:right}"
+                  "img{max-width:100%}figcaption{font-size:90%;color:#444}"
+                  ".simulated{border:3px solid #d55e00;padding:0.5em 1em;font-weight:bold}</style></head><body>\n";
+  h += "<h1>" + std::string(a.contains_simulated ? "Results — SIMULATED data" : "Results") + "</h1>\n";
+  if (a.contains_simulated)
+    h += "<p class=\"simulated\">" + std::to_string(a.simulated_trials) + " of " + std::to_string(d.trials()) +
+         " trials were answered by simulated subjects (fala session simulate), analysed because "
+         "--include-simulated was given. These numbers illustrate the pipeline; they are not a result "
+         "about listeners.</p>\n";
+  h += "<p>" + std::to_string(d.subjects.size()) + " subjects, " + std::to_string(d.items.size()) + " items, " +
+       std::to_string(d.conditions.size()) + " conditions, " + std::to_string(d.snrs_db.size()) +
+       " SNRs: " + std::to_string(d.trials()) + " trials from " + esc(a.source) + ". Reference condition: " +
        (a.reference_present ? esc(d.conditions.front()) + " (" + esc(a.reference_from) + ")"
                             : "absent (\"" + esc(a.options.reference) + "\" is not in the data)") +
        ". Bootstrap: " + std::to_string(a.options.bootstrap_resamples) + " subject-cluster resamples, seed " +
        std::to_string(a.options.seed) + ". " + esc(versionLine()) + ".</p>\n";
+  if (a.simulated_trials_excluded > 0)
+    h += "<p>" + std::to_string(a.simulated_trials_excluded) +
+         " trials of simulated subjects in the input were left out (only real subjects are analysed "
+         "unless --include-simulated).</p>\n";
   h += "<h2>Intelligibility against SNR</h2>\n";
   for (const auto& p : plots)
     if (p.name == "fig14_percent_correct") h += figure(p);
@@ -163,19 +243,32 @@ std::string reportHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
     h += glmmTable(*a.glmm);
   }
   if (!a.psychometric.empty()) {
-    h += "<h2>Psychometric functions</h2>\n";
+    h += "<h2>Psychometric functions</h2>\n<p>ψ(x) = γ + (1 − γ − λ)/(1 + e<sup>−s(x − t)</sup>), maximum "
+         "likelihood on the pooled counts. The speech reception threshold SRT<sub>" +
+         f(a.options.srt_percent, "%g") + "</sub> is the SNR where ψ = " + f(a.options.srt_percent, "%g") +
+         " % correct; the benefit is SRT(reference) − SRT(condition), positive when the condition helps, "
+         "with 95% CIs from the parametric bootstrap (" +
+         std::to_string(a.options.bootstrap_resamples) +
+         " refits). The midpoint t is where F = ½, a different percent correct in each condition "
+         "(it depends on γ and λ), so it is listed as a fit parameter only.</p>\n";
     for (const auto& p : plots)
       if (p.name == "psychometric") h += figure(p);
     h += psychometricTable(a);
   }
+  h += "<h2>Per item</h2>\n<p>Percent correct of each item per condition and SNR, pooled over subjects "
+       "(with Wilson and subject-bootstrap intervals in per_item.csv).</p>\n";
+  h += perItemTable(a);
   if (a.confusions) {
-    h += "<h2>Confusions</h2>\n<p>Row-normalised confusion matrices at the lowest SNR; all matrices are in "
-         "confusions.csv and the information transmitted (Miller &amp; Nicely 1955) in "
-         "information_transfer.csv.</p>\n";
+    h += "<h2>Confusions</h2>\n<p>Row-normalised confusion matrices at the lowest SNR (every matrix is a "
+         "confusion_*.png file of the report and in confusions.csv).</p>\n";
     for (const auto& p : plots)
       if (p.name.find("confusion_") == 0 &&
           p.name.find("_" + f(d.snrs_db.front(), "%g") + "dB") != std::string::npos)
         h += figure(p);
+    h += "<h3>Information transfer</h3>\n<p>Relative information transmitted T/H(x) (Miller &amp; Nicely "
+         "1955), 0 to 1, per feature of the presented consonant and vowel (bits in "
+         "information_transfer.csv).</p>\n";
+    h += transferTable(*a.confusions, d);
   }
   if (!a.skipped.empty()) {
     h += "<h2>Notes: skipped or flagged</h2>\n<ul>\n";

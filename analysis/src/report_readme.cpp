@@ -21,10 +21,10 @@ Methods and references: docs/analysis.md of the fala sources.
 | `percent_correct.csv` | per condition × SNR: `n, correct, percent, wilson_lo, wilson_hi, boot_lo, boot_hi, rau, subjects` |
 | `per_subject.csv` | per subject × condition × SNR: `n, correct, percent, wilson_lo, wilson_hi, rau` |
 | `per_item.csv` | per item × condition × SNR: `n, correct, percent, wilson_lo, wilson_hi, boot_lo, boot_hi, rau` |
-| `gains.csv` | per non-reference condition × SNR: `gain_pp, relative_gain, share_of_real_video, rau_gain` |
+| `gains.csv` | per non-reference condition × SNR: `gain_pp, boot_lo, boot_hi, relative_gain, share_of_real_video, rau_gain` |
 | `paired_tests.csv` | the entries of `paired_tests` below |
 | `glmm.csv` | fixed effects of the three GLMMs: `model, term, estimate, se, se_rx, z, p` |
-| `psychometric.csv` | per condition: threshold, slope, guess, lapse, their CIs, the benefit |
+| `psychometric.csv` | per condition: `srt_percent, srt_db, srt_lo, srt_hi, benefit_db, benefit_lo, benefit_hi, midpoint_db, midpoint_lo, midpoint_hi, slope_per_db, slope_lo, slope_hi, guess, guess_fixed, lapse, nll` |
 | `confusions.csv` | `condition, snr_db, item, response, count` (non-zero cells) |
 | `information_transfer.csv` | `condition, snr_db, feature, transmitted_bits, input_bits, relative` |
 | `viseme_accuracy.csv` | `condition, snr_db, n, item, viseme, consonant, vowel, none` (proportions) |
@@ -44,6 +44,12 @@ be computed).
 Run and input:
 
 - `fala_version`: the fala that wrote the report. `source`: the input file.
+- `contains_simulated`: true when trials of simulated subjects (sessions of
+  mode `simulated`, `fala session simulate`) were analysed (only with
+  `--include-simulated`; the report's title then says SIMULATED);
+  `simulated_trials`: how many of the analysed trials are simulated;
+  `simulated_trials_excluded`: simulated trials in the input left out
+  (without `--include-simulated` only real subjects are analysed).
 - `input`: `format` (`study-db`, `csv` or `generated`); `study` (from a study
   database, else null): `schema_version, study_id, protocol_hash,
   manifest_hash, created_utc, fala_version`; `protocol` (when one was read,
@@ -64,6 +70,8 @@ Tables:
   [lo, hi] (percent, Wilson 1927), `bootstrap_ci` [lo, hi] (percent,
   subject-cluster percentile), `rau` (Studebaker 1985), `subjects` (with trials in the cell).
 - `gains[]`: `condition, reference, snr_db, gain_pp` (percentage points),
+  `bootstrap_ci` [lo, hi] (percentage points: subject-cluster percentile
+  interval of the gain, both cells from the same resampled subjects),
   `relative_gain` (Sumby & Pollack 1954: (P − P_ref)/(1 − P_ref)),
   `share_of_real_video` ((P_TH − P_A)/(P_AV − P_A); null for the real video
   itself or when undefined), `rau_gain`.
@@ -91,10 +99,21 @@ Significance:
 
 Psychometric functions, ψ(x) = γ + (1 − γ − λ)/(1 + e^(−s(x − t))):
 
-- `psychometric[]`: `condition, threshold_db` (t), `threshold_ci`,
-  `slope_per_db` (s), `slope_ci`, `guess` (γ), `guess_fixed`, `lapse` (λ),
-  `nll`, `bootstrap_resamples` (parametric), `benefit_db` (t_reference − t;
-  null for the reference), `benefit_ci`.
+- `srt_percent` (top level): the percent correct of the speech reception
+  threshold (50 unless `--srt-percent` set another).
+- `psychometric[]`: `condition`; `srt_percent`; `srt_db`: the speech reception
+  threshold, the SNR (dB) where ψ = `srt_percent` %, t + ln(F*/(1 − F*))/s with
+  F* = (p − γ)/(1 − γ − λ) — null when ψ never equals it (p ≤ γ or p ≥ 1 − λ;
+  `notes` says which); `srt_ci` [lo, hi] (parametric bootstrap percentiles;
+  a bound is null when refits whose ψ never reaches p put it at ±∞);
+  `benefit_db`: SRT(reference) − SRT(condition) in dB, positive when the
+  condition helps (null for the reference or when an SRT is undefined);
+  `benefit_ci` [lo, hi] (percentiles of the replicate differences; null for
+  the reference); the fit parameters under their own names: `midpoint_db` (t,
+  where F = ½; not a threshold to compare across conditions, since ψ(t)
+  depends on γ and λ), `midpoint_ci`, `slope_per_db` (s), `slope_ci`, `guess`
+  (γ), `guess_fixed`, `lapse` (λ), `nll`, `bootstrap_resamples` (parametric);
+  `notes[]`: why an SRT, a benefit or a bound is undefined.
 
 Confusions (null without a response for every trial):
 

@@ -66,7 +66,32 @@ std::vector<std::vector<double>> bootstrapCellPercents(const Design& d, int resa
 
 namespace {
 
+// Per resample b (the draws of bootstrapPercents for the same seed), the percent of every unit;
+// NaN where the resample has no trials in the unit.
+std::vector<std::vector<double>> resampledPercents(const std::vector<std::vector<Count>>& counts,
+                                                   int resamples, uint64_t seed) {
+  const size_t subjects = counts.size();
+  const size_t units = subjects ? counts.front().size() : 0;
+  std::vector<std::vector<double>> out;
+  if (subjects == 0) return out;
+  SplitMix64 rng(seed);
+  std::vector<Count> sum(units);
+  for (int b = 0; b < resamples; ++b) {
+    std::fill(sum.begin(), sum.end(), Count{});
+    for (size_t k = 0; k < subjects; ++k) {
+      const auto& row = counts[rng.below(subjects)];
+      for (size_t c = 0; c < units; ++c) sum[c].correct += row[c].correct, sum[c].n += row[c].n;
+    }
+    std::vector<double>& p = out.emplace_back(units, std::nan(""));
+    for (size_t c = 0; c < units; ++c)
+      if (sum[c].n > 0) p[c] = 100.0 * sum[c].correct / sum[c].n;
+  }
+  return out;
+}
+
 void addGains(const Design& d, const std::vector<PercentCorrectRow>& pc, const TableOptions& o, Tables& t) {
+  const auto resampled = resampledPercents(d.subjectCellCounts(), o.bootstrap_resamples, o.seed);
+  const double tail = (1.0 - o.level) / 2.0;
   const size_t nsnr = d.snrs_db.size();
   auto row = [&](size_t cond, size_t s) -> const PercentCorrectRow& { return pc[cond * nsnr + s]; };
   const auto video = std::find(d.conditions.begin(), d.conditions.end(), o.real_video);
@@ -90,6 +115,11 @@ void addGains(const Design& d, const std::vector<PercentCorrectRow>& pc, const T
       g.gain_pp = 100.0 * (px - pa);
       if (pa < 1.0) g.relative_gain = (px - pa) / (1.0 - pa);  // Sumby & Pollack (1954)
       g.rau_gain = x.rau - a.rau;
+      std::vector<double> boot;
+      for (const auto& p : resampled)
+        if (std::isfinite(p[c * nsnr + s]) && std::isfinite(p[s])) boot.push_back(p[c * nsnr + s] - p[s]);
+      std::sort(boot.begin(), boot.end());
+      if (!boot.empty()) g.bootstrap = {quantileType7(boot, tail), quantileType7(boot, 1.0 - tail)};
       if (haveVideo && c != vi && row(vi, s).count.n > 0) {
         const double pv = row(vi, s).count.proportion();
         if (pv != pa) g.share_of_real_video = (px - pa) / (pv - pa);

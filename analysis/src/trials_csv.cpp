@@ -38,7 +38,8 @@ std::string requireText(std::string_view s, const SourceLocation& at) {
 
 // Column positions in the header; -1 when absent.
 struct Columns {
-  int subject = -1, condition = -1, snr = -1, item = -1, correct = -1, response = -1, session = -1, rt = -1;
+  int subject = -1, condition = -1, snr = -1, item = -1, correct = -1, response = -1, session = -1, rt = -1,
+      mode = -1;
 };
 
 Columns mapHeader(const CsvRecord& header, const std::string& file) {
@@ -50,7 +51,8 @@ Columns mapHeader(const CsvRecord& header, const std::string& file) {
   }
   auto find = [&](const char* name) { return index.count(name) ? index[name] : -1; };
   Columns c{find("subject"), find("condition"), find("snr_db"),  find("item"),
-            find("correct"), find("response"),  find("session"), find("rt_ms")};
+            find("correct"), find("response"),  find("session"), find("rt_ms"),
+            find("mode")};
   std::vector<std::string> names;
   for (const auto& [name, _] : index) names.push_back(name);
   for (std::string_view required : kRequiredColumns) {
@@ -82,6 +84,14 @@ Trial parseRow(const CsvRecord& row, const Columns& c, const std::vector<std::st
   if (c.session >= 0) t.session = std::string(text::trim(field(c.session)));
   if (c.rt >= 0 && !text::trim(field(c.rt)).empty())
     t.rt_ms = parseNumber(field(c.rt), at(c.rt), "a response time in ms (a number or empty)");
+  if (c.mode >= 0) {
+    // The session mode of the study database (docs/database.md): "gui" for a subject, "simulated".
+    const std::string mode(text::trim(field(c.mode)));
+    if (mode != "gui" && mode != "simulated" && !mode.empty())
+      throw InputError(at(c.mode), "expected a session mode, \"gui\" or \"simulated\" (or empty), got \"" +
+                                       mode + "\"");
+    t.simulated = mode == "simulated";
+  }
   return t;
 }
 

@@ -27,6 +27,7 @@ const TableColumns kNeeded[] = {
     {"meta", {"key", "value"}},
     {"study", {"study_id", "protocol_hash", "manifest_hash", "created_utc", "fala_version"}},
     {"subjects", {"id", "code"}},
+    {"sessions", {"id", "mode"}},
     {"responses",
      {"id", "subject_id", "session_id", "trial", "item", "condition", "snr_db", "answer", "correct",
       "rt_from_end_ms", "undone"}},
@@ -172,8 +173,8 @@ TrialSet readStudyDatabase(const std::filesystem::path& path) {
   // The rows and order of Store::trials() / `fala session export`.
   Query q(db,
           "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "
-          "r.rt_from_end_ms FROM responses r JOIN subjects s ON s.id = r.subject_id WHERE r.undone = 0 "
-          "ORDER BY s.id, r.trial");
+          "r.rt_from_end_ms, e.mode FROM responses r JOIN subjects s ON s.id = r.subject_id "
+          "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 ORDER BY s.id, r.trial");
   bool allResponses = true;
   while (q.step()) {
     const RowChecker c{db, q.integer(0)};
@@ -193,6 +194,11 @@ TrialSet readStudyDatabase(const std::filesystem::path& path) {
       throw InputError(c.at("responses.correct"), c.row() + "expected 0 or 1, got \"" + q.text(7) + "\"");
     t.correct = q.integer(7) == 1;
     if (q.type(8) == SQLITE_FLOAT || q.type(8) == SQLITE_INTEGER) t.rt_ms = q.real(8);
+    if (q.type(9) != SQLITE_TEXT)
+      throw InputError(c.at("responses.session_id"),
+                       c.row() + "no session " + t.session + " in the sessions table (its mode says whether "
+                                 "the answers are a subject's or simulated)");
+    t.simulated = q.text(9) == "simulated";
     allResponses = allResponses && !t.response.empty();
     set.trials.push_back(std::move(t));
   }

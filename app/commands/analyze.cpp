@@ -1,4 +1,5 @@
-// `fala analyze <study.db | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]`:
+// `fala analyze <study.db | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]
+// [--srt-percent 50] [--include-simulated]`:
 // the statistics of an intelligibility study (see docs/analysis.md).
 #include <cstdio>
 #include <memory>
@@ -69,8 +70,9 @@ void runAnalyze(AnalyzeOptions o) {
   o.analysis.protocol = findProtocol(o, trials);
   const analysis::Analysis result = analysis::runAnalysis(trials, o.analysis);
   analysis::writeReport(result, o.outDir);
-  std::printf("fala analyze: %zu trials, %zu subjects, reference %s (%s); report in %s\n",
-              result.design.trials(), result.design.subjects.size(),
+  std::printf("fala analyze: %zu trials%s, %zu subjects, reference %s (%s); report in %s\n",
+              result.design.trials(),
+              result.contains_simulated ? " (SIMULATED subjects included)" : "", result.design.subjects.size(),
               result.reference_present ? result.options.reference.c_str() : "absent",
               result.reference_from.c_str(), o.outDir.c_str());
   for (const auto& s : result.skipped) std::fprintf(stderr, "fala analyze: note: %s\n", s.c_str());
@@ -97,6 +99,12 @@ void setup(CLI::App& app) {
   cmd->add_option("--bootstrap", o->analysis.bootstrap_resamples, "Bootstrap resamples")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
+  cmd->add_flag("--include-simulated", o->analysis.include_simulated,
+               "Also analyse simulated subjects (sessions of mode \"simulated\"); the report then says so");
+  cmd->add_option("--srt-percent", o->analysis.srt_percent,
+                  "Percent correct of the speech reception threshold (SRT) and the visual benefit in dB")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--seed", o->analysis.seed, "Seed of the bootstrap and the simulations")
       ->capture_default_str();
   cmd->callback([o] { runAnalyze(*o); });

@@ -15,8 +15,10 @@ namespace fala::cli {
 namespace {
 namespace fs = std::filesystem;
 
-std::string defaultDb(const std::string& dir, const std::string& db) {
-  return db.empty() ? (fs::path(dir) / "study.db").string() : db;
+// Real subjects' answers go to <set>/study.db, simulated ones to <set>/simulated.db: the two never share a
+// database by default (fala analyze leaves simulated sessions out unless --include-simulated).
+std::string defaultDb(const std::string& dir, const std::string& db, const char* name = "study.db") {
+  return db.empty() ? (fs::path(dir) / name).string() : db;
 }
 
 struct SimulateOptions {
@@ -28,7 +30,7 @@ struct SimulateOptions {
 
 void runSimulate(const SimulateOptions& o) {
   const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
-  const std::string dbPath = defaultDb(o.dir, o.db);
+  const std::string dbPath = defaultDb(o.dir, o.db, "simulated.db");
   experiment::Store store(dbPath);
   experiment::SimulationOptions sim;
   sim.subjects = o.subjects;
@@ -90,7 +92,8 @@ void setup(CLI::App& app) {
       "simulate", "Simulated subjects (docs/simulated-subjects.md) through the same schedule and store as real ones");
   s->add_option("stimulus-dir", sim->dir, "A built stimulus set (fala stimuli build)")->required()->check(CLI::ExistingDirectory);
   s->add_option("--subjects", sim->subjects, "Number of simulated subjects")->capture_default_str()->check(CLI::Range(1, 10000));
-  s->add_option("--db", sim->db, "Study database (default: <stimulus-dir>/study.db)");
+  s->add_option("--db", sim->db,
+                "Study database (default: <stimulus-dir>/simulated.db, never the real subjects' study.db)");
   s->add_option("--seed", sim->seed, "Seed of the observers")->capture_default_str();
   s->add_option("--prefix", sim->prefix, "Subject code prefix")->capture_default_str();
   s->callback([sim] { runSimulate(*sim); });

@@ -495,8 +495,9 @@ std::vector<TrialRow> Store::trials() const {
   Statement q(db_,
               "SELECT s.code, r.session_id, r.trial, r.stimulus, r.item, r.condition, r.snr_db, r.answer, "
               "r.correct, r.rt_from_end_ms, r.rt_from_start_ms, r.replays, r.av_offset_mean_ms, "
-              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id "
-              "FROM responses r JOIN subjects s ON s.id = r.subject_id WHERE r.undone = 0 "
+              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id, e.mode "
+              "FROM responses r JOIN subjects s ON s.id = r.subject_id "
+              "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 "
               "ORDER BY s.id, r.trial",
               path_);
   std::vector<TrialRow> out;
@@ -517,6 +518,7 @@ std::vector<TrialRow> Store::trials() const {
     r.avOffsetMax_ms = q.real(13);
     r.lateFrames = static_cast<int>(q.integer(14));
     r.droppedFrames = static_cast<int>(q.integer(15));
+    row.mode = q.text(17);
     r.subjectId = q.integer(16);
     out.push_back(std::move(row));
   }
@@ -539,7 +541,7 @@ static std::string csvField(const std::string& s) {
 std::string trialsCsv(const std::vector<TrialRow>& rows) {
   std::string out =
       "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
-      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames\n";
+      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode\n";
   char num[256];
   for (const TrialRow& row : rows) {
     const Response& r = row.response;
@@ -551,10 +553,11 @@ std::string trialsCsv(const std::vector<TrialRow>& rows) {
     std::snprintf(num, sizeof num, "%g,", r.stimulus.snr_db);
     out += num;
     out += csvField(r.answer) + ",";
-    std::snprintf(num, sizeof num, "%d,%.1f,%.1f,%d,%.3f,%.3f,%d,%d\n", r.correct ? 1 : 0, r.rtFromEnd_ms,
+    std::snprintf(num, sizeof num, "%d,%.1f,%.1f,%d,%.3f,%.3f,%d,%d,", r.correct ? 1 : 0, r.rtFromEnd_ms,
                   r.rtFromStart_ms, r.replays, r.avOffsetMean_ms, r.avOffsetMax_ms, r.lateFrames,
                   r.droppedFrames);
     out += num;
+    out += csvField(row.mode) + "\n";
   }
   return out;
 }

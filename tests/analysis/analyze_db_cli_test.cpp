@@ -3,6 +3,7 @@
 // the same results as its `fala session export` CSV, the protocol's audio-only
 // condition as the default reference, and located errors for other databases.
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <filesystem>
 #include <string>
@@ -77,7 +78,7 @@ const Study& study() {
     Study st;
     st.dir = test::scratchDir("analyze-db");
     st.set = writeStimulusSet(st.dir / "set");
-    st.db = st.set / "study.db";
+    st.db = st.set / "simulated.db";  // simulate's default: never the real subjects' study.db
     st.csv = st.dir / "trials.csv";
     const auto sim =
         test::runFala({"session", "simulate", st.set.string(), "--subjects", "8", "--seed", "4"});
@@ -94,11 +95,12 @@ TEST(AnalyzeStudyDb, DatabaseAndItsExportGiveTheSameResults) {
   const Study& s = study();
   ASSERT_TRUE(s.ok);
   const fs::path fromDb = s.dir / "report-db", fromCsv = s.dir / "report-csv";
-  const auto a = test::runFala({"analyze", s.db.string(), "-o", fromDb.string(), "--bootstrap", "200"});
+  const auto a = test::runFala(
+      {"analyze", s.db.string(), "-o", fromDb.string(), "--bootstrap", "200", "--include-simulated"});
   ASSERT_EQ(a.exitCode, 0) << a.err;
   // The CSV carries no protocol: give it the same one.
   const auto b = test::runFala({"analyze", s.csv.string(), "-o", fromCsv.string(), "--bootstrap", "200",
-                                "--protocol", (s.set / "protocol.toml").string()});
+                                "--protocol", (s.set / "protocol.toml").string(), "--include-simulated"});
   ASSERT_EQ(b.exitCode, 0) << b.err;
   json ra = resultsOf(fromDb), rb = resultsOf(fromCsv);
   EXPECT_EQ(ra["input"]["format"], "study-db");
@@ -106,6 +108,9 @@ TEST(AnalyzeStudyDb, DatabaseAndItsExportGiveTheSameResults) {
   EXPECT_EQ(ra["input"]["study"]["study_id"], "analyze-db-test");
   EXPECT_EQ(ra["input"]["protocol"]["matches_study_database"], true);
   EXPECT_EQ(ra["trials"], 8 * 9 * 3 * 3);
+  // The export carries the sessions' mode: the CSV's simulated answers are known as such too.
+  EXPECT_EQ(ra["contains_simulated"], true);
+  EXPECT_EQ(rb["contains_simulated"], true);
   // Everything but the input's description is identical, to the byte.
   for (json* r : {&ra, &rb}) r->erase("source"), r->erase("input");
   EXPECT_EQ(ra.dump(1), rb.dump(1));
@@ -117,7 +122,8 @@ TEST(AnalyzeStudyDb, ReferenceDefaultsToTheProtocolsAudioOnlyCondition) {
   const Study& s = study();
   ASSERT_TRUE(s.ok);
   const fs::path out = s.dir / "report-ref";
-  const auto r = test::runFala({"analyze", s.db.string(), "-o", out.string(), "--bootstrap", "50"});
+  const auto r =
+      test::runFala({"analyze", s.db.string(), "-o", out.string(), "--bootstrap", "50", "--include-simulated"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const json j = resultsOf(out);
   EXPECT_EQ(j["reference"], "voice");
@@ -139,7 +145,8 @@ TEST(AnalyzeStudyDb, TheBareCsvNeedsItsReferenceNamedAndSaysWhatItLacks) {
   const Study& s = study();
   ASSERT_TRUE(s.ok);
   const fs::path out = s.dir / "report-bare";
-  const auto r = test::runFala({"analyze", s.csv.string(), "-o", out.string(), "--bootstrap", "0"});
+  const auto r = test::runFala(
+      {"analyze", s.csv.string(), "-o", out.string(), "--bootstrap", "0", "--include-simulated"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const json j = resultsOf(out);
   EXPECT_EQ(j["reference"], "face-cdv");  // the first in byte order: nothing says which is audio-only
@@ -156,11 +163,69 @@ TEST(AnalyzeStudyDb, AnotherStudysProtocolIsRefused) {
   ASSERT_TRUE(s.ok);
   const fs::path other = s.dir / "other.toml";
   test::writeText(other, readFile(s.set / "protocol.toml") + "# changed\n");
-  const auto r = test::runFala(
-      {"analyze", s.db.string(), "-o", (s.dir / "report-other").string(), "--protocol", other.string()});
+  const auto r = test::runFala({"analyze", s.db.string(), "-o", (s.dir / "report-other").string(), "--protocol",
+                                other.string(), "--include-simulated"});
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("other.toml: not the protocol of"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(s.dir / "report-other" / "results.json"));
+}
+
+void sql(const fs::path& db, const std::string& statement) {
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(h, statement.c_str(), nullptr, nullptr, &err);
+  const std::string msg = err ? err : "";
+  sqlite3_free(err);
+  sqlite3_close(h);
+  ASSERT_EQ(rc, SQLITE_OK) << msg;
+}
+
+// `fala session simulate` never writes the set's default database; a real subject's answers in it are
+// analysed alone, even when simulated subjects were later put into the same file on purpose (--db),
+// unless --include-simulated, and then the report says so.
+TEST(AnalyzeStudyDb, RealSessionsInTheDefaultDatabaseAreNeverPooledWithSimulatedOnesUnlessAsked) {
+  const fs::path dir = test::scratchDir("analyze-db-real");
+  const fs::path set = writeStimulusSet(dir / "set");
+  auto r = test::runFala({"session", "simulate", set.string(), "--subjects", "2", "--seed", "3"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(set / "simulated.db"));
+  EXPECT_FALSE(fs::exists(set / "study.db")) << "simulate wrote the real subjects' default database";
+  // A real subject in study.db: the window's sessions are mode "gui" (`fala session run` needs a display,
+  // so the answers come from the simulator and the session is marked as the window marks it).
+  const fs::path db = set / "study.db";
+  r = test::runFala({"session", "simulate", set.string(), "--db", db.string(), "--subjects", "1", "--prefix",
+                     "REAL", "--seed", "8"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  sql(db, "UPDATE sessions SET mode = 'gui'");
+  r = test::runFala({"session", "simulate", set.string(), "--db", db.string(), "--subjects", "2", "--prefix",
+                     "SIM", "--seed", "5"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const int perSubject = 9 * 3 * 3;
+  const fs::path realOnly = dir / "report-real", both = dir / "report-both";
+  r = test::runFala({"analyze", db.string(), "-o", realOnly.string(), "--bootstrap", "20"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  json j = resultsOf(realOnly);
+  EXPECT_EQ(j["contains_simulated"], false);
+  EXPECT_EQ(j["subjects"], 1);
+  EXPECT_EQ(j["trials"], perSubject);
+  EXPECT_EQ(j["simulated_trials_excluded"], 2 * perSubject);
+  std::string html = readFile(realOnly / "index.html");
+  EXPECT_EQ(html.find("SIMULATED"), std::string::npos);
+  r = test::runFala({"analyze", db.string(), "-o", both.string(), "--bootstrap", "20", "--include-simulated"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  j = resultsOf(both);
+  EXPECT_EQ(j["contains_simulated"], true);
+  EXPECT_EQ(j["subjects"], 3);
+  EXPECT_EQ(j["simulated_trials"], 2 * perSubject);
+  html = readFile(both / "index.html");
+  EXPECT_NE(html.find("<title>Intelligibility results — SIMULATED data</title>"), std::string::npos);
+  EXPECT_NE(r.out.find("SIMULATED"), std::string::npos) << r.out;
+  // Only simulated answers and no --include-simulated: an input error (exit 2), no report.
+  r = test::runFala({"analyze", (set / "simulated.db").string(), "-o", (dir / "report-sim").string()});
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("--include-simulated"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "report-sim" / "results.json"));
 }
 
 TEST(AnalyzeStudyDb, NonStudyDatabasesAreNamedInTheError) {

@@ -164,12 +164,42 @@ TEST_P(AnalysisOracle, PsychometricFitsNoWorseThanR) {
     }
     EXPECT_GE(f.params.lapse, 0.0);
     EXPECT_LE(f.params.lapse, 0.1);
-    EXPECT_LE(f.threshold_lo, f.params.threshold_db);
-    EXPECT_GE(f.threshold_hi, f.params.threshold_db);
+    EXPECT_LE(f.midpoint_lo, f.params.midpoint_db);
+    EXPECT_GE(f.midpoint_hi, f.params.midpoint_db);
     EXPECT_EQ(f.benefit_db.has_value(), f.condition != "A");
   }
-  // The simulated real video helps most: its threshold is the lowest.
+  // The simulated real video helps most: its SRT is the lowest.
   EXPECT_GT(*fits[1].benefit_db, 0.0);
+}
+
+// SRT50 (the SNR where ψ = 50 %) per condition and the benefit SRT(A) − SRT(condition), under the same
+// model, bounds and starts as R's best of nlminb and optim: within 0.05 dB.
+TEST_P(AnalysisOracle, SpeechReceptionThresholdsAndBenefitsMatchR) {
+  ASSERT_TRUE(data().ok);
+  PsychometricOptions o;
+  o.bootstrap_resamples = 50;
+  const auto fits = fitPsychometrics(data().design, o);
+  ASSERT_EQ(fits.size(), 3u);
+  for (const auto& f : fits) {
+    const std::string key = "psy:" + f.condition + ":";
+    EXPECT_EQ(f.srt_percent, 50.0);
+    ASSERT_TRUE(f.srt_db) << f.condition << ": " << f.srt_note;
+    EXPECT_NEAR(*f.srt_db, r(key + "srt50"), 0.05) << f.condition;
+    EXPECT_NEAR(psychometric(f.params, *f.srt_db), 0.5, 1e-9) << f.condition;
+    ASSERT_TRUE(f.srt_lo && f.srt_hi) << f.condition;
+    EXPECT_LE(*f.srt_lo, *f.srt_db);
+    EXPECT_GE(*f.srt_hi, *f.srt_db);
+    if (f.condition == "A") {
+      EXPECT_FALSE(f.benefit_db);
+      continue;
+    }
+    ASSERT_TRUE(f.benefit_db) << f.condition;
+    EXPECT_NEAR(*f.benefit_db, r(key + "benefit50"), 0.05) << f.condition;
+    EXPECT_NEAR(*f.benefit_db, *fits[0].srt_db - *f.srt_db, 1e-12);
+    ASSERT_TRUE(f.benefit_lo && f.benefit_hi) << f.condition;
+    EXPECT_LE(*f.benefit_lo, *f.benefit_db) << f.condition;
+    EXPECT_GE(*f.benefit_hi, *f.benefit_db) << f.condition;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, AnalysisOracle, ::testing::Values(11, 23));

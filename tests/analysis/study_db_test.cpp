@@ -5,7 +5,10 @@
 #include <sqlite3.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "fala/analysis/report.h"
 #include "fala/analysis/trials.h"
@@ -24,12 +27,16 @@ CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE study (id INTEGER PRIMARY KEY CHECK (id = 1), study_id TEXT NOT NULL, protocol_hash TEXT NOT NULL,
   manifest_hash TEXT NOT NULL, created_utc TEXT NOT NULL, fala_version TEXT NOT NULL);
 CREATE TABLE subjects (id INTEGER PRIMARY KEY, code TEXT NOT NULL UNIQUE, created_utc TEXT NOT NULL);
+CREATE TABLE sessions (id INTEGER PRIMARY KEY, subject_id INTEGER NOT NULL, mode TEXT NOT NULL,
+  status TEXT NOT NULL, started_utc TEXT NOT NULL, ended_utc TEXT, fala_version TEXT NOT NULL);
 CREATE TABLE responses (id INTEGER PRIMARY KEY, subject_id INTEGER NOT NULL, session_id INTEGER NOT NULL,
   trial INTEGER NOT NULL, stimulus TEXT NOT NULL, item TEXT NOT NULL, condition TEXT NOT NULL, snr_db REAL NOT NULL,
   answer TEXT NOT NULL, correct INTEGER NOT NULL, rt_from_end_ms REAL NOT NULL, undone INTEGER NOT NULL DEFAULT 0);
 INSERT INTO meta VALUES ('schema_version', '1');
 INSERT INTO study VALUES (1, 'unit', 'p0', 'm0', '2026-01-01T00:00:00.000Z', 'fala test');
 INSERT INTO subjects VALUES (1, 'ZED', 'x'), (2, 'ALF', 'x');
+INSERT INTO sessions VALUES (1, 1, 'gui', 'completed', 'x', 'x', 'fala test'),
+  (2, 2, 'gui', 'completed', 'x', 'x', 'fala test');
 )sql";
 
 void exec(const fs::path& db, const std::string& sql) {
@@ -154,6 +161,71 @@ TEST(AnalysisStudyDb, ADatabaseWithoutAnswersIsAClearInputError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("study.db: no trials"), std::string::npos) << e.what();
   }
+}
+
+// A real subject (ZED, session 1, mode "gui") and a simulated one (SIM01, session 3) in the same database:
+// the simulated answers are never analysed with the real ones unless asked, and the results say so.
+TEST(AnalysisStudyDb, SimulatedSessionsAreLeftOutUnlessAsked) {
+  std::string sql =
+      "INSERT INTO subjects VALUES (3, 'SIM01', 'x');"
+      "INSERT INTO sessions VALUES (3, 3, 'simulated', 'completed', 'x', 'x', 'fala test');";
+  // Both subjects answer every item × condition × SNR of a small design.
+  int id = 10, trial = 100;
+  for (const char* cond : {"audio", "head"})
+    for (int snr : {-12, 0})
+      for (const char* item : {"papa", "lala", "tata"})
+        for (int subject : {1, 3}) {
+          const bool right = subject == 3 || (snr == 0) != (std::string(item) == "tata");
+          sql += "INSERT INTO responses(id, subject_id, session_id, trial, stimulus, item, condition, snr_db, answer, "
+                 "correct, rt_from_end_ms) VALUES (" +
+                 std::to_string(id++) + ", " + std::to_string(subject) + ", " + std::to_string(subject) + ", " +
+                 std::to_string(trial++) + ", 'x.mkv', '" + item + "', '" + cond + "', " + std::to_string(snr) +
+                 ", '" + (right ? item : "none") + "', " + (right ? "1" : "0") + ", 500);";
+        }
+  const fs::path db = studyDb("db-sim", sql);
+  const TrialSet set = readTrials(db);
+  size_t simulated = 0;
+  for (const Trial& t : set.trials) {
+    EXPECT_EQ(t.simulated, t.subject == "SIM01") << t.subject;
+    simulated += t.simulated;
+  }
+  ASSERT_EQ(simulated, 12u);
+  AnalysisOptions o;
+  o.reference = "audio";
+  o.bootstrap_resamples = 20;
+  o.glmm = false;
+  const Analysis real = runAnalysis(set, o);
+  EXPECT_FALSE(real.contains_simulated);
+  EXPECT_EQ(real.simulated_trials_excluded, 12u);
+  EXPECT_EQ(real.design.trials(), set.trials.size() - 12);
+  EXPECT_EQ(std::count(real.design.subjects.begin(), real.design.subjects.end(), "SIM01"), 0);
+  auto j = nlohmann::json::parse(resultsJson(real));
+  EXPECT_EQ(j["contains_simulated"], false);
+  EXPECT_EQ(j["simulated_trials_excluded"], 12);
+  o.include_simulated = true;
+  const Analysis all = runAnalysis(set, o);
+  EXPECT_TRUE(all.contains_simulated);
+  EXPECT_EQ(all.simulated_trials, 12u);
+  EXPECT_EQ(all.design.trials(), set.trials.size());
+  j = nlohmann::json::parse(resultsJson(all));
+  EXPECT_EQ(j["contains_simulated"], true);
+  EXPECT_EQ(j["simulated_trials"], 12);
+}
+
+TEST(AnalysisStudyDb, OnlySimulatedAnswersAreAnInputErrorUnlessAsked) {
+  const fs::path db = studyDb("db-only-sim", "UPDATE sessions SET mode = 'simulated';");
+  const TrialSet set = readTrials(db);
+  AnalysisOptions o;
+  o.bootstrap_resamples = 0;
+  try {
+    runAnalysis(set, o);
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--include-simulated"), std::string::npos) << e.what();
+  }
+  o.include_simulated = true;
+  o.glmm = false;
+  EXPECT_TRUE(runAnalysis(set, o).contains_simulated);
 }
 
 }  // namespace

@@ -347,16 +347,18 @@ TEST(StimuliBuild, ABuiltSetRunsSessionsAndAnalysisAsIs) {
   ASSERT_TRUE(fs::exists(out / "protocol.toml"));
   EXPECT_EQ(fala::readFile(out / "protocol.toml"), fala::readFile(source)) << "copied byte for byte";
 
-  const fs::path db = out / "study.db";
+  const fs::path db = out / "simulated.db";
   const auto sim = runFala({"session", "simulate", out.string(), "--subjects", "3", "--seed", "7"});
   ASSERT_EQ(sim.exitCode, 0) << sim.err;
-  ASSERT_TRUE(fs::exists(db)) << "the default database is <set>/study.db";
+  ASSERT_TRUE(fs::exists(db)) << "simulate's default database is <set>/simulated.db";
+  EXPECT_FALSE(fs::exists(out / "study.db")) << "the real subjects' database is not simulate's";
   const auto exp = runFala({"session", "export", db.string(), "-o", (out / "trials.csv").string()});
   ASSERT_EQ(exp.exitCode, 0) << exp.err;
   const std::string csv = fala::readFile(out / "trials.csv");
   const size_t rows = static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n'));
   EXPECT_EQ(rows, 1u + 3u * 8u) << "header + 3 subjects x 8 scored stimuli";
-  const auto an = runFala({"analyze", db.string(), "-o", (out / "report").string(), "--bootstrap", "50"});
+  const auto an = runFala(
+      {"analyze", db.string(), "-o", (out / "report").string(), "--bootstrap", "50", "--include-simulated"});
   ASSERT_EQ(an.exitCode, 0) << an.err;
   EXPECT_TRUE(fs::exists(out / "report" / "results.json"));
 }

@@ -43,10 +43,14 @@ struct AnalysisOptions {
   std::optional<double> chance;
   std::optional<ProtocolInfo> protocol;
   int bootstrap_resamples = 2000;
+  /// Percent correct of the psychometric speech reception threshold (SRT) and the benefit, in (0, 100).
+  double srt_percent = 50.0;
   uint64_t seed = 1;         ///< bootstrap seeds derive from it
   bool tables_only = false;  ///< only the descriptive tables (the benchmark's baseline)
   bool plots = true;         ///< PNG/SVG plots and index.html
   bool glmm = true;          ///< fit the GLMMs (the slowest part)
+  /// Analyse simulated subjects' trials (sessions.mode "simulated") too; by default only real ones.
+  bool include_simulated = false;
 };
 
 struct Analysis {
@@ -63,10 +67,14 @@ struct Analysis {
   std::vector<PsychometricFit> psychometric;
   std::optional<ConfusionAnalysis> confusions;  ///< when every trial has a response
   std::vector<std::string> skipped;             ///< analyses or parts not run, with the reason
+  bool contains_simulated = false;  ///< simulated subjects' trials are among the analysed ones
+  size_t simulated_trials = 0;           ///< analysed trials of simulated subjects
+  size_t simulated_trials_excluded = 0;  ///< simulated trials in the input left out (no include_simulated)
 };
 
-/// Runs every analysis on the trials. Throws InputError only when nothing can be
-/// analysed (no trials). An absent reference skips what compares against it
+/// Runs every analysis on the trials: the real subjects' only, unless options.include_simulated.
+/// Throws InputError only when nothing can be analysed (no trials; only simulated trials and
+/// include_simulated not set). An absent reference skips what compares against it
 /// (gains, paired tests, benefits, GLMM contrasts) and says so in `skipped`.
 Analysis runAnalysis(const TrialSet& trials, const AnalysisOptions& options);
 

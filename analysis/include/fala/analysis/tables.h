@@ -2,6 +2,7 @@
 // subject-cluster bootstrap intervals, per subject and per item, RAU, gains.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -66,6 +67,9 @@ struct GainRow {
   std::optional<double>
       share_of_real_video;  ///< (P_TH − P_A)/(P_AV − P_A); none for the real video or P_AV = P_A
   double rau_gain = 0.0;    ///< RAU_c − RAU_ref of the pooled counts
+  /// Percentage points; subject-cluster percentile interval of the gain (the same resampled subjects for
+  /// both cells, the cells' seed); NaN when no resample has trials in both cells.
+  Interval bootstrap{std::nan(""), std::nan("")};
 };
 
 struct TableOptions {

@@ -22,6 +22,9 @@ struct Trial {
   std::string session;   ///< optional
   std::optional<double> rt_ms;  ///< optional response time, milliseconds
   int line = 0;                 ///< where the trial was read (1-based line of the input; 0 = generated)
+  /// Answered by a simulated subject: its session's mode is "simulated" (a database's sessions.mode, a
+  /// CSV's optional `mode` column). Analysed only when asked (AnalysisOptions::include_simulated).
+  bool simulated = false;
 };
 
 /// The study row of a fala study database.
@@ -43,7 +46,7 @@ inline constexpr std::string_view kRequiredColumns[] = {"subject", "condition", 
 
 /// Parses a trials CSV (header + rows, RFC 4180). Required columns: subject,
 /// condition, snr_db, item, correct (0/1, also true/false); optional: response,
-/// session, rt_ms; other columns are ignored. Throws InputError naming the file,
+/// session, rt_ms, mode ("gui" or "simulated"); other columns are ignored. Throws InputError naming the file,
 /// the line and the column of the first bad field.
 TrialSet parseTrialsCsv(std::string_view text, const std::string& file);
 

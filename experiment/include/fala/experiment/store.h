@@ -51,6 +51,7 @@ struct Response {
 struct TrialRow {
   std::string subject;
   int64_t session = 0;
+  std::string mode;  ///< the session's mode ("gui", "simulated"): analysis keeps simulated answers apart
   Response response;
 };
 
