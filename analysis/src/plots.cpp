@@ -21,9 +21,9 @@ namespace fs = std::filesystem;
 // 12 the heatmap's fill (set per cell).
 constexpr int kGrid = 2, kReferenceLine = 3, kFirstCondition = 4, kConditionColours = 8, kFill = 12;
 // Okabe & Ito (2008), colour-blind safe; the reference (first condition) black.
-constexpr int kConditionRgb[kConditionColours][3] = {{0, 0, 0},       {230, 159, 0},  {0, 114, 178},
-                                                     {0, 158, 115},   {213, 94, 0},   {204, 121, 167},
-                                                     {86, 180, 233},  {240, 228, 66}};
+constexpr int kConditionRgb[kConditionColours][3] = {{0, 0, 0},      {230, 159, 0}, {0, 114, 178},
+                                                     {0, 158, 115},  {213, 94, 0},  {204, 121, 167},
+                                                     {86, 180, 233}, {240, 228, 66}};
 // Filled and open shapes that differ in a greyscale print too.
 const char* const kMarkers[kConditionColours] = {"●", "▲", "■", "◆", "▼", "○", "△", "□"};
 constexpr int kLineStyles[kConditionColours] = {1, 2, 3, 4, 5, 6, 7, 8};
@@ -32,9 +32,9 @@ struct Series {
   std::string name;
   std::vector<double> x, y, lo, hi;  ///< lo/hi empty: no error bars
   bool points = true, line = true;
-  int condition = 0;                 ///< its index in the design's conditions: colour, marker, line style
-  double dx = 0.0;                   ///< horizontal dodge of points and error bars (dB), so bars do not overlap
-  std::vector<std::string> marks;    ///< per point: a significance mark drawn above it ("" none)
+  int condition = 0;               ///< its index in the design's conditions: colour, marker, line style
+  double dx = 0.0;                 ///< horizontal dodge of points and error bars (dB), so bars do not overlap
+  std::vector<std::string> marks;  ///< per point: a significance mark drawn above it ("" none)
 };
 
 struct Chart {
@@ -193,7 +193,8 @@ std::array<int, 2> heatmapCellCentrePx(int i, int j, int rows, int columns) {
   const HeatmapLayout& l = heatmapLayout();
   const double x = l.left + (l.right - l.left) * (j + 0.5) / columns;
   const double y = l.bottom + (l.top - l.bottom) * (rows - 1 - i + 0.5) / rows;
-  return {static_cast<int>(std::floor(x * l.width_px)), static_cast<int>(std::floor((1.0 - y) * l.height_px))};
+  return {static_cast<int>(std::floor(x * l.width_px)),
+          static_cast<int>(std::floor((1.0 - y) * l.height_px))};
 }
 
 namespace {
@@ -224,8 +225,8 @@ Chart fig14(const Analysis& a) {
 
 Chart gainsChart(const Analysis& a) {
   const Design& d = a.design;
-  Chart c{"Gain over " + d.conditions.front() + " (percentage points), subject-bootstrap 95% CI",
-          "SNR (dB)", "gain (pp)"};
+  Chart c{"Gain over " + d.conditions.front() + " (percentage points), subject-bootstrap 95% CI", "SNR (dB)",
+          "gain (pp)"};
   c.xmin = d.snrs_db.front() - 2, c.xmax = d.snrs_db.back() + 2;
   double lo = 0, hi = 10;
   const double step = dodgeStep(d.snrs_db);
@@ -245,15 +246,17 @@ Chart gainsChart(const Analysis& a) {
   }
   c.ymin = std::floor(lo / 10) * 10 - 5, c.ymax = std::ceil(hi / 10) * 10 + 10;
   c.hline = {0.0};
-  c.note = "* p < 0.05, ** p < 0.01, *** p < 0.001: Wilcoxon signed-rank test on per-subject counts, "
-           "Holm-corrected across SNRs and conditions";
+  c.note =
+      "* p < 0.05, ** p < 0.01, *** p < 0.001: Wilcoxon signed-rank test on per-subject counts, "
+      "Holm-corrected across SNRs and conditions";
   return c;
 }
 
 Chart psychometricChart(const Analysis& a) {
   const Design& d = a.design;
   char title[120];
-  std::snprintf(title, sizeof title, "Psychometric functions (maximum likelihood); grey line: %g%% (SRT level)",
+  std::snprintf(title, sizeof title,
+                "Psychometric functions (maximum likelihood); grey line: %g%% (SRT level)",
                 a.options.srt_percent);
   Chart c{title, "SNR (dB)", "correct (%)"};
   c.xmin = d.snrs_db.front() - 6, c.xmax = d.snrs_db.back() + 6, c.ymin = 0, c.ymax = 100;

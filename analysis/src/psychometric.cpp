@@ -176,8 +176,7 @@ namespace {
 
 // Parametric bootstrap: binomial counts from the fitted ψ, refitted from the MLE; returns the SRT of
 // every refit (±∞ where undefined).
-void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed,
-               std::vector<double>& srts) {
+void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed, std::vector<double>& srts) {
   SplitMix64 rng(seed);
   Problem prob{nullptr, fit.guess_fixed, o.chance};
   const Bounds b = bounds(fit.data, fit.guess_fixed, o);
@@ -214,15 +213,16 @@ void bootstrap(PsychometricFit& fit, const PsychometricOptions& o, uint64_t seed
 void benefit(PsychometricFit& fit, const PsychometricFit& ref, const std::vector<double>& refSrts,
              const std::vector<double>& srts) {
   if (!fit.srt_db || !ref.srt_db) {
-    fit.benefit_note = "benefit undefined: the SRT of " + (!ref.srt_db ? ref.condition : fit.condition) +
-                       " is undefined";
+    fit.benefit_note =
+        "benefit undefined: the SRT of " + (!ref.srt_db ? ref.condition : fit.condition) + " is undefined";
     return;
   }
   fit.benefit_db = *ref.srt_db - *fit.srt_db;
   std::vector<double> diff;
   for (size_t r = 0; r < refSrts.size() && r < srts.size(); ++r) diff.push_back(refSrts[r] - srts[r]);
   if (diff.empty()) return;
-  std::sort(diff.begin(), diff.end(), [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; });
+  std::sort(diff.begin(), diff.end(),
+            [](double a, double b) { return std::isnan(b) ? !std::isnan(a) : a < b; });
   fit.benefit_lo = finite(quantileWithInfinities(diff, 0.025));
   fit.benefit_hi = finite(quantileWithInfinities(diff, 0.975));
   if (!fit.benefit_lo || !fit.benefit_hi)

@@ -72,13 +72,12 @@ std::string optNum(const std::optional<double>& v) {
 }
 
 std::string gainsCsv(const Tables& t) {
-  std::string out = csvLine(
-      {"condition", "reference", "snr_db", "gain_pp", "boot_lo", "boot_hi", "relative_gain", "share_of_real_video",
-       "rau_gain"});
+  std::string out = csvLine({"condition", "reference", "snr_db", "gain_pp", "boot_lo", "boot_hi",
+                             "relative_gain", "share_of_real_video", "rau_gain"});
   for (const auto& g : t.gains)
     out += csvLine({g.condition, g.reference, num(g.snr_db), num(g.gain_pp), num(g.bootstrap.lo),
-                    num(g.bootstrap.hi), optNum(g.relative_gain),
-                    optNum(g.share_of_real_video), num(g.rau_gain)});
+                    num(g.bootstrap.hi), optNum(g.relative_gain), optNum(g.share_of_real_video),
+                    num(g.rau_gain)});
   return out;
 }
 

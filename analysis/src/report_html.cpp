@@ -121,8 +121,9 @@ std::string gainsAndTests(const Analysis& a) {
          "</td><td>" + wp + "</td><td>" + ws + "</td><td>" + t + "</td><td>" + tp + "</td><td>" + ts +
          "</td></tr>\n";
   }
-  return h + "</table>\n<p>* p &lt; 0.05, ** p &lt; 0.01, *** p &lt; 0.001 after Holm's (1979) correction "
-             "within each test across SNRs and conditions; the marks on the plots are the Wilcoxon test's.</p>\n";
+  return h +
+         "</table>\n<p>* p &lt; 0.05, ** p &lt; 0.01, *** p &lt; 0.001 after Holm's (1979) correction "
+         "within each test across SNRs and conditions; the marks on the plots are the Wilcoxon test's.</p>\n";
 }
 
 // Miller & Nicely (1955) relative information transfer per feature, condition and SNR.
@@ -137,7 +138,8 @@ std::string transferTable(const ConfusionAnalysis& c, const Design& d) {
       for (const char* feature : kFeatures) {
         std::string cell = "–";
         for (const auto& t : c.transfer)
-          if (t.condition == cond && t.snr_db == snr && t.feature == feature) cell = f(t.relative, "%.2f"), any = true;
+          if (t.condition == cond && t.snr_db == snr && t.feature == feature)
+            cell = f(t.relative, "%.2f"), any = true;
         row += "<td>" + cell + "</td>";
       }
       if (any) h += "<tr><td>" + esc(cond) + "</td><td>" + minus(f(snr, "%g")) + "</td>" + row + "</tr>\n";
@@ -200,21 +202,23 @@ std::string reportHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
   const Design& d = a.design;
   const std::string title =
       a.contains_simulated ? "Intelligibility results — SIMULATED data" : "Intelligibility results";
-  std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + title +
-                  "</title>\n"
-                  "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
-                  "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:2px "
-                  "6px;text-align:right}"
-                  "img{max-width:100%}figcaption{font-size:90%;color:#444}"
-                  ".simulated{border:3px solid #d55e00;padding:0.5em 1em;font-weight:bold}</style></head><body>\n";
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" + title +
+      "</title>\n"
+      "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}"
+      "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:2px "
+      "6px;text-align:right}"
+      "img{max-width:100%}figcaption{font-size:90%;color:#444}"
+      ".simulated{border:3px solid #d55e00;padding:0.5em 1em;font-weight:bold}</style></head><body>\n";
   h += "<h1>" + std::string(a.contains_simulated ? "Results — SIMULATED data" : "Results") + "</h1>\n";
   if (a.contains_simulated)
-    h += "<p class=\"simulated\">" + std::to_string(a.simulated_trials) + " of " + std::to_string(d.trials()) +
+    h += "<p class=\"simulated\">" + std::to_string(a.simulated_trials) + " of " +
+         std::to_string(d.trials()) +
          " trials were answered by simulated subjects (fala session simulate), analysed because "
          "--include-simulated was given. These numbers illustrate the pipeline; they are not a result "
          "about listeners.</p>\n";
-  h += "<p>" + std::to_string(d.subjects.size()) + " subjects, " + std::to_string(d.items.size()) + " items, " +
-       std::to_string(d.conditions.size()) + " conditions, " + std::to_string(d.snrs_db.size()) +
+  h += "<p>" + std::to_string(d.subjects.size()) + " subjects, " + std::to_string(d.items.size()) +
+       " items, " + std::to_string(d.conditions.size()) + " conditions, " + std::to_string(d.snrs_db.size()) +
        " SNRs: " + std::to_string(d.trials()) + " trials from " + esc(a.source) + ". Reference condition: " +
        (a.reference_present ? esc(d.conditions.front()) + " (" + esc(a.reference_from) + ")"
                             : "absent (\"" + esc(a.options.reference) + "\" is not in the data)") +

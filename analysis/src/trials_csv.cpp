@@ -50,9 +50,8 @@ Columns mapHeader(const CsvRecord& header, const std::string& file) {
     index[name] = static_cast<int>(i);
   }
   auto find = [&](const char* name) { return index.count(name) ? index[name] : -1; };
-  Columns c{find("subject"), find("condition"), find("snr_db"),  find("item"),
-            find("correct"), find("response"),  find("session"), find("rt_ms"),
-            find("mode")};
+  Columns c{find("subject"),  find("condition"), find("snr_db"), find("item"), find("correct"),
+            find("response"), find("session"),   find("rt_ms"),  find("mode")};
   std::vector<std::string> names;
   for (const auto& [name, _] : index) names.push_back(name);
   for (std::string_view required : kRequiredColumns) {
@@ -88,8 +87,8 @@ Trial parseRow(const CsvRecord& row, const Columns& c, const std::vector<std::st
     // The session mode of the study database (docs/database.md): "gui" for a subject, "simulated".
     const std::string mode(text::trim(field(c.mode)));
     if (mode != "gui" && mode != "simulated" && !mode.empty())
-      throw InputError(at(c.mode), "expected a session mode, \"gui\" or \"simulated\" (or empty), got \"" +
-                                       mode + "\"");
+      throw InputError(at(c.mode),
+                       "expected a session mode, \"gui\" or \"simulated\" (or empty), got \"" + mode + "\"");
     t.simulated = mode == "simulated";
   }
   return t;

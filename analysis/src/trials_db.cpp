@@ -195,9 +195,9 @@ TrialSet readStudyDatabase(const std::filesystem::path& path) {
     t.correct = q.integer(7) == 1;
     if (q.type(8) == SQLITE_FLOAT || q.type(8) == SQLITE_INTEGER) t.rt_ms = q.real(8);
     if (q.type(9) != SQLITE_TEXT)
-      throw InputError(c.at("responses.session_id"),
-                       c.row() + "no session " + t.session + " in the sessions table (its mode says whether "
-                                 "the answers are a subject's or simulated)");
+      throw InputError(c.at("responses.session_id"), c.row() + "no session " + t.session +
+                                                         " in the sessions table (its mode says whether "
+                                                         "the answers are a subject's or simulated)");
     t.simulated = q.text(9) == "simulated";
     allResponses = allResponses && !t.response.empty();
     set.trials.push_back(std::move(t));

@@ -71,8 +71,8 @@ void runAnalyze(AnalyzeOptions o) {
   const analysis::Analysis result = analysis::runAnalysis(trials, o.analysis);
   analysis::writeReport(result, o.outDir);
   std::printf("fala analyze: %zu trials%s, %zu subjects, reference %s (%s); report in %s\n",
-              result.design.trials(),
-              result.contains_simulated ? " (SIMULATED subjects included)" : "", result.design.subjects.size(),
+              result.design.trials(), result.contains_simulated ? " (SIMULATED subjects included)" : "",
+              result.design.subjects.size(),
               result.reference_present ? result.options.reference.c_str() : "absent",
               result.reference_from.c_str(), o.outDir.c_str());
   for (const auto& s : result.skipped) std::fprintf(stderr, "fala analyze: note: %s\n", s.c_str());
@@ -100,7 +100,7 @@ void setup(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(0, 1000000));
   cmd->add_flag("--include-simulated", o->analysis.include_simulated,
-               "Also analyse simulated subjects (sessions of mode \"simulated\"); the report then says so");
+                "Also analyse simulated subjects (sessions of mode \"simulated\"); the report then says so");
   cmd->add_option("--srt-percent", o->analysis.srt_percent,
                   "Percent correct of the speech reception threshold (SRT) and the visual benefit in dB")
       ->capture_default_str()

@@ -122,8 +122,8 @@ TEST(AnalyzeStudyDb, ReferenceDefaultsToTheProtocolsAudioOnlyCondition) {
   const Study& s = study();
   ASSERT_TRUE(s.ok);
   const fs::path out = s.dir / "report-ref";
-  const auto r =
-      test::runFala({"analyze", s.db.string(), "-o", out.string(), "--bootstrap", "50", "--include-simulated"});
+  const auto r = test::runFala(
+      {"analyze", s.db.string(), "-o", out.string(), "--bootstrap", "50", "--include-simulated"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const json j = resultsOf(out);
   EXPECT_EQ(j["reference"], "voice");
@@ -163,8 +163,8 @@ TEST(AnalyzeStudyDb, AnotherStudysProtocolIsRefused) {
   ASSERT_TRUE(s.ok);
   const fs::path other = s.dir / "other.toml";
   test::writeText(other, readFile(s.set / "protocol.toml") + "# changed\n");
-  const auto r = test::runFala({"analyze", s.db.string(), "-o", (s.dir / "report-other").string(), "--protocol",
-                                other.string(), "--include-simulated"});
+  const auto r = test::runFala({"analyze", s.db.string(), "-o", (s.dir / "report-other").string(),
+                                "--protocol", other.string(), "--include-simulated"});
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("other.toml: not the protocol of"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(s.dir / "report-other" / "results.json"));
@@ -212,7 +212,8 @@ TEST(AnalyzeStudyDb, RealSessionsInTheDefaultDatabaseAreNeverPooledWithSimulated
   EXPECT_EQ(j["simulated_trials_excluded"], 2 * perSubject);
   std::string html = readFile(realOnly / "index.html");
   EXPECT_EQ(html.find("SIMULATED"), std::string::npos);
-  r = test::runFala({"analyze", db.string(), "-o", both.string(), "--bootstrap", "20", "--include-simulated"});
+  r = test::runFala(
+      {"analyze", db.string(), "-o", both.string(), "--bootstrap", "20", "--include-simulated"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   j = resultsOf(both);
   EXPECT_EQ(j["contains_simulated"], true);

@@ -2,9 +2,8 @@
 // colour (the geometry and colour ramp come from the library, not copied here); condition styles.
 #include "fala/analysis/plots.h"
 
-#include <gtest/gtest.h>
-
 #include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <set>
@@ -53,7 +52,8 @@ ConfusionMatrix asymmetricMatrix(int rows, int cols, const std::string& conditio
   for (int j = 0; j < cols; ++j) m.responses.push_back(j + 1 == cols ? "none" : "r" + std::to_string(j));
   m.counts.assign(static_cast<size_t>(rows), std::vector<int>(static_cast<size_t>(cols), 0));
   for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < cols; ++j) m.counts[static_cast<size_t>(i)][static_cast<size_t>(j)] = (7 * i + 3 * j * j + i * j) % 23;
+    for (int j = 0; j < cols; ++j)
+      m.counts[static_cast<size_t>(i)][static_cast<size_t>(j)] = (7 * i + 3 * j * j + i * j) % 23;
   return m;
 }
 
@@ -76,7 +76,8 @@ void checkHeatmap(int rows, int cols) {
     int total = 0;
     for (int v : m.counts[static_cast<size_t>(i)]) total += v;
     for (int j = 0; j < cols; ++j) {
-      const double share = static_cast<double>(m.counts[static_cast<size_t>(i)][static_cast<size_t>(j)]) / total;
+      const double share =
+          static_cast<double>(m.counts[static_cast<size_t>(i)][static_cast<size_t>(j)]) / total;
       const auto want = heatmapColour(share);
       const auto px = heatmapCellCentrePx(i, j, rows, cols);
       const auto got = png.at(px[0], px[1]);
@@ -85,8 +86,8 @@ void checkHeatmap(int rows, int cols) {
       for (int c = 0; c < 3; ++c) ok = ok && std::abs(got[c] - want[c]) <= 2;
       if (!ok && ++wrong <= 5)
         ADD_FAILURE() << rows << "x" << cols << " cell (" << i << ", " << j << ") at pixel (" << px[0] << ", "
-                      << px[1] << "): got " << got[0] << "," << got[1] << "," << got[2] << ", want " << want[0]
-                      << "," << want[1] << "," << want[2];
+                      << px[1] << "): got " << got[0] << "," << got[1] << "," << got[2] << ", want "
+                      << want[0] << "," << want[1] << "," << want[2];
     }
   }
   EXPECT_EQ(wrong, 0);
@@ -109,9 +110,13 @@ void checkHeatmap(int rows, int cols) {
   }
 }
 
-TEST(AnalysisPlots, HeatmapOf27x28DrawsEveryCellAtItsRowAndColumn) { checkHeatmap(27, 28); }
+TEST(AnalysisPlots, HeatmapOf27x28DrawsEveryCellAtItsRowAndColumn) {
+  checkHeatmap(27, 28);
+}
 
-TEST(AnalysisPlots, HeatmapOf2x3DrawsEveryCellAtItsRowAndColumn) { checkHeatmap(2, 3); }
+TEST(AnalysisPlots, HeatmapOf2x3DrawsEveryCellAtItsRowAndColumn) {
+  checkHeatmap(2, 3);
+}
 
 TEST(AnalysisPlots, HeatmapColourRampIsLinearFromWhite) {
   EXPECT_EQ(heatmapColour(0), (std::array<int, 3>{255, 255, 255}));

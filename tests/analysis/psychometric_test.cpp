@@ -33,7 +33,7 @@ TEST(AnalysisPsychometric, SrtIsWherePsiEqualsTheLevel) {
   const PsychometricParams a{-15, 0.35, 1.0 / 28, 0};
   const double f = (0.5 - 1.0 / 28) / (1 - 1.0 / 28);
   EXPECT_NEAR(*speechReceptionThreshold(a, 50), -15 + std::log(f / (1 - f)) / 0.35, 1e-12);
-  EXPECT_FALSE(speechReceptionThreshold({-15, 0.35, 0.5, 0}, 50));   // γ at the level
+  EXPECT_FALSE(speechReceptionThreshold({-15, 0.35, 0.5, 0}, 50));    // γ at the level
   EXPECT_FALSE(speechReceptionThreshold({-15, 0.35, 0.0, 0.5}, 50));  // 1 − λ at the level
 }
 
@@ -65,8 +65,8 @@ TrialSet drawStudy(uint64_t seed, const std::vector<std::pair<std::string, Psych
 TEST(AnalysisPsychometric, BenefitSignMatchesTheCurvesWhenTheyDoNotCross) {
   const PsychometricParams audio{-15, 0.35, 1.0 / 28, 0.02};
   const std::vector<std::vector<std::pair<std::string, PsychometricParams>>> studies = {
-      {{"A", audio}, {"TH", {-12.5, 0.5, 0.45, 0.0}}},  // higher everywhere, later midpoint
-      {{"A", audio}, {"TH", {-19, 0.30, 0.10, 0.01}}},  // higher everywhere, earlier midpoint
+      {{"A", audio}, {"TH", {-12.5, 0.5, 0.45, 0.0}}},      // higher everywhere, later midpoint
+      {{"A", audio}, {"TH", {-19, 0.30, 0.10, 0.01}}},      // higher everywhere, earlier midpoint
       {{"A", audio}, {"TH", {-11, 0.40, 1.0 / 28, 0.02}}},  // lower everywhere
   };
   int checked = 0, midpointWrong = 0;
@@ -91,7 +91,8 @@ TEST(AnalysisPsychometric, BenefitSignMatchesTheCurvesWhenTheyDoNotCross) {
       if (above > 0 && below > 0) continue;  // the fitted curves cross: no sign to expect
       ++checked;
       EXPECT_EQ(*fits[1].benefit_db > 0, above > 0) << "study " << k << " seed " << seed;
-      if (k == 0 && (fits[0].params.midpoint_db - fits[1].params.midpoint_db > 0) != (above > 0)) ++midpointWrong;
+      if (k == 0 && (fits[0].params.midpoint_db - fits[1].params.midpoint_db > 0) != (above > 0))
+        ++midpointWrong;
       std::printf("study %zu seed %llu: benefit %+.2f dB, midpoint difference %+.2f dB, curves %s\n", k,
                   static_cast<unsigned long long>(seed), *fits[1].benefit_db,
                   fits[0].params.midpoint_db - fits[1].params.midpoint_db, above > 0 ? "above" : "below");
@@ -104,8 +105,8 @@ TEST(AnalysisPsychometric, BenefitSignMatchesTheCurvesWhenTheyDoNotCross) {
 
 TEST(AnalysisPsychometric, UndefinedSrtIsNullWithTheReasonNeverANumber) {
   // A visual condition answered right 70 % of the time even at −24 dB: at 50 % its ψ is never equal.
-  const std::vector<std::pair<std::string, PsychometricParams>> truth = {
-      {"A", {-15, 0.35, 1.0 / 28, 0.02}}, {"AV", {-12, 0.3, 0.7, 0.0}}};
+  const std::vector<std::pair<std::string, PsychometricParams>> truth = {{"A", {-15, 0.35, 1.0 / 28, 0.02}},
+                                                                         {"AV", {-12, 0.3, 0.7, 0.0}}};
   const Design d = buildDesign(drawStudy(9, truth), "A");
   PsychometricOptions o;
   o.bootstrap_resamples = 40;

@@ -176,11 +176,13 @@ TEST(AnalysisStudyDb, SimulatedSessionsAreLeftOutUnlessAsked) {
       for (const char* item : {"papa", "lala", "tata"})
         for (int subject : {1, 3}) {
           const bool right = subject == 3 || (snr == 0) != (std::string(item) == "tata");
-          sql += "INSERT INTO responses(id, subject_id, session_id, trial, stimulus, item, condition, snr_db, answer, "
-                 "correct, rt_from_end_ms) VALUES (" +
-                 std::to_string(id++) + ", " + std::to_string(subject) + ", " + std::to_string(subject) + ", " +
-                 std::to_string(trial++) + ", 'x.mkv', '" + item + "', '" + cond + "', " + std::to_string(snr) +
-                 ", '" + (right ? item : "none") + "', " + (right ? "1" : "0") + ", 500);";
+          sql +=
+              "INSERT INTO responses(id, subject_id, session_id, trial, stimulus, item, condition, snr_db, "
+              "answer, "
+              "correct, rt_from_end_ms) VALUES (" +
+              std::to_string(id++) + ", " + std::to_string(subject) + ", " + std::to_string(subject) + ", " +
+              std::to_string(trial++) + ", 'x.mkv', '" + item + "', '" + cond + "', " + std::to_string(snr) +
+              ", '" + (right ? item : "none") + "', " + (right ? "1" : "0") + ", 500);";
         }
   const fs::path db = studyDb("db-sim", sql);
   const TrialSet set = readTrials(db);

@@ -48,7 +48,7 @@ struct PsychometricFit {
   double midpoint_lo = 0, midpoint_hi = 0, slope_lo = 0,
          slope_hi = 0;  ///< parametric bootstrap percentiles
   int bootstrap_resamples = 0;
-  double srt_percent = 50.0;   ///< the percent correct of the SRT
+  double srt_percent = 50.0;     ///< the percent correct of the SRT
   std::optional<double> srt_db;  ///< SNR where ψ = srt_percent; none: ψ never reaches it (srt_note says why)
   /// Parametric bootstrap percentiles of the SRT; none where a bound is not finite (refits whose ψ
   /// never reaches srt_percent count as SRT = ±∞).

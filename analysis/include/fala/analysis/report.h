@@ -67,8 +67,8 @@ struct Analysis {
   std::vector<PsychometricFit> psychometric;
   std::optional<ConfusionAnalysis> confusions;  ///< when every trial has a response
   std::vector<std::string> skipped;             ///< analyses or parts not run, with the reason
-  bool contains_simulated = false;  ///< simulated subjects' trials are among the analysed ones
-  size_t simulated_trials = 0;           ///< analysed trials of simulated subjects
+  bool contains_simulated = false;              ///< simulated subjects' trials are among the analysed ones
+  size_t simulated_trials = 0;                  ///< analysed trials of simulated subjects
   size_t simulated_trials_excluded = 0;  ///< simulated trials in the input left out (no include_simulated)
 };
 
