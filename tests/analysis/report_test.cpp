@@ -189,5 +189,38 @@ TEST(AnalysisReport, EveryPlotIsPngAndSvg) {
   EXPECT_EQ(pngs, 3 + 15);  // Fig. 14, gains, psychometric; a heatmap per condition × SNR
 }
 
+// What a reader of index.html needs without opening a CSV: SRTs and benefits with ranges written
+// "lo to hi" with minus signs, significance marks with the test and correction named, gain CIs,
+// per-item results and the information transfer; no SIMULATED title for data that are not marked so.
+TEST(AnalysisReport, HtmlHasSrtsMarksPerItemResultsAndInformationTransfer) {
+  const Analysis a = runAnalysis(simulateTrials(smallModel(10)), quick());
+  const fs::path dir = fala::test::scratchDir("report-html") / "out";
+  writeReport(a, dir);
+  const std::string html = readFile(dir / "index.html");
+  for (const char* needle :
+       {"SRT<sub>50</sub> (dB)", "benefit (dB)", "Holm", "Wilcoxon", "<h2>Per item</h2>",
+        "<h3>Information transfer</h3>", "<th>voicing</th>", "bootstrap 95% CI", " to \u2212"})
+    EXPECT_NE(html.find(needle), std::string::npos) << needle;
+  EXPECT_EQ(html.find("SIMULATED"), std::string::npos);
+  // No range printed the old way ("-16.8–-15.4"): a hyphen-minus never follows an en dash.
+  EXPECT_EQ(html.find("\u2013-"), std::string::npos);
+  // One per-item row per item.
+  for (const auto& item : a.design.items)
+    EXPECT_NE(html.find("<tr><td>" + item + "</td>"), std::string::npos) << item;
+  const auto j = nlohmann::json::parse(readFile(dir / "results.json"));
+  for (const auto& g : j["gains"]) {
+    ASSERT_TRUE(g["bootstrap_ci"][0].is_number()) << g.dump();
+    EXPECT_LE(g["bootstrap_ci"][0].get<double>(), g["gain_pp"].get<double>() + 1e-9);
+    EXPECT_GE(g["bootstrap_ci"][1].get<double>(), g["gain_pp"].get<double>() - 1e-9);
+  }
+  for (const auto& p : j["psychometric"]) {
+    EXPECT_EQ(p["srt_percent"], 50.0);
+    ASSERT_TRUE(p["srt_db"].is_number()) << p.dump();
+    EXPECT_TRUE(p.contains("midpoint_db") && p.contains("slope_per_db") && p.contains("guess") &&
+                p.contains("lapse"));
+    EXPECT_EQ(p["benefit_db"].is_null(), p["condition"] == "A");
+  }
+}
+
 }  // namespace
 }  // namespace fala::analysis
