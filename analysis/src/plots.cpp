@@ -41,8 +41,8 @@ struct Chart {
   std::string title, xlabel, ylabel;
   double xmin = 0, xmax = 1, ymin = 0, ymax = 1;
   std::vector<Series> series;
-  std::vector<double> hline;  ///< horizontal reference lines
-  std::string note;           ///< one line under the plot (what the marks mean)
+  std::vector<double> hline;      ///< horizontal reference lines
+  std::vector<std::string> note;  ///< lines under the plot (what the marks mean)
 };
 
 std::unique_ptr<plstream> openStream(const char* device, const fs::path& file, int w, int h) {
@@ -68,7 +68,7 @@ PLINT colourOf(int condition) {
 
 void drawChart(plstream& pls, const Chart& c) {
   pls.adv(0);
-  pls.vpor(0.1, 0.95, c.note.empty() ? 0.12 : 0.16, 0.9);
+  pls.vpor(0.1, 0.95, c.note.empty() ? 0.12 : 0.19, 0.9);
   pls.wind(c.xmin, c.xmax, c.ymin, c.ymax);
   pls.col0(kGrid);
   pls.lsty(2);
@@ -78,11 +78,10 @@ void drawChart(plstream& pls, const Chart& c) {
   pls.width(1.0);
   pls.box("bcnst", 0, 0, "bcnstv", 0, 0);
   pls.lab(c.xlabel.c_str(), c.ylabel.c_str(), c.title.c_str());
-  if (!c.note.empty()) {
-    pls.schr(0, 0.75);
-    pls.mtex("b", 5.2, 0.0, 0.0, c.note.c_str());
-    pls.schr(0, 1.0);
-  }
+  pls.schr(0, 0.75);
+  for (size_t i = 0; i < c.note.size(); ++i)
+    pls.mtex("b", 5.6 + 1.4 * static_cast<double>(i), 0.0, 0.0, c.note[i].c_str());
+  pls.schr(0, 1.0);
   for (double y : c.hline) {
     const PLFLT xs[2] = {c.xmin, c.xmax}, ys[2] = {y, y};
     pls.col0(kReferenceLine);
@@ -119,7 +118,7 @@ void drawChart(plstream& pls, const Chart& c) {
     colors.push_back(col), lstyles.push_back(s.line ? style.line_style : 1), widths.push_back(2.0),
         symbolColors.push_back(col);
     scales.push_back(1.0), symbolNumbers.push_back(1), texts.push_back(s.name.c_str()),
-        symbols.push_back(style.marker.c_str());
+        symbols.push_back(kMarkers[static_cast<size_t>(s.condition) % kConditionColours]);
   }
   pls.width(1.0);
   pls.col0(1);
@@ -167,6 +166,16 @@ std::string significanceMark(const Analysis& a, const std::string& condition, do
     if (e.test == kWilcoxon && e.condition == condition && e.snr_db == snr && e.p_holm)
       return *e.p_holm < 0.001 ? "***" : *e.p_holm < 0.01 ? "**" : *e.p_holm < 0.05 ? "*" : "";
   return "";
+}
+
+// What the significance marks of a chart mean; says so when none is drawn.
+std::vector<std::string> marksNote(const Chart& c, const std::string& reference) {
+  bool any = false;
+  for (const Series& s : c.series)
+    for (const std::string& m : s.marks) any = any || !m.empty();
+  return {"* p < 0.05, ** p < 0.01, *** p < 0.001 against " + reference +
+              (any ? "" : " (no mark: none below 0.05)"),
+          "Wilcoxon signed-rank test on per-subject counts, Holm-corrected across SNRs and conditions"};
 }
 
 }  // namespace
@@ -217,9 +226,7 @@ Chart fig14(const Analysis& a) {
     c.series.push_back(s);
   }
   c.hline = {100.0 * a.options.chance.value_or(kChance28)};  // chance: 1/28 with 27 logatomes + "none"
-  if (a.reference_present && d.conditions.size() > 1)
-    c.note = "* p < 0.05, ** p < 0.01, *** p < 0.001 against " + d.conditions.front() +
-             ": Wilcoxon signed-rank test on per-subject counts, Holm-corrected across SNRs and conditions";
+  if (a.reference_present && d.conditions.size() > 1) c.note = marksNote(c, d.conditions.front());
   return c;
 }
 
@@ -246,9 +253,7 @@ Chart gainsChart(const Analysis& a) {
   }
   c.ymin = std::floor(lo / 10) * 10 - 5, c.ymax = std::ceil(hi / 10) * 10 + 10;
   c.hline = {0.0};
-  c.note =
-      "* p < 0.05, ** p < 0.01, *** p < 0.001: Wilcoxon signed-rank test on per-subject counts, "
-      "Holm-corrected across SNRs and conditions";
+  c.note = marksNote(c, d.conditions.front());
   return c;
 }
 
@@ -285,8 +290,8 @@ PlotFile writeHeatmap(const ConfusionMatrix& m, const fs::path& dir) {
   char name[96];
   std::snprintf(name, sizeof name, "confusion_%s_%gdB", m.condition.c_str(), m.snr_db);
   char title[160];
-  std::snprintf(title, sizeof title, "Confusions, %s at %g dB (row proportions)", m.condition.c_str(),
-                m.snr_db);
+  std::snprintf(title, sizeof title, "Confusions, %s at %g dB (row proportions: white 0, dark blue 1)",
+                m.condition.c_str(), m.snr_db);
   PlotFile out{name, title, {}};
   const int rows = static_cast<int>(m.stimuli.size()), cols = static_cast<int>(m.responses.size());
   const HeatmapLayout& l = heatmapLayout();

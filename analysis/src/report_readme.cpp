@@ -28,11 +28,11 @@ Methods and references: docs/analysis.md of the fala sources.
 | `confusions.csv` | `condition, snr_db, item, response, count` (non-zero cells) |
 | `information_transfer.csv` | `condition, snr_db, feature, transmitted_bits, input_bits, relative` |
 | `viseme_accuracy.csv` | `condition, snr_db, n, item, viseme, consonant, vowel, none` (proportions) |
-| `fig14_percent_correct.{png,svg}` | % correct against SNR per condition, Wilson 95% CIs (cf. the paper's Fig. 14); grey line: chance |
-| `gains.{png,svg}` | gain over the reference in percentage points |
-| `psychometric.{png,svg}` | the fitted psychometric functions and the pooled points |
-| `confusion_<condition>_<snr>dB.{png,svg}` | row-normalised confusion heatmaps |
-| `index.html` | the results section, self-contained (plots inlined) |
+| `fig14_percent_correct.{png,svg}` | % correct against SNR per condition, Wilson 95% CIs (cf. the paper's Fig. 14); grey line: chance; * p < 0.05, ** p < 0.01, *** p < 0.001: Wilcoxon signed-rank against the reference, Holm-corrected |
+| `gains.{png,svg}` | gain over the reference in percentage points, subject-bootstrap 95% CIs, the same marks |
+| `psychometric.{png,svg}` | the fitted psychometric functions and the pooled points; grey line: the SRT level |
+| `confusion_<condition>_<snr>dB.{png,svg}` | row-normalised confusion heatmaps (presented item per row, response per column, `none` last) |
+| `index.html` | the results section, self-contained (plots inlined): tables with significance marks, SRTs and benefits, per-item percent correct, information transfer; titled SIMULATED data when `contains_simulated` |
 | `results.json` | everything, as one document (keys below) |
 
 Percentages are in percent (0–100), proportions in 0–1, SNRs in dB. `NA` in a
