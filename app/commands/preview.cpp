@@ -73,6 +73,9 @@ Stats playLoop(render::Window& window, const face::FaceRig& rig, const motion::F
 }
 
 void run(const Options& o) {
+  // The head first: a missing or bad head or landmarks file is reported before any other work.
+  const compose::Head head =
+      compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt : std::optional<fs::path>(o.landmarks));
   phonetics::ReadOptions read;
   read.phoneTier = o.phoneTier;
   const phonetics::Transcription phones = phonetics::readTranscription(o.phones, read);
@@ -80,8 +83,6 @@ void run(const Options& o) {
   const visemes::VisemeModel model = loadModel(o.model);
   compose::checkAudioCoversTranscription(audio, o.audio, phones, compose::ClipOptions{});
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(phones, model));
-  const compose::Head head =
-      compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt : std::optional<fs::path>(o.landmarks));
   const face::FaceRig rig(head.mesh, head.landmarks, face::RigOptions{.sourceName = head.name});
   const compose::FrameSize size = compose::parseSize(o.size);
 

@@ -17,6 +17,9 @@ struct Options : HeadOptions {
 };
 
 void run(const Options& o) {
+  // The head first: a missing or bad head or landmarks file is reported before any other work.
+  compose::Head loaded = compose::loadHead(
+      o.head, o.landmarks.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.landmarks));
   const media::FrameRate fps = media::FrameRate::fromDouble(parseFps(o.fps));
   const compose::FrameSize size = compose::parseSize(o.size);
   phonetics::ReadOptions read;
@@ -30,10 +33,7 @@ void run(const Options& o) {
   if (!o.frames.empty()) clip.framesDir = o.frames;
   ProgressBar bar("render");
   clip.progress = [&](int64_t done, int64_t total) { bar.update(done, total); };
-  compose::TalkingHead head(
-      compose::loadHead(
-          o.head, o.landmarks.empty() ? std::nullopt : std::optional<std::filesystem::path>(o.landmarks)),
-      size);
+  compose::TalkingHead head(std::move(loaded), size);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
   std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s\n", o.out.c_str(), audio.duration_s(),

@@ -94,8 +94,16 @@ size_t editDistance(std::string_view a, std::string_view b) {
 
 std::vector<std::string> closeMatches(std::string_view word, const std::vector<std::string>& candidates,
                                       size_t maxResults, size_t maxDistance) {
+  // The length difference is a lower bound of the edit distance (in the unit
+  // editDistance uses: code points when both are UTF-8, bytes otherwise).
+  const auto wordCodePoints = decodeUtf8(word);
   std::vector<std::pair<size_t, size_t>> scored;  // (distance, index)
   for (size_t i = 0; i < candidates.size(); ++i) {
+    const auto candidate = decodeUtf8(candidates[i]);
+    const bool both = wordCodePoints && candidate;
+    const size_t a = both ? wordCodePoints->size() : word.size();
+    const size_t b = both ? candidate->size() : candidates[i].size();
+    if ((a > b ? a - b : b - a) > maxDistance) continue;
     const size_t d = editDistance(word, candidates[i]);
     if (d <= maxDistance) scored.emplace_back(d, i);
   }
@@ -107,6 +115,16 @@ std::vector<std::string> closeMatches(std::string_view word, const std::vector<s
     if (std::find(out.begin(), out.end(), candidates[i]) == out.end()) out.push_back(candidates[i]);
   }
   return out;
+}
+
+std::string excerpt(std::string_view s, size_t maxCodePoints) {
+  size_t count = 0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    const bool lead = (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
+    if (lead && count++ == maxCodePoints)
+      return std::string(s.substr(0, i)) + "… (" + std::to_string(s.size()) + " bytes)";
+  }
+  return std::string(s);
 }
 
 std::string_view trim(std::string_view s) {

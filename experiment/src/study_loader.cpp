@@ -4,6 +4,8 @@
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
+#include "fala/core/text.h"
+#include "fala/stimuli/set_check.h"
 
 namespace fala::experiment {
 namespace fs = std::filesystem;
@@ -69,6 +71,14 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   } catch (const json::parse_error& e) {
     throw InputError({manifestPath.string()}, std::string("not valid JSON: ") + e.what());
   }
+  // The folder as a whole (docs/stimuli.md, "The set folder as a whole"):
+  // the manifest's own hash, protocol.toml and its hash, one entry per
+  // stimulus of the protocol, no file twice, every path inside the folder.
+  if (const stimuli::SetFolderCheck whole = stimuli::checkSetFolder(dir, bytes); !whole.ok())
+    throw InputError({manifestPath.string()},
+                     "the stimulus set is not as it was built; the session cannot start:\n  " +
+                         text::join(whole.problems, "\n  ") +
+                         "\nRebuild the set (fala stimuli build) or restore its files.");
   info.protocol = stimuli::loadProtocol(dir / "protocol.toml");
   // Keys of the manifest `fala stimuli build` writes (docs/stimuli.md, "Manifest").
   const std::string protocolHash = m.value("protocol_sha256", "");

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/core/version.h"
 
@@ -119,12 +120,38 @@ std::string manifestCsv(const std::string& text) {
   return out;
 }
 
+namespace {
+constexpr const char* kSelfHashKey = "manifest_sha256";
+
+std::string contentHash(json manifest) {
+  manifest.erase(kSelfHashKey);
+  return sha256Hex(manifest.dump());  // compact; nlohmann's objects keep their keys sorted
+}
+}  // namespace
+
+std::string manifestContentHash(std::string_view text, const std::string& name) {
+  json manifest;
+  try {
+    manifest = json::parse(text);
+  } catch (const json::exception& e) {
+    throw InputError({name}, std::string("not valid JSON: ") + e.what());
+  }
+  if (!manifest.is_object()) throw InputError({name}, "expected a JSON object (a fala manifest)");
+  return contentHash(std::move(manifest));
+}
+
+std::string sealManifest(std::string_view text) {
+  json manifest = json::parse(text);
+  manifest[kSelfHashKey] = contentHash(manifest);
+  return manifest.dump(2) + "\n";
+}
+
 void writeManifest(const std::filesystem::path& dir, const std::string& text) {
   json manifest = json::parse(text);
   auto& files = manifest["files"];
   std::sort(files.begin(), files.end(),
             [](const json& a, const json& b) { return a.at("order") < b.at("order"); });
-  const std::string sorted = manifest.dump(2) + "\n";
+  const std::string sorted = sealManifest(manifest.dump());
   writeFileAtomic(dir / "manifest.json", sorted);
   writeFileAtomic(dir / "manifest.csv", manifestCsv(sorted));
 }

@@ -12,6 +12,7 @@
 #include "fala/core/files.h"
 #include "fala/core/text.h"
 #include "fala/phonetics/inventory.h"
+#include "fala/stimuli/tts.h"
 
 #include "toml_reader.h"
 
@@ -90,8 +91,12 @@ const std::regex kIdPattern("[A-Za-z0-9-]+");
 
 std::string readId(TableReader& t, std::string_view key) {
   std::string id = t.requiredString(key);
+  if (id.size() > kMaxIdLength)
+    t.fail(key, "id \"" + text::excerpt(id, 40) + "\" has " + std::to_string(id.size()) +
+                    " characters; expected at most " + std::to_string(kMaxIdLength) +
+                    " (ids appear in file names)");
   if (!std::regex_match(id, kIdPattern))
-    t.fail(key, "\"" + id +
+    t.fail(key, "\"" + text::excerpt(id) +
                     "\" is not a valid id: expected letters, digits and '-' only (ids appear in file names)");
   return id;
 }
@@ -165,10 +170,13 @@ SpeechSettings readSpeech(TableReader& root, const std::filesystem::path& baseDi
   if (tts) {
     TableReader r(*tts, file, "speech.tts");
     s.tts.voice = r.optionalString("voice", s.tts.voice);
+    // Checked here, before anything is built: espeak-ng would read a path as a voice file.
+    if (r.has("voice") || s.source == SpeechSource::Tts) checkEspeakVoice(s.tts.voice, r.where("voice"));
     s.tts.rate_wpm = static_cast<int>(r.optionalInteger("rate_wpm", s.tts.rate_wpm, 80, 450));
     s.tts.pitch = static_cast<int>(r.optionalInteger("pitch", s.tts.pitch, 0, 100));
     r.rejectUnknownKeys();
   }
+  if (!tts && s.source == SpeechSource::Tts) checkEspeakVoice(s.tts.voice, t.where("tts"));
   if (s.source == SpeechSource::Recordings && !recordings)
     t.fail("recordings", "source = \"recordings\" needs a [speech.recordings] table with folder = \"...\"");
   if (recordings) {
@@ -316,6 +324,28 @@ SessionSettings readSession(TableReader& root, const std::vector<Item>& items) {
   return s;
 }
 
+// Every item × SNR × condition must get its own file: a pattern such as
+// "{item}{snr}{condition}.mkv" can make "a1" at 2 dB and "a" at 12 dB share one.
+void requireDistinctFileNames(const Protocol& p, const SourceLocation& where) {
+  std::map<std::string, std::string> seen;  // file name → what it was made for
+  for (const Item& item : p.items)
+    for (double snr : p.noise.snrs_db)
+      for (const Condition& c : p.conditions) {
+        const std::string name = stimulusFileName(p, item, snr, c);
+        const std::string what = "item " + item.id + ", SNR " + snrLabel(snr) + " dB, condition " + c.id;
+        if (name.size() > kMaxFileNameBytes)
+          throw InputError(where, "the file name of " + what + " would have " + std::to_string(name.size()) +
+                                      " bytes; file systems allow at most " +
+                                      std::to_string(kMaxFileNameBytes) +
+                                      " (shorten the pattern or the ids)");
+        auto [it, inserted] = seen.emplace(name, what);
+        if (!inserted)
+          throw InputError(where, "pattern \"" + p.output.naming + "\" gives the same file name \"" + name +
+                                      "\" to " + it->second + " and to " + what +
+                                      "; separate the fields, e.g. \"{item}_{snr}_{condition}.mkv\"");
+      }
+}
+
 OutputSettings readOutput(TableReader& root) {
   OutputSettings o;
   const toml::table* table = root.optionalTable("output");
@@ -360,6 +390,11 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.session = readSession(root, p.items);
   p.output = readOutput(root);
   root.rejectUnknownKeys();
+  SourceLocation naming = root.where("output");
+  naming.key = "output.naming";
+  if (const toml::table* output = doc["output"].as_table())
+    naming = TableReader(*output, name, "output").where("naming");
+  requireDistinctFileNames(p, naming);
   return p;
 }
 

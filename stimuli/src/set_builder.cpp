@@ -11,6 +11,8 @@
 #include <thread>
 #include <vector>
 
+#include "fala/compose/talking_head.h"
+#include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/stimuli/build_journal.h"
 #include "fala/stimuli/manifest.h"
@@ -67,6 +69,22 @@ std::vector<std::vector<ManifestFile>> runUnits(const BuildContext& x, const std
   return results;
 }
 
+// Every head file of a talking-head condition is read (glTF and landmarks)
+// before any speech is made or any output written: a missing or bad head is
+// reported at once, not after the whole speech stage.
+void checkHeads(const Protocol& p) {
+  for (const Condition& c : p.conditions) {
+    if (c.kind != ConditionKind::TalkingHead || c.head == "default") continue;
+    std::error_code ec;
+    if (!fs::is_regular_file(c.headPath, ec))
+      throw InputError(
+          {p.path.string(), c.line, "conditions." + c.id + ".head"},
+          "head file \"" + c.headPath.string() +
+              "\" not found (expected a glTF head, relative to the protocol's folder, or \"default\")");
+    compose::loadHead(c.headPath.string());
+  }
+}
+
 }  // namespace
 
 SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observer) {
@@ -76,6 +94,7 @@ SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observ
   report.jobs = std::max(1, o.jobs);
   report.sharded = o.shard.n > 1;
   const Protocol p = loadProtocol(o.protocol);
+  checkHeads(p);
   if (observer.onProtocol) observer.onProtocol(p, o.shard);
   const fs::path& dir = o.outDir;
   // The protocol travels with its set: sessions take their presentation

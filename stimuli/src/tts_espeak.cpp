@@ -110,11 +110,66 @@ int initialiseOnce() {
   return rate;
 }
 
+// The names espeak-ng itself lists (espeak_ListVoices): each voice's name
+// ("Portuguese_(Brazil)") and its language codes ("pt-br"). Called under espeakMutex().
+const std::vector<std::string>& listedVoices() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const espeak_VOICE** v = espeak_ListVoices(nullptr); v && *v; ++v) {
+      if ((*v)->name && *(*v)->name) out.emplace_back((*v)->name);
+      // languages: pairs of (priority byte, NUL-terminated code), ended by a zero byte.
+      for (const char* l = (*v)->languages; l && *l;) {
+        ++l;  // the priority
+        const size_t n = std::strlen(l);
+        if (n > 0) out.emplace_back(l, n);
+        l += n + 1;
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  }();
+  return names;
+}
+
+// Checks a voice name before espeak-ng ever sees it: espeak_SetVoiceByName
+// first tries the name as a file path under its data folder, so
+// "../../../etc/passwd" would be read (and then crash espeak). Called under espeakMutex().
+void checkVoiceLocked(std::string_view voice, const SourceLocation& where) {
+  const bool pathLike = voice.find('/') != std::string_view::npos ||
+                        voice.find('\\') != std::string_view::npos ||
+                        voice.find("..") != std::string_view::npos;
+  const std::string shown = text::excerpt(voice, 80);
+  if (voice.empty() || pathLike)
+    throw InputError(where, "\"" + shown +
+                                "\" is not an espeak-ng voice name: expected a name from espeak-ng's voice "
+                                "list such as \"pt-br\" (never a path)");
+  initialiseOnce();
+  const std::vector<std::string>& names = listedVoices();
+  if (std::binary_search(names.begin(), names.end(), voice)) return;
+  const auto close = text::closeMatches(voice, names, 3, 3);
+  std::string message = "espeak-ng has no voice \"" + shown + "\"";
+  if (!close.empty()) message += " (did you mean \"" + text::join(close, "\", \"") + "\"?)";
+  message += "; expected a voice name or language code from espeak-ng's voice list, e.g. \"pt-br\"";
+  throw InputError(where, message);
+}
+
 bool isPauseMnemonic(std::string_view m) {
   return m.empty() || m.front() == '_';
 }
 
 }  // namespace
+
+std::vector<std::string> espeakVoiceNames() {
+  std::lock_guard lock(espeakMutex());
+  initialiseOnce();
+  return listedVoices();
+}
+
+void checkEspeakVoice(std::string_view voice, const SourceLocation& where) {
+  std::lock_guard lock(espeakMutex());
+  checkVoiceLocked(voice, where);
+}
 
 std::string espeakMnemonic(std::string_view ipa, const SourceLocation& where) {
   const auto& table = ipaToEspeak();
@@ -146,6 +201,7 @@ EspeakOutput synthesizeEspeak(std::string_view text, const TtsSettings& settings
   std::lock_guard lock(espeakMutex());
   EspeakOutput out;
   out.sampleRate = initialiseOnce();
+  checkVoiceLocked(settings.voice, {"", 0, "speech.tts.voice"});
   if (espeak_SetVoiceByName(settings.voice.c_str()) != EE_OK)
     throw InputError({"", 0, "speech.tts.voice"},
                      "espeak-ng has no voice \"" + settings.voice + "\" (expected e.g. \"pt-br\")");

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <exception>
-#include <fstream>
 #include <map>
 #include <sstream>
 
@@ -11,6 +10,7 @@
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/media/clip_reader.h"
+#include "fala/stimuli/set_check.h"
 #include "fala/stimuli/snr_mixer.h"
 
 namespace fala::stimuli {
@@ -18,14 +18,21 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json readManifest(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError({path.string(), 0, ""}, "no manifest.json: not a stimulus set built by fala");
+json parseManifest(const fs::path& path, const std::string& bytes) {
   try {
-    return json::parse(in);
+    return json::parse(bytes);
   } catch (const json::exception& e) {
     throw InputError({path.string(), 0, ""}, std::string("unreadable manifest: ") + e.what());
   }
+}
+
+// A row is only measured when the paths it names stay inside the set's folder
+// (checkSetFolder reports the others): nothing outside the set is ever read.
+bool pathsInside(const json& row, const fs::path& dir) {
+  for (const char* key : {"file", "clean_speech"})
+    if (!row.contains(key) || !row[key].is_string() || !staysInside(dir, row[key].get<std::string>()))
+      return false;
+  return true;
 }
 
 // Clean speech files are shared by every file of an item: read once.
@@ -126,14 +133,23 @@ std::vector<double> checkFile(const FileCheck& c, CleanCache& clean, double tole
 }  // namespace
 
 VerifyReport verifySet(const fs::path& dir, const VerifyOptions& options) {
-  const json manifest = readManifest(dir / "manifest.json");
+  const fs::path manifestPath = dir / "manifest.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(manifestPath, ec))
+    throw InputError({manifestPath.string(), 0, ""}, "no manifest.json: not a stimulus set built by fala");
+  const std::string bytes = readFile(manifestPath);
+  const json manifest = parseManifest(manifestPath, bytes);
   VerifyReport report;
+  // The folder as a whole first: the manifest's own hash, protocol.toml, one
+  // entry per stimulus of the protocol, every path inside the folder.
+  report.failures = checkSetFolder(dir, bytes).problems;
   const double peakLimit = std::pow(10.0, manifest.at("peak_limit_dbfs").get<double>() / 20);
   CleanCache clean(dir);
   // item × SNR → (first file, its decoded audio): every condition must match it.
   std::map<std::pair<std::string, double>, std::pair<std::string, std::vector<double>>> reference;
   for (const json& row : manifest.at("files")) {
     ++report.filesChecked;
+    if (!pathsInside(row, dir)) continue;
     const FileCheck check{row, dir, peakLimit, report.failures};
     std::vector<double> mix = checkFile(check, clean, options.snrTolerance_db);
     if (mix.empty()) continue;

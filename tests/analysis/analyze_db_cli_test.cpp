@@ -58,8 +58,10 @@ fs::path writeStimulusSet(const fs::path& dir) {
                          {"target_snr_db", snr},
                          {"sha256", sha256File(dir / file)}});
       }
-  test::writeText(dir / "manifest.json",
-                  json{{"protocol_sha256", sha256File(dir / "protocol.toml")}, {"files", files}}.dump(2));
+  json manifest{{"protocol_sha256", sha256File(dir / "protocol.toml")}, {"files", files}};
+  // The manifest's own hash, as `fala stimuli build` seals it (docs/stimuli.md).
+  manifest["manifest_sha256"] = sha256Hex(manifest.dump());
+  test::writeText(dir / "manifest.json", manifest.dump(2));
   return dir;
 }
 

@@ -2,7 +2,7 @@
 # oracle, independent of fala_media's ClipReader), image measures on frames
 # rendered through EGL surfaceless (no display), `fala render` and
 # `fala preview` end to end.
-fala_test(compose DEPS fala_compose fala_visemes fala_phonetics PkgConfig::FFMPEG)
+fala_test(compose DEPS fala_compose fala_visemes fala_phonetics PkgConfig::FFMPEG PkgConfig::SNDFILE)
 target_sources(compose_tests PRIVATE ffmpeg_probe.cpp)
 add_dependencies(compose_tests fala)
 

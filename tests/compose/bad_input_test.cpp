@@ -3,7 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "compose_test_util.h"
+#include "support/float_wav.h"
 
 namespace fala::test {
 namespace {
@@ -93,6 +97,45 @@ TEST(BadInput, ASmallOverrunOfTheTranscriptionIsAccepted) {
   const Outcome o = render(dir, goodWav(dir, 1.595));
   EXPECT_EQ(o.run.exitCode, 0) << o.run.err;
   EXPECT_TRUE(fs::exists(o.out));
+}
+
+// Issue 17, item 3: NaN and Inf samples were copied into the clip (exit 0).
+TEST(BadInput, NonFiniteSamplesAreRefusedNamingTheFileAndTime) {
+  const fs::path dir = scratchDir("bad-nonfinite");
+  const float values[] = {std::nanf(""), std::numeric_limits<float>::infinity(),
+                          -std::numeric_limits<float>::infinity()};
+  for (float value : values) {
+    std::vector<float> samples(static_cast<size_t>(1.6 * 22050), 0.1f);
+    samples[22050] = value;  // 1 s
+    const fs::path wav = dir / "float-speech.wav";
+    writeFloatWav(wav, samples, 22050);
+    const Outcome o = render(dir, wav);
+    expectRefused(o, "float-speech.wav", "non-finite sample");
+    EXPECT_THAT(o.run.err, HasSubstr("at 1.000000 s"));
+    fs::remove(wav);
+  }
+}
+
+// Issue 17, item 7: a --landmarks file with the default head was silently ignored.
+TEST(BadInput, LandmarksFileWithTheDefaultHeadIsRefused) {
+  const fs::path dir = scratchDir("bad-default-landmarks");
+  writeText(dir / "marks.json", "{ not json");
+  const Outcome o = render(dir, goodWav(dir), {"--landmarks", (dir / "marks.json").string()});
+  expectRefused(o, "marks.json", "the default head has its own landmarks");
+  EXPECT_THAT(o.run.err, HasSubstr("--landmarks"));
+}
+
+// Issue 17, item 7: a missing head was reported only after the other work.
+// The head is read first: with a missing head and a bad audio file, the
+// message is about the head.
+TEST(BadInput, MissingHeadIsReportedBeforeAnyOtherWork) {
+  const fs::path dir = scratchDir("bad-missing-head");
+  std::vector<float> samples(static_cast<size_t>(1.6 * 22050), 0.1f);
+  samples[100] = std::nanf("");
+  writeFloatWav(dir / "float-speech.wav", samples, 22050);
+  const Outcome o = render(dir, dir / "float-speech.wav", {"--head", (dir / "absent-head.glb").string()});
+  expectRefused(o, "absent-head.glb", "");
+  EXPECT_THAT(o.run.err, ::testing::Not(HasSubstr("non-finite"))) << "the audio was read before the head";
 }
 
 }  // namespace

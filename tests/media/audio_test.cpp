@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
 #include "fala/core/error.h"
 
+#include "support/float_wav.h"
 #include "support/test_support.h"
 
 namespace fala::media {
@@ -216,6 +218,43 @@ TEST(AudioOddInputs, ClearErrorsNamingTheFile) {
   expectInputError(test::fixture("audio/vorbis_lossy.ogg"), "unsupported sample encoding");
   expectInputError(test::fixture("audio/does_not_exist.wav"), "not found");
   expectInputError(test::fixture("audio"), "folder");
+}
+
+// Issue 17, item 3: NaN and Inf samples were copied into clips. A float file
+// holding one is an input error naming the file and the first one's time.
+TEST(ReadAudio, NonFiniteSamplesAreAnInputErrorNamingFileAndTime) {
+  const fs::path dir = test::scratchDir("audio-nonfinite");
+  struct Case {
+    const char* name;
+    float value;
+    const char* says;
+  };
+  const Case cases[] = {{"nan.wav", std::nanf(""), "NaN"},
+                        {"inf.wav", std::numeric_limits<float>::infinity(), "+Inf"},
+                        {"minus_inf.wav", -std::numeric_limits<float>::infinity(), "-Inf"}};
+  const int rate = 8000;
+  for (const Case& c : cases) {
+    // Stereo; the first bad sample is frame 12000 (1.5 s), channel 1; a second one comes later.
+    std::vector<float> samples(2 * 16000, 0.25f);
+    samples[2 * 12000 + 1] = c.value;
+    samples[2 * 15000] = c.value;
+    const fs::path path = dir / c.name;
+    test::writeFloatWav(path, samples, rate, 2);
+    try {
+      readAudio(path);
+      ADD_FAILURE() << c.name << ": read without error";
+    } catch (const InputError& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(e.where().file, path.string()) << m;
+      EXPECT_NE(m.find(std::string("non-finite sample: ") + c.says + " at 1.500000 s"), std::string::npos)
+          << m;
+      EXPECT_NE(m.find("sample frame 12000, channel 1"), std::string::npos) << m;
+    }
+  }
+  // The same files with finite samples read (the check is not a false alarm).
+  std::vector<float> fine(2 * 16000, 0.25f);
+  test::writeFloatWav(dir / "finite.wav", fine, rate, 2);
+  EXPECT_EQ(readAudio(dir / "finite.wav").frames(), 16000);
 }
 
 }  // namespace

@@ -5,14 +5,18 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <random>
 #include <string>
+#include <thread>
 
 #include "fala/core/error.h"
+#include "fala/core/files.h"
 #include "fala/media/clip_reader.h"
+#include "fala/media/encoded_video.h"
 
 #include "media_test_util.h"
 #include "support/test_support.h"
@@ -260,6 +264,38 @@ TEST(Clip, FramesCoverTheAudioRoundedUp) {
   const AudioBuffer audio = noiseAudio(2.01, 16000, 1, SampleEncoding::Pcm16);
   writeClip(path, {kW, kH, {30, 1}}, audio);
   EXPECT_EQ(ClipReader(path).info().frameCount, 61);
+}
+
+// Issue 17, item 2: two clips of the same frames and samples differed in about
+// 60 bytes (the muxer's date and random segment and track UIDs), so a rebuilt
+// stimulus set never matched its manifest. Written more than a second apart
+// (a date would differ), both ways of giving the video, both containers.
+TEST(Clip, SameFramesAndSamplesGiveTheSameBytes) {
+  const fs::path dir = test::scratchDir("clip-reproducible");
+  const AudioBuffer audio = noiseAudio(0.5, 16000, 2, SampleEncoding::Pcm24);
+  const VideoFormat format{kW, kH, {30, 1}};
+  auto encoded = [&](const fs::path& path) {
+    VideoEncoder encoder(format);
+    for (int64_t k = 0; k < framesCovering(audio, format.fps); ++k) encoder.writeFrame(syntheticFrame(k));
+    ClipWriter(path, encoder.finish(), audio).finish();
+  };
+  for (const std::string ext : {".mkv", ".mov"}) {
+    writeClip(dir / ("a" + ext), format, audio);
+    encoded(dir / ("encoded-a" + ext));
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    writeClip(dir / ("b" + ext), format, audio);
+    encoded(dir / ("encoded-b" + ext));
+    const std::string a = readFile(dir / ("a" + ext)), b = readFile(dir / ("b" + ext));
+    ASSERT_FALSE(a.empty());
+    EXPECT_TRUE(a == b) << ext << ": two writes of the same clip differ";
+    EXPECT_TRUE(readFile(dir / ("encoded-a" + ext)) == readFile(dir / ("encoded-b" + ext)))
+        << ext << ": two writes of the same encoded video differ";
+  }
+  // The content still decides the bytes: one other sample gives another file.
+  AudioBuffer other = audio;
+  other.pcm[100] ^= 1 << 8;
+  writeClip(dir / "other.mkv", format, other);
+  EXPECT_FALSE(readFile(dir / "a.mkv") == readFile(dir / "other.mkv"));
 }
 
 TEST(Clip, FrameRateFromDouble) {

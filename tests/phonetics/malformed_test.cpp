@@ -113,5 +113,41 @@ TEST(PhoneticsMalformed, LabAndPhoneDurations) {
   for (const auto& c : cases) expectError(c);
 }
 
+// Issue 17, item 7: a TextGrid label of 5 million characters took 7–15 s (the
+// "did you mean" compared it with every phone) and the message quoted all of
+// it (5 MB of stderr). The message quotes an excerpt of at most 80 code points.
+TEST(PhoneticsMalformed, HugeLabelGivesAShortMessage) {
+  for (const std::string unit : {std::string("q"), std::string("ɐ"), std::string("p\"\"")}) {
+    std::string label;
+    label.reserve(5'000'000 * unit.size());
+    for (int i = 0; i < 5'000'000; ++i) label += unit;
+    const std::string name = "huge_label.TextGrid";
+    try {
+      parseTranscription(shortTg("0\n1\n\"" + label + "\"\n", 1), name);
+      ADD_FAILURE() << "a 5-million-character label was accepted";
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.where().line, 13) << what.substr(0, 300);
+      EXPECT_LT(what.size(), 600u) << what.substr(0, 600);
+      EXPECT_NE(what.find("…"), std::string::npos) << what.substr(0, 600);
+      EXPECT_NE(what.find(name + ":13"), std::string::npos) << what.substr(0, 600);
+    }
+  }
+}
+
+TEST(PhoneticsMalformed, HugeTierNameGivesAShortMessage) {
+  const std::string tier(5'000'000, 't');
+  const std::string bytes =
+      "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n0\n1\n<exists>\n1\n"
+      "\"IntervalTier\"\n\"" +
+      tier + "\"\n0\n1\n1\n0\n1\n\"qqq\"\n";
+  try {
+    parseTranscription(bytes, "huge_tier.TextGrid");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 1000u) << std::string(e.what()).substr(0, 1000);
+  }
+}
+
 }  // namespace
 }  // namespace fala::phonetics

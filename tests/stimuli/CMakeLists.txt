@@ -1,1 +1,1 @@
-fala_test(stimuli DEPS fala_stimuli)
+fala_test(stimuli DEPS fala_stimuli PkgConfig::SNDFILE)

@@ -4,10 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
+#include "fala/stimuli/tts.h"
 
 #include "support/test_support.h"
 
@@ -281,6 +283,83 @@ TEST(ProtocolErrors, NamingWithoutCondition) {
 TEST(ProtocolErrors, NamingWithWrongExtension) {
   EXPECT_ERROR_AT(loadError(withLine(51, "naming = \"{item}_{snr}_{condition}.mp4\"")), 51, "output.naming",
                   "must end with \".mkv\"");
+}
+
+// Issue 17, item 1: espeak-ng reads a voice name it does not know as a file
+// path (it printed "Bad voice attribute: root:x:0:0:…" and then crashed). The
+// name is refused when the protocol is loaded, before espeak-ng sees it.
+TEST(ProtocolErrors, VoiceThatIsAPathIsRefused) {
+  for (const std::string voice : {"../../../../etc/passwd", "../../../../../../etc/passwd", "/etc/passwd",
+                                  "pt/../../x", "..", "lang\\pt"}) {
+    const Failure f = loadError(withLine(25, "voice = '" + voice + "'"));
+    EXPECT_EQ(f.line, 25) << f.message;
+    EXPECT_EQ(f.key, "speech.tts.voice") << f.message;
+    EXPECT_NE(f.message.find("not an espeak-ng voice name"), std::string::npos) << f.message;
+  }
+}
+
+TEST(ProtocolErrors, UnknownVoiceWithSuggestion) {
+  EXPECT_ERROR_AT(loadError(withLine(25, "voice = \"pt-bt\"")), 25, "speech.tts.voice",
+                  "did you mean \"pt-br\"");
+  EXPECT_ERROR_AT(loadError(withLine(25, "voice = \"xx-nowhere\"")), 25, "speech.tts.voice",
+                  "espeak-ng has no voice \"xx-nowhere\"");
+}
+
+TEST(Protocol, TtsWithoutVoiceKeyTakesTheListedDefault) {
+  // Without [speech.tts] the voice is "pt-br" (checked too, and espeak-ng lists it).
+  std::string text = withLine(24, "");
+  text.erase(text.find("voice = \"pt-br\"\n"), 16);
+  const auto path = test::scratchDir("protocol") / "no-tts-table.toml";
+  test::writeText(path, text);
+  EXPECT_EQ(loadProtocol(path).speech.tts.voice, "pt-br");
+}
+
+TEST(Protocol, AcceptedVoicesAreEspeaksOwnList) {
+  const std::vector<std::string> names = espeakVoiceNames();
+  EXPECT_GT(names.size(), 20u) << "espeak-ng lists dozens of voices";
+  for (const std::string wanted : {"pt-br", "pt"})
+    EXPECT_TRUE(std::binary_search(names.begin(), names.end(), wanted)) << wanted;
+  for (const std::string& n : names) {
+    EXPECT_EQ(n.find(".."), std::string::npos) << n;
+    EXPECT_NO_THROW(checkEspeakVoice(n, {})) << n;  // every listed name is accepted
+  }
+  // Accepted names really are voices: espeak-ng synthesises with a listed
+  // name other than the default.
+  TtsSettings settings;
+  settings.voice = "pt";
+  EXPECT_FALSE(synthesizeEspeak("[[p'ap&]]", settings).samples.empty());
+}
+
+// Issue 17, item 7: a 300-character item id gave exit 3 "File name too long".
+TEST(ProtocolErrors, ItemIdLongerThanTheMaximum) {
+  const Failure f = loadError(withLine(17, "id = \"" + std::string(300, 'a') + "\""));
+  EXPECT_EQ(f.line, 17) << f.message;
+  EXPECT_EQ(f.key, "items[1].id") << f.message;
+  EXPECT_NE(f.message.find("has 300 characters; expected at most 64"), std::string::npos) << f.message;
+  EXPECT_LT(f.message.size(), 400u) << "the id is quoted as an excerpt";
+  // 64 characters is still an id.
+  const auto path = test::scratchDir("protocol") / "id64.toml";
+  test::writeText(path, withLine(17, "id = \"" + std::string(64, 'a') + "\""));
+  EXPECT_EQ(loadProtocol(path).items[1].id.size(), 64u);
+}
+
+// Issue 17, item 7: "{item}{snr}{condition}.mkv" made two stimuli share a file
+// ("papa" at 11 dB and "papa1" at 1 dB are both papa11audio.mkv).
+TEST(ProtocolErrors, NamingPatternThatMakesTwoFilesShareAName) {
+  std::string text = withLine(17, "id = \"papa1\"");
+  text.replace(text.find("snrs_db = [0, -12]"), 18, "snrs_db = [1, 11]");
+  text.replace(text.find("naming = \"{item}_{snr}_{condition}.mkv\""), 38,
+               "naming = \"{item}{snr}{condition}.mkv\"");
+  const Failure f = loadError(text);
+  EXPECT_EQ(f.line, 51) << f.message;
+  EXPECT_EQ(f.key, "output.naming") << f.message;
+  EXPECT_NE(f.message.find("the same file name \"papa11audio.mkv\""), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("item papa, SNR 11 dB, condition audio"), std::string::npos) << f.message;
+  EXPECT_NE(f.message.find("item papa1, SNR 1 dB, condition audio"), std::string::npos) << f.message;
+  // The same pattern without a collision (SNRs 0 and −12) loads.
+  const auto path = test::scratchDir("protocol") / "tight-naming.toml";
+  test::writeText(path, withLine(51, "naming = \"{item}{snr}{condition}.mkv\""));
+  EXPECT_NO_THROW(loadProtocol(path));
 }
 
 TEST(ProtocolErrors, MissingFile) {

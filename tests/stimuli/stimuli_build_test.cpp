@@ -10,19 +10,27 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "fala/core/files.h"
 #include "fala/media/audio.h"
 #include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"
 #include "fala/phonetics/transcription_io.h"
+#include "fala/stimuli/manifest.h"
+#include "fala/stimuli/protocol.h"
+#include "fala/stimuli/tts.h"
 
+#include "support/float_wav.h"
 #include "support/test_support.h"
 
 namespace fs = std::filesystem;
 using fala::test::runFala;
+using nlohmann::json;
 
 namespace {
 
@@ -176,13 +184,12 @@ TEST(StimuliVerify, ListsATamperedAndADeletedFile) {
     f.write(&c, 1);
   }
   fs::remove(out / "fifi_0_audio.mkv");
-  {  // the set's first file (papa_0_audio) now claims 0.1 dB more SNR than it has
-    std::ifstream in(out / "manifest.json");
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    const size_t at = text.find("\"target_snr_db\": 0.0,");
-    ASSERT_NE(at, std::string::npos);
-    text.replace(at, 21, "\"target_snr_db\": 0.1,");
-    fala::test::writeText(out / "manifest.json", text);
+  {  // the set's first file (papa_0_audio) now claims a 2 % larger speech gain than it has,
+     // resealed so that the manifest's own hash passes and the measurement itself is tested
+    json m = json::parse(fala::readFile(out / "manifest.json"));
+    ASSERT_EQ(m["files"][0]["file"], "papa_0_audio.mkv");
+    m["files"][0]["global_gain"] = m["files"][0]["global_gain"].get<double>() * 1.02;
+    fala::test::writeText(out / "manifest.json", fala::stimuli::sealManifest(m.dump()));
   }
   const auto r = runFala({"stimuli", "verify", out.string()});
   EXPECT_EQ(r.exitCode, 1);
@@ -359,4 +366,233 @@ TEST(StimuliBuild, ABuiltSetRunsSessionsAndAnalysisAsIs) {
   const auto an = runFala({"analyze", db.string(), "-o", (out / "report").string(), "--bootstrap", "50"});
   ASSERT_EQ(an.exitCode, 0) << an.err;
   EXPECT_TRUE(fs::exists(out / "report" / "results.json"));
+}
+
+namespace {
+
+// Every regular file under `dir` (relative path → bytes).
+std::map<std::string, std::string> folderBytes(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = fala::readFile(e.path());
+  return out;
+}
+
+}  // namespace
+
+// Issue 17, item 2: two builds of one protocol differed in about 60 bytes per
+// clip (Matroska date and random UIDs), so an existing study database refused
+// the rebuilt set ("manifest … use another --db").
+TEST(StimuliBuild, RebuildIsByteIdenticalAndTheStudyDatabaseAcceptsIt) {
+  const fs::path first = buildSmall("stimuli-rebuild-1");
+  const fs::path second = buildSmall("stimuli-rebuild-2");
+  const auto a = folderBytes(first), b = folderBytes(second);
+  ASSERT_GE(a.size(), 8u + 4u + 4u + 3u) << "clips, masters, speech, manifest and protocol";
+  std::vector<std::string> names, differing;
+  for (const auto& [name, bytes] : a) {
+    names.push_back(name);
+    auto it = b.find(name);
+    if (it == b.end() || it->second != bytes) differing.push_back(name);
+  }
+  EXPECT_EQ(a.size(), b.size());
+  EXPECT_TRUE(differing.empty()) << "differ between two builds: " << differing.size() << " files, first "
+                                 << (differing.empty() ? "" : differing.front());
+  EXPECT_TRUE(a.count("papa_m12_th.mkv") && a.count("manifest.json") && a.count("masters/papa_m12.wav"));
+
+  // A study runs on the first set; its folder is lost but for the database and
+  // rebuilt in place: the database takes the rebuilt set and the study goes on.
+  const auto sim = runFala({"session", "simulate", first.string(), "--subjects", "1", "--seed", "3"});
+  ASSERT_EQ(sim.exitCode, 0) << sim.err;
+  const fs::path keep = first.parent_path() / "kept";
+  fs::create_directories(keep);
+  for (const std::string f : {"study.db", "study.db-wal", "study.db-shm"})
+    if (fs::exists(first / f)) fs::rename(first / f, keep / f);
+  fs::remove_all(first);
+  const auto rebuilt = runFala({"stimuli", "build", (first.parent_path() / "small.toml").string(), "-o",
+                                first.string(), "--jobs", "2"});
+  ASSERT_EQ(rebuilt.exitCode, 0) << rebuilt.err;
+  EXPECT_EQ(fala::readFile(first / "manifest.json"), a.at("manifest.json"));
+  for (const auto& e : fs::directory_iterator(keep)) fs::rename(e.path(), first / e.path().filename());
+  const auto more = runFala({"session", "simulate", first.string(), "--subjects", "2", "--seed", "3"});
+  EXPECT_EQ(more.exitCode, 0) << more.err;
+  EXPECT_EQ(more.err.find("use another --db"), std::string::npos) << more.err;
+}
+
+namespace {
+
+// One built set, copied for each way of damaging its folder.
+const fs::path& builtSet() {
+  static const fs::path set = buildSmall("stimuli-folder-master");
+  return set;
+}
+
+fs::path copyOfSet(const std::string& label) {
+  const fs::path dir = fala::test::scratchDir(label) / "set";
+  fs::copy(builtSet(), dir, fs::copy_options::recursive);
+  return dir;
+}
+
+json manifestOf(const fs::path& set) {
+  return json::parse(fala::readFile(set / "manifest.json"));
+}
+
+void writeSealed(const fs::path& set, const json& m) {
+  fala::test::writeText(set / "manifest.json", fala::stimuli::sealManifest(m.dump()));
+}
+
+// verify fails (exit 1) saying `says`; a session on a fresh database refuses
+// the set (exit 2) saying it too, and writes no database.
+void expectFolderRefused(const fs::path& set, const std::string& says) {
+  const auto v = runFala({"stimuli", "verify", set.string()});
+  EXPECT_EQ(v.exitCode, 1) << v.out << v.err;
+  EXPECT_NE(v.out.find("FAIL " + says), std::string::npos) << v.out;
+  const fs::path db = set.parent_path() / "fresh.db";
+  const auto s = runFala({"session", "simulate", set.string(), "--subjects", "1", "--db", db.string()});
+  EXPECT_EQ(s.exitCode, 2) << s.err;
+  EXPECT_NE(s.err.find(says), std::string::npos) << s.err;
+  EXPECT_NE(s.err.find("the session cannot start"), std::string::npos) << s.err;
+}
+
+}  // namespace
+
+// Issue 17, item 5: the set's folder is checked as a whole, by verify and by sessions.
+TEST(StimuliSetFolder, AnUntouchedCopyPasses) {
+  const fs::path set = copyOfSet("folder-ok");
+  const auto v = runFala({"stimuli", "verify", set.string()});
+  EXPECT_EQ(v.exitCode, 0) << v.out;
+  EXPECT_TRUE(manifestOf(set).contains("manifest_sha256"));
+  const auto s = runFala({"session", "simulate", set.string(), "--subjects", "1"});
+  EXPECT_EQ(s.exitCode, 0) << s.err;
+}
+
+TEST(StimuliSetFolder, EditedProtocolFails) {
+  const fs::path set = copyOfSet("folder-protocol-edited");
+  fala::test::writeText(set / "protocol.toml", fala::readFile(set / "protocol.toml") + "# edited\n");
+  expectFolderRefused(set, "protocol.toml: edited since the build");
+}
+
+TEST(StimuliSetFolder, DeletedProtocolFails) {
+  const fs::path set = copyOfSet("folder-protocol-deleted");
+  fs::remove(set / "protocol.toml");
+  expectFolderRefused(set, "protocol.toml: missing");
+}
+
+TEST(StimuliSetFolder, AFileListedTwiceFails) {
+  const fs::path set = copyOfSet("folder-twice");
+  json m = manifestOf(set);
+  m["files"][1] = m["files"][0];  // resealed: the manifest's own hash passes, the duplicate does not
+  writeSealed(set, m);
+  expectFolderRefused(set, "manifest.json: files[1]: \"papa_0_audio.mkv\" is listed twice (also files[0])");
+}
+
+TEST(StimuliSetFolder, EditedSnrFailsEvenWithAFreshDatabase) {
+  const fs::path set = copyOfSet("folder-snr");
+  {  // edited by hand: the manifest's own hash no longer matches
+    std::string text = fala::readFile(set / "manifest.json");
+    const size_t at = text.find("\"target_snr_db\": -12.0");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 22, "\"target_snr_db\": -10.0");
+    fala::test::writeText(set / "manifest.json", text);
+  }
+  expectFolderRefused(set, "manifest.json: edited since the build");
+  // Edited and resealed: the SNR is still not one the protocol asks for.
+  json m = json::parse(fala::readFile(builtSet() / "manifest.json"));
+  m["files"][2]["target_snr_db"] = -10.0;
+  writeSealed(set, m);
+  expectFolderRefused(set,
+                      "manifest.json: files[2]: target_snr_db m10 dB is not one of protocol.toml's snrs_db");
+}
+
+TEST(StimuliSetFolder, PathsLeavingTheFolderFailAndAreNeverRead) {
+  const fs::path set = copyOfSet("folder-paths");
+  json m = manifestOf(set);
+  m["files"][0]["file"] = "../../../../etc/passwd";
+  m["files"][0]["sha256"] = fala::sha256File("/etc/passwd");  // as a forger would
+  writeSealed(set, m);
+  expectFolderRefused(
+      set, "manifest.json: files[0].file: \"../../../../etc/passwd\" leads outside the set's folder");
+  const auto v = runFala({"stimuli", "verify", set.string()});
+  EXPECT_EQ(v.out.find("FAIL ../../../../etc/passwd"), std::string::npos) << "the file outside was read:\n"
+                                                                          << v.out;
+  // An absolute path, a clean-speech path, and a symbolic link inside that leads out.
+  for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+           {"file", "/etc/passwd"}, {"clean_speech", "speech/../../x.wav"}, {"file", "link.mkv"}}) {
+    json n = json::parse(fala::readFile(builtSet() / "manifest.json"));
+    n["files"][3][key] = value;
+    fs::remove(set / "link.mkv");
+    fs::create_symlink("/etc/passwd", set / "link.mkv");
+    writeSealed(set, n);
+    expectFolderRefused(set, "manifest.json: files[3]." + key + ": \"" + value + "\" leads outside");
+  }
+}
+
+// Issue 17, item 3: in a recording, Inf failed naming no file and NaN was
+// reported as "the logatome is silent". Float WAV recordings are written here
+// with libsndfile from the TTS speech, with one non-finite sample each.
+TEST(StimuliBuild, NonFiniteSamplesInARecordingNameTheFileAndTime) {
+  const fs::path dir = fala::test::scratchDir("stimuli-nonfinite");
+  fala::test::writeText(dir / "tts.toml", smallProtocol(2));
+  const fala::stimuli::Protocol p = fala::stimuli::loadProtocol(dir / "tts.toml");
+  std::string protocol = smallProtocol(2);
+  protocol.replace(protocol.find("source = \"tts\""), 14,
+                   "source = \"recordings\"\n\n[speech.recordings]\nfolder = \"rec\"");
+  fala::test::writeText(dir / "rec.toml", protocol);
+  for (const float bad : {std::nanf(""), std::numeric_limits<float>::infinity()}) {
+    for (const fala::stimuli::Item& item : p.items) {
+      const auto phrase = fala::stimuli::speakPhrase(p.carrier, item, p.speech.tts);
+      fala::stimuli::writeSpokenPhrase(phrase, dir / "rec", item.id);
+      std::vector<float> samples;
+      for (double x : phrase.audio.toDouble()) samples.push_back(static_cast<float>(x));
+      if (item.id == "fifi") samples.at(11025) = bad;  // 0.5 s at 22050 Hz
+      fs::remove(dir / "rec" / (item.id + ".wav"));
+      fala::test::writeFloatWav(dir / "rec" / (item.id + ".wav"), samples, phrase.audio.sampleRate);
+    }
+    const fs::path out = dir / "out";
+    const auto r = runFala({"stimuli", "build", (dir / "rec.toml").string(), "-o", out.string()});
+    EXPECT_EQ(r.exitCode, 2) << r.err;
+    EXPECT_NE(r.err.find("fifi.wav"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(std::string("non-finite sample: ") + (std::isnan(bad) ? "NaN" : "+Inf") +
+                         " at 0.500000 s"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("silent"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out / "manifest.json"));
+  }
+}
+
+// Issue 17, items 1 and 7: protocols refused when loaded, through the binary
+// (exit 2, the README's input-error code), before any speech is made.
+TEST(StimuliBuild, BadProtocolsAreRefusedBeforeAnyWork) {
+  const fs::path dir = fala::test::scratchDir("stimuli-refused");
+  const std::string base = smallProtocol(2);
+  struct Case {
+    std::string label, from, to, says;
+  };
+  const std::vector<Case> cases = {
+      {"voice-path", "source = \"tts\"",
+       "source = \"tts\"\n\n[speech.tts]\nvoice = \"../../../../../../etc/passwd\"",
+       "is not an espeak-ng voice name"},
+      {"voice-unknown", "source = \"tts\"", "source = \"tts\"\n\n[speech.tts]\nvoice = \"pt-bx\"",
+       "did you mean \"pt-br\""},
+      {"long-id", "id = \"fifi\"", "id = \"" + std::string(300, 'f') + "\"", "expected at most 64"},
+      {"colliding-names", "practice_items = [\"papa\"]",
+       "practice_items = [\"papa\"]\n\n[output]\nnaming = \"{item}{condition}{snr}.mkv\"",
+       "gives the same file name \"papaaudio11.mkv\""},
+      {"missing-head", "model = \"cdv\"", "model = \"cdv\"\nhead = \"heads/absent.glb\"", "absent.glb"},
+  };
+  for (const Case& c : cases) {
+    std::string text = base;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    if (c.label == "colliding-names") {  // "audio" at 11 dB and "audio1" at 1 dB: both papaaudio11.mkv
+      text.replace(text.find("id = \"th\""), 9, "id = \"audio1\"");
+      text.replace(text.find("snrs_db = [0, -12]"), 18, "snrs_db = [1, 11]");
+    }
+    fala::test::writeText(dir / (c.label + ".toml"), text);
+    const fs::path out = dir / (c.label + "-out");
+    const auto r = runFala({"stimuli", "build", (dir / (c.label + ".toml")).string(), "-o", out.string()});
+    EXPECT_EQ(r.exitCode, 2) << c.label << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.label << ": " << r.err;
+    EXPECT_EQ(r.err.find("Bad voice attribute"), std::string::npos) << c.label << ": espeak-ng read it";
+    EXPECT_FALSE(fs::exists(out / "speech")) << c.label << ": speech was made";
+  }
 }

@@ -14,6 +14,12 @@ constexpr const char* kDefaultHeadName = "default head";
 
 Head loadHead(const std::string& pathOrDefault, const std::optional<fs::path>& landmarks) {
   if (pathOrDefault.empty() || pathOrDefault == "default") {
+    // The default head carries its own landmarks; a landmarks file for it is
+    // a mistake (it would otherwise be silently ignored).
+    if (landmarks)
+      throw InputError({landmarks->string(), 0, "--landmarks"},
+                       "a landmarks file applies to a glTF head given with --head; the default head has "
+                       "its own landmarks (docs/default-head.md)");
     face::DefaultHead h = face::makeDefaultHead();
     return Head{std::move(h.mesh), h.landmarks, kDefaultHeadName};
   }

@@ -128,6 +128,23 @@ std::vector<T> readAll(const fs::path& path, const SF_INFO& info, ReadFn readChu
   return out;
 }
 
+/// Refuses a float file holding NaN or ±Inf: such a sample would be copied
+/// into a clip or a mix as it is (a silent or exploding stimulus). The message
+/// names the file and the time of the first one.
+void checkFinite(const fs::path& path, const std::vector<double>& samples, int channels, int sampleRate) {
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double x = samples[i];
+    if (std::isfinite(x)) continue;
+    const size_t frame = i / static_cast<size_t>(channels), channel = i % static_cast<size_t>(channels);
+    char at[160];
+    std::snprintf(at, sizeof at, "%.6f s (sample frame %zu, channel %zu)",
+                  static_cast<double>(frame) / sampleRate, frame, channel);
+    const char* what = std::isnan(x) ? "NaN" : (x > 0 ? "+Inf" : "-Inf");
+    throw InputError({path.string()}, std::string("non-finite sample: ") + what + " at " + at +
+                                          "; audio must hold finite samples (repair or re-export the file)");
+  }
+}
+
 }  // namespace
 
 int64_t AudioBuffer::frames() const {
@@ -180,6 +197,7 @@ AudioBuffer readAudio(const fs::path& path) {
   } else {
     audio.pcm = readAll<int32_t>(path, info, [f](int* p, sf_count_t n) { return sf_readf_int(f, p, n); });
   }
+  if (audio.isFloat()) checkFinite(path, audio.fp, audio.channels, audio.sampleRate);
   return audio;
 }
 

@@ -87,6 +87,11 @@ struct ClipWriter::Impl {
   void openMuxer(const fs::path& target) {
     ff::check(avformat_alloc_output_context2(&mux, nullptr, muxerFor(target), out.tempPath().c_str()),
               "cannot create a clip container for " + target.string());
+    // Byte-identical rebuilds (docs/clips.md, "Reproducible files"): without
+    // this flag the Matroska muxer writes the date, a random segment UID and
+    // random track UIDs into every file; with it, no date and UIDs from a
+    // fixed seed, so the same frames and samples always give the same bytes.
+    mux->flags |= AVFMT_FLAG_BITEXACT;
   }
 
   /// The video stream, with the codec parameters of `encoder` (a context) or `parameters`.
@@ -136,6 +141,7 @@ struct ClipWriter::Impl {
     av_channel_layout_default(&c->ch_layout, audio.channels);
     c->time_base = AVRational{1, audio.sampleRate};
     if (mux->oformat->flags & AVFMT_GLOBALHEADER) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    c->flags |= AV_CODEC_FLAG_BITEXACT;  // no encoder version string in the stream's tags
     ff::check(avcodec_open2(c, codec, nullptr), "cannot open the PCM encoder");
     astream = avformat_new_stream(mux, nullptr);
     if (!astream) throw SystemError("FFmpeg: cannot add an audio stream");

@@ -43,6 +43,7 @@ Ffv1Encoder::Ffv1Encoder(const VideoFormat& format, bool globalHeader) : format_
   c->thread_count = format.threads;
   c->thread_type = FF_THREAD_SLICE;
   if (globalHeader) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+  c->flags |= AV_CODEC_FLAG_BITEXACT;  // reproducible files: no encoder version string in the tags
   ff::check(avcodec_open2(c, codec, nullptr), "cannot open the FFV1 encoder");
   frame_ = ff::allocFrame();
   frame_->format = c->pix_fmt;

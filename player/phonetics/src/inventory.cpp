@@ -176,7 +176,7 @@ std::vector<std::string> Inventory::spellings() const {
 namespace {
 [[noreturn]] void throwUnknown(const Inventory& inv, std::string_view symbol, const SourceLocation& where) {
   const std::string core = Inventory::strip(symbol).core;
-  std::string message = "unknown phone \"" + std::string(symbol) + "\"";
+  std::string message = "unknown phone \"" + text::excerpt(symbol) + "\"";
   const auto close = text::closeMatches(core.empty() ? std::string(symbol) : core, inv.spellings(), 3, 2);
   if (!close.empty()) {
     message += "; did you mean ";

@@ -140,7 +140,7 @@ class Parser {
     if (xmin > xmax) fail(last_, "TextGrid xmin is greater than its xmax");
     const Token& flag = take("the tiers flag <exists>");
     if (flag.kind != Token::Flag)
-      fail(flag, "expected <exists> or <absent> after xmax, found \"" + flag.text + "\"");
+      fail(flag, "expected <exists> or <absent> after xmax, found \"" + text::excerpt(flag.text) + "\"");
     if (flag.text == "<absent>") fail(flag, "the TextGrid has no tiers: expected a phone tier");
     const size_t n = count("number of tiers");
     std::vector<Tier> tiers;
@@ -167,7 +167,7 @@ class Parser {
   std::string string(const std::string& what) {
     const Token& t = take(what);
     if (t.kind != Token::String)
-      fail(t, "expected a quoted string for " + what + ", found \"" + t.text + "\"");
+      fail(t, "expected a quoted string for " + what + ", found \"" + text::excerpt(t.text) + "\"");
     return t.text;
   }
   double number(const std::string& what) {
@@ -182,7 +182,7 @@ class Parser {
                              lower.find("inf") != std::string::npos ||
                              lower.find("undefined") != std::string::npos;
       fail(t, std::string(nonFinite ? "expected a finite number" : "expected a number") + " for " + what +
-                  ", found \"" + t.text + "\"");
+                  ", found \"" + text::excerpt(t.text) + "\"");
     }
     return t.number;
   }
@@ -217,7 +217,7 @@ class Parser {
     const size_t n = count(std::string("number of ") + (points ? "points" : "intervals") + " in " + where);
     for (size_t k = 0; k < n; ++k) {
       const std::string what = (points ? "point " : "interval ") + std::to_string(k + 1) + " of " +
-                               std::to_string(n) + " in tier \"" + tier.name + "\"";
+                               std::to_string(n) + " in tier \"" + text::excerpt(tier.name) + "\"";
       RawInterval iv;
       iv.start_s = number(points ? "the time of " + what : "xmin of " + what);
       iv.line = last_.line;
@@ -242,7 +242,7 @@ std::string lower(std::string_view s) {
 
 std::string tierList(const std::vector<Tier>& tiers) {
   std::vector<std::string> names;
-  for (const auto& t : tiers) names.push_back("\"" + t.name + "\" (" + t.cls + ")");
+  for (const auto& t : tiers) names.push_back("\"" + text::excerpt(t.name) + "\" (" + t.cls + ")");
   return text::join(names, ", ");
 }
 
@@ -290,7 +290,7 @@ const Tier* chooseWordTier(const std::vector<Tier>& tiers, const ReadOptions& op
     for (const auto& t : tiers)
       if (t.name == options.wordTier) {
         if (t.cls != "IntervalTier")
-          throw InputError({name, t.line}, "tier \"" + t.name +
+          throw InputError({name, t.line}, "tier \"" + text::excerpt(t.name) +
                                                "\" is a point tier: the words tier must be an "
                                                "interval tier");
         return &t;

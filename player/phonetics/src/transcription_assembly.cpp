@@ -25,11 +25,11 @@ std::string seconds(double t) {
 void validateInterval(const RawInterval& iv, const RawInterval* previous, const std::string& name) {
   const SourceLocation where{name, iv.line};
   if (iv.start_s > iv.end_s)
-    throw InputError(where, "interval \"" + iv.label + "\" starts at " + seconds(iv.start_s) +
+    throw InputError(where, "interval \"" + text::excerpt(iv.label) + "\" starts at " + seconds(iv.start_s) +
                                 " s after it ends (" + seconds(iv.end_s) + " s): expected start < end");
   if (iv.start_s == iv.end_s)
-    throw InputError(where, "zero-length interval \"" + iv.label + "\" at " + seconds(iv.start_s) +
-                                " s: expected a positive duration");
+    throw InputError(where, "zero-length interval \"" + text::excerpt(iv.label) + "\" at " +
+                                seconds(iv.start_s) + " s: expected a positive duration");
   if (!previous) return;
   if (iv.start_s < previous->start_s)
     throw InputError(where, "intervals are not sorted: this one starts at " + seconds(iv.start_s) +

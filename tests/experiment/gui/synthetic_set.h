@@ -15,6 +15,7 @@
 
 #include "fala/core/files.h"
 #include "fala/media/clip.h"
+#include "fala/stimuli/manifest.h"
 #include "fala/stimuli/protocol.h"
 
 namespace fala::test {
@@ -106,7 +107,7 @@ inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path&
         clips.push_back(c);
       }
   const nlohmann::json manifest = {{"protocol_sha256", sha256File(dir / "protocol.toml")}, {"files", files}};
-  writeFileAtomic(dir / "manifest.json", manifest.dump(2));
+  writeFileAtomic(dir / "manifest.json", stimuli::sealManifest(manifest.dump()));  // with its own hash
   return clips;
 }
 

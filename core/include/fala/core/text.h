@@ -20,9 +20,16 @@ std::string encodeUtf8(std::u32string_view s);
 size_t editDistance(std::string_view a, std::string_view b);
 
 /// The candidates closest to `word` (at most `maxResults`, distance ≤ maxDistance),
-/// best first, ties in the candidates' order.
+/// best first, ties in the candidates' order. Linear in the length of `word`
+/// for short candidates: a candidate whose length differs by more than
+/// maxDistance is skipped without computing the distance.
 std::vector<std::string> closeMatches(std::string_view word, const std::vector<std::string>& candidates,
                                       size_t maxResults = 3, size_t maxDistance = 2);
+
+/// Outside input as a message may quote it: `s` itself when it has at most
+/// `maxCodePoints` code points, else its first `maxCodePoints` followed by
+/// "…" and the full size ("… (5000000 bytes)"), never cutting a UTF-8 sequence.
+std::string excerpt(std::string_view s, size_t maxCodePoints = 80);
 
 /// Leading and trailing ASCII whitespace removed.
 std::string_view trim(std::string_view s);

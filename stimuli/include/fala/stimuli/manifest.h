@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "fala/stimuli/audio_set.h"
 #include "fala/stimuli/protocol.h"
@@ -35,8 +36,18 @@ std::string manifestJson(const Protocol& protocol, const AudioSet& set, std::spa
 /// The CSV form of a manifest's JSON text (one row per file, fixed columns).
 std::string manifestCsv(const std::string& json);
 
-/// Writes `dir`/manifest.json and manifest.csv (atomically) from a manifest's
-/// JSON text, its files sorted into protocol order (item, SNR, condition).
+/// The manifest's own hash: SHA-256 (lowercase hex) of its JSON without the
+/// key `manifest_sha256`, serialised compactly with keys in sorted order (so
+/// the same content always gives the same hash). InputError when `text` is
+/// not a JSON object.
+std::string manifestContentHash(std::string_view text, const std::string& name = "manifest.json");
+
+/// `text` with `manifest_sha256` set to its content hash, as written (indent 2).
+std::string sealManifest(std::string_view text);
+
+/// Writes `dir`/manifest.json (sealed: with its manifest_sha256) and
+/// manifest.csv (atomically) from a manifest's JSON text, its files sorted
+/// into protocol order (item, SNR, condition).
 void writeManifest(const std::filesystem::path& dir, const std::string& json);
 
 }  // namespace fala::stimuli

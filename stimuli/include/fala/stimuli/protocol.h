@@ -40,6 +40,13 @@ struct Phonemic {
 /// naming the unknown symbol and its close matches.
 Phonemic parsePhonemic(std::string_view ipa, const SourceLocation& where);
 
+/// Longest study, item or condition id: ids appear in file names, and a file
+/// name of a stimulus holds an item id, an SNR and a condition id.
+inline constexpr size_t kMaxIdLength = 64;
+/// Longest file name (bytes) a naming pattern may produce: NAME_MAX of Linux
+/// file systems (ext4, XFS, Btrfs) and of NTFS and APFS.
+inline constexpr size_t kMaxFileNameBytes = 255;
+
 struct Study {
   std::string id;
   std::string title;

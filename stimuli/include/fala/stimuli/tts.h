@@ -24,6 +24,16 @@
 
 namespace fala::stimuli {
 
+/// The voice names espeak-ng lists (espeak_ListVoices): every voice's name
+/// and language codes ("pt-br", "pt", "Portuguese_(Brazil)" …), sorted.
+/// SystemError when espeak-ng cannot start.
+std::vector<std::string> espeakVoiceNames();
+
+/// InputError at `where` unless `voice` is one of espeakVoiceNames(), with
+/// close matches as "did you mean". Anything path-like ('/', '\\', "..") is
+/// refused before espeak-ng is asked anything: espeak would read it as a file.
+void checkEspeakVoice(std::string_view voice, const SourceLocation& where);
+
 /// The espeak-ng "pt" mnemonic spelling one canonical IPA phone (our table,
 /// checked against what espeak-ng 1.51 speaks); InputError at `where` when the
 /// phone has none.
@@ -49,7 +59,8 @@ struct EspeakOutput {
 
 /// Synthesises `text` (espeakCHARS_UTF8 | espeakPHONEMES: "[[...]]" is phoneme
 /// input) with the settings' voice, rate and pitch. SystemError when espeak-ng
-/// cannot start; InputError (key speech.tts.voice) for an unknown voice.
+/// cannot start; InputError (key speech.tts.voice) for a voice that
+/// checkEspeakVoice() refuses.
 EspeakOutput synthesizeEspeak(std::string_view text, const TtsSettings& settings);
 
 /// Timed IPA phones from espeak's events: event k spans from its sample to the

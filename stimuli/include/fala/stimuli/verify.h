@@ -19,7 +19,10 @@ struct VerifyReport {
   bool ok() const { return failures.empty(); }
 };
 
-/// Reads `dir`/manifest.json and checks every file it lists: present; SHA-256
+/// Reads `dir`/manifest.json, checks the folder as a whole (checkSetFolder:
+/// the manifest's own hash, protocol.toml and its hash, one entry per
+/// stimulus of the protocol, no file twice, every path inside `dir`; rows
+/// naming a path outside are not read) and every file it lists: present; SHA-256
 /// as recorded; audio decoded with fala::media::ClipReader giving back the SNR
 /// over the logatome within the tolerance (noise isolated as decoded mix −
 /// G·g_s·clean speech placed at the lead-in), no sample above the peak limit,

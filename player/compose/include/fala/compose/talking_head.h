@@ -29,7 +29,8 @@ struct Head {
 };
 
 /// The built-in head for "" or "default", else a glTF head file with its
-/// landmarks (sidecar or extras; `landmarks` overrides).
+/// landmarks (sidecar or extras; `landmarks` overrides). A `landmarks` file
+/// with the default head is an InputError: that head has its own.
 Head loadHead(const std::string& pathOrDefault,
               const std::optional<std::filesystem::path>& landmarks = std::nullopt);
 

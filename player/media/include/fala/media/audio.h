@@ -37,7 +37,8 @@ struct AudioBuffer {
 };
 
 /// Reads any file libsndfile reads (WAV, FLAC, AIFF …; any rate and layout).
-/// InputError naming the file when it is missing, unreadable or empty.
+/// InputError naming the file when it is missing, unreadable or empty, and when
+/// a float file holds a NaN or an infinite sample (naming the first one's time).
 AudioBuffer readAudio(const std::filesystem::path& path);
 
 /// A buffer of doubles (±1 full scale) quantised to `encoding` (round to
