@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "fala/core/error.h"
+#include "fala/core/files.h"
 #include "fala/phonetics/transcription_io.h"
 #include "fala/stimuli/noise.h"
 #include "fala/stimuli/recordings.h"
@@ -42,6 +43,19 @@ CleanSpeech recorded(const Protocol& protocol, size_t index) {
   return s;
 }
 
+// A recording's WAV and TextGrid are copied, byte for byte, into the set
+// (speech/<item>.<ext>): the set then holds everything `stimuli verify`
+// reads, and no manifest path leads outside its folder.
+void keepInSet(CleanSpeech& s, const std::string& itemId, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path wav = dir / (itemId + s.wav.extension().string());
+  const std::filesystem::path textgrid = dir / (itemId + s.textgrid.extension().string());
+  writeFileAtomic(wav, readFile(s.wav));
+  writeFileAtomic(textgrid, readFile(s.textgrid));
+  s.wav = wav;
+  s.textgrid = textgrid;
+}
+
 }  // namespace
 
 std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::filesystem::path& speechDir) {
@@ -71,6 +85,8 @@ std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::file
     for (const std::string& p : problems) message += "\n  " + p;
     throw InputError({protocol.path.string(), protocol.speech.recordings.line, "speech.recordings"}, message);
   }
+  if (protocol.speech.source == SpeechSource::Recordings)
+    for (CleanSpeech& s : out) keepInSet(s, protocol.items[s.itemIndex].id, speechDir);
   return out;
 }
 

@@ -346,10 +346,9 @@ TEST(ProtocolErrors, ItemIdLongerThanTheMaximum) {
 // Issue 17, item 7: "{item}{snr}{condition}.mkv" made two stimuli share a file
 // ("papa" at 11 dB and "papa1" at 1 dB are both papa11audio.mkv).
 TEST(ProtocolErrors, NamingPatternThatMakesTwoFilesShareAName) {
-  std::string text = withLine(17, "id = \"papa1\"");
+  std::string text = withLine(51, "naming = \"{item}{snr}{condition}.mkv\"");
+  text.replace(text.find("id = \"lhalha\""), 13, "id = \"papa1\"");
   text.replace(text.find("snrs_db = [0, -12]"), 18, "snrs_db = [1, 11]");
-  text.replace(text.find("naming = \"{item}_{snr}_{condition}.mkv\""), 38,
-               "naming = \"{item}{snr}{condition}.mkv\"");
   const Failure f = loadError(text);
   EXPECT_EQ(f.line, 51) << f.message;
   EXPECT_EQ(f.key, "output.naming") << f.message;

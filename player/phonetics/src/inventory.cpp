@@ -63,13 +63,23 @@ bool Inventory::isPauseLabel(std::string_view symbol) const {
 StrippedLabel Inventory::strip(std::string_view symbol) {
   StrippedLabel out;
   std::string s(text::trim(symbol));
+  // One linear pass per mark (a label may be megabytes long: issue 17). A
+  // mark is removed as soon as the kept text ends with it, so a mark formed
+  // by a removal is removed too, as repeated find-and-erase would.
   for (const auto& m : kMarks) {
-    for (size_t pos = s.find(m.text); pos != std::string::npos; pos = s.find(m.text)) {
-      s.erase(pos, m.text.size());
-      if (m.mark == Mark::Primary) out.primaryStress = true;
-      if (m.mark == Mark::Secondary) out.secondaryStress = true;
-      if (m.mark == Mark::Length) out.longMark = true;
+    if (s.find(m.text) == std::string::npos) continue;
+    std::string kept;
+    kept.reserve(s.size());
+    for (char c : s) {
+      kept += c;
+      if (kept.size() >= m.text.size() && std::string_view(kept).ends_with(m.text)) {
+        kept.resize(kept.size() - m.text.size());
+        if (m.mark == Mark::Primary) out.primaryStress = true;
+        if (m.mark == Mark::Secondary) out.secondaryStress = true;
+        if (m.mark == Mark::Length) out.longMark = true;
+      }
     }
+    s = std::move(kept);
   }
   // ASCII length ':' (X-SAMPA, espeak) only at the end, so "<p:>"-like labels stay intact.
   while (s.size() > 1 && s.back() == ':') {

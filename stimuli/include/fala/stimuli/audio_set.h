@@ -31,7 +31,9 @@ struct CleanSpeech {
 
 /// The clean speech of every item, in protocol order. TTS: synthesised and
 /// written to `speechDir/<item>.wav|.TextGrid`. Recordings: checkRecordings()
-/// first (every missing file listed), then each WAV and TextGrid read.
+/// first (every missing file listed), then each WAV and TextGrid read, and
+/// when all are usable, copied byte for byte to `speechDir/<item>.<ext>`
+/// (`wav` and `textgrid` then name the copies, inside the set).
 std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::filesystem::path& speechDir);
 
 /// What mixAtSnr() needs for one item × SNR of the protocol.
