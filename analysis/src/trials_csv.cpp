@@ -1,6 +1,7 @@
 // Trials CSV reader/writer (see trials.h).
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -38,8 +39,25 @@ std::string requireText(std::string_view s, const SourceLocation& at) {
 
 // Column positions in the header; -1 when absent.
 struct Columns {
-  int subject = -1, condition = -1, snr = -1, item = -1, correct = -1, response = -1, session = -1, rt = -1;
+  int subject = -1, condition = -1, snr = -1, item = -1, correct = -1, response = -1, session = -1, rt = -1,
+      trial = -1;
 };
+
+// Every field of a record (header included) must be UTF-8: subject codes and
+// item ids are compared, printed and written to JSON as text.
+void checkUtf8(const CsvRecord& rec, const std::vector<std::string>* header, const std::string& file) {
+  for (size_t i = 0; i < rec.fields.size(); ++i) {
+    size_t offset = 0;
+    if (text::decodeUtf8(rec.fields[i], &offset)) continue;
+    char byte[8];
+    std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned char>(rec.fields[i][offset]));
+    const std::string column =
+        header && i < header->size() ? (*header)[i] : "column " + std::to_string(i + 1);
+    throw InputError({file, rec.line, column}, "not valid UTF-8 (byte " + std::string(byte) + " at byte " +
+                                                   std::to_string(offset + 1) +
+                                                   " of the field): save the file as UTF-8");
+  }
+}
 
 Columns mapHeader(const CsvRecord& header, const std::string& file) {
   std::map<std::string, int> index;
@@ -49,8 +67,8 @@ Columns mapHeader(const CsvRecord& header, const std::string& file) {
     index[name] = static_cast<int>(i);
   }
   auto find = [&](const char* name) { return index.count(name) ? index[name] : -1; };
-  Columns c{find("subject"), find("condition"), find("snr_db"),  find("item"),
-            find("correct"), find("response"),  find("session"), find("rt_ms")};
+  Columns c{find("subject"),  find("condition"), find("snr_db"), find("item"), find("correct"),
+            find("response"), find("session"),   find("rt_ms"),  find("trial")};
   std::vector<std::string> names;
   for (const auto& [name, _] : index) names.push_back(name);
   for (std::string_view required : kRequiredColumns) {
@@ -92,16 +110,34 @@ TrialSet parseTrialsCsv(std::string_view textIn, const std::string& file) {
   if (records.empty())
     throw InputError({file, 1}, "empty file: expected a header with subject,condition,snr_db,item,correct");
   const CsvRecord& header = records.front();
+  checkUtf8(header, nullptr, file);
   const Columns cols = mapHeader(header, file);
   std::vector<std::string> names;
   for (const auto& f : header.fields) names.emplace_back(text::trim(f));
+  // A (subject, trial) pair is one presentation: a repeated pair (a file
+  // appended to itself, two exports joined) would count the same answers twice.
+  std::map<std::pair<std::string, std::string>, int> seen;  // (subject, trial) → line
   TrialSet set;
   set.source = file;
   set.format = "csv";
   set.trials.reserve(records.size() - 1);
   bool allResponses = cols.response >= 0;
   for (size_t r = 1; r < records.size(); ++r) {
+    checkUtf8(records[r], &names, file);
     set.trials.push_back(parseRow(records[r], cols, names, file));
+    if (cols.trial >= 0 && records[r].fields.size() == names.size()) {
+      const std::string trial(text::trim(records[r].fields[static_cast<size_t>(cols.trial)]));
+      if (trial.empty())
+        throw InputError({file, records[r].line, "trial"}, "expected a trial number, got an empty field");
+      const auto [it, fresh] =
+          seen.emplace(std::make_pair(set.trials.back().subject, trial), records[r].line);
+      if (!fresh)
+        throw InputError(
+            {file, records[r].line, "trial"},
+            "subject " + set.trials.back().subject + " trial " + trial + " appears twice (lines " +
+                std::to_string(it->second) + " and " + std::to_string(records[r].line) +
+                "): each (subject, trial) must be one row, or the same answers would count twice");
+    }
     if (set.trials.back().response.empty()) allResponses = false;
   }
   set.hasResponse = allResponses && !set.trials.empty();

@@ -1,4 +1,4 @@
-// Reader of the fala study database (docs/database.md, schema version 1),
+// Reader of the fala study database (docs/database.md, schema versions 1 and 2),
 // read-only with sqlite3: the same rows as `fala session export`.
 #include <sqlite3.h>
 
@@ -11,14 +11,17 @@
 
 #include "fala/analysis/trials.h"
 #include "fala/core/error.h"
+#include "fala/core/text.h"
 
 namespace fala::analysis {
 
 namespace {
 
-constexpr int kKnownSchemaVersion = 1;
+// Version 2 only added the session_owners table (the live-session lock),
+// which analysis does not read: both are read alike.
+constexpr int kOldestSchemaVersion = 1, kNewestSchemaVersion = 2;
 
-// The tables and columns analysis reads (a subset of schema version 1).
+// The tables and columns analysis reads (the same in schema versions 1 and 2).
 struct TableColumns {
   const char* table;
   std::vector<const char*> columns;
@@ -92,7 +95,7 @@ class Query {
   sqlite3_stmt* stmt_ = nullptr;
 };
 
-void checkSchema(const Db& db) {
+int checkSchema(const Db& db) {
   std::set<std::string> tables;
   {
     Query q(db, "SELECT name FROM sqlite_master WHERE type = 'table'");
@@ -109,27 +112,30 @@ void checkSchema(const Db& db) {
   int version = 0;
   if (std::sscanf(text.c_str(), "%d", &version) != 1 || std::to_string(version) != text)
     throw InputError({db.path(), 0, "meta.schema_version"}, "expected an integer, got \"" + text + "\"");
-  if (version != kKnownSchemaVersion)
+  if (version < kOldestSchemaVersion || version > kNewestSchemaVersion)
     throw InputError({db.path(), 0, "meta.schema_version"},
-                     "schema version " + text + " is not one this fala's analysis reads (version " +
-                         std::to_string(kKnownSchemaVersion) + ")" +
-                         (version > kKnownSchemaVersion ? ": use a newer fala" : ""));
+                     "schema version " + text + " is not one this fala's analysis reads (versions " +
+                         std::to_string(kOldestSchemaVersion) + " to " +
+                         std::to_string(kNewestSchemaVersion) + ")" +
+                         (version > kNewestSchemaVersion ? ": use a newer fala" : ""));
   for (const TableColumns& t : kNeeded) {
     if (!tables.count(t.table))
-      throw InputError({db.path(), 0, t.table}, "table missing from a schema-version-1 fala study database");
+      throw InputError({db.path(), 0, t.table},
+                       "table missing from a fala study database of schema version " + text);
     std::set<std::string> columns;
     Query q(db, ("SELECT name FROM pragma_table_info('" + std::string(t.table) + "')").c_str());
     while (q.step()) columns.insert(q.text(0));
     for (const char* c : t.columns)
       if (!columns.count(c))
         throw InputError({db.path(), 0, std::string(t.table) + "." + c},
-                         "column missing from a schema-version-1 fala study database");
+                         "column missing from a fala study database of schema version " + text);
   }
+  return version;
 }
 
-StudyRecord readStudy(const Db& db) {
+StudyRecord readStudy(const Db& db, int schemaVersion) {
   StudyRecord s;
-  s.schema_version = kKnownSchemaVersion;
+  s.schema_version = schemaVersion;
   Query q(db, "SELECT study_id, protocol_hash, manifest_hash, created_utc, fala_version FROM study");
   if (!q.step())
     throw InputError({db.path(), 0, "study"},
@@ -149,7 +155,11 @@ struct RowChecker {
   std::string text(const Query& q, int col, const char* column) const {
     if (q.type(col) != SQLITE_TEXT || q.text(col).empty())
       throw InputError(at(column), row() + "expected a non-empty text value");
-    return q.text(col);
+    std::string value = q.text(col);
+    size_t offset = 0;
+    if (!fala::text::decodeUtf8(value, &offset))
+      throw InputError(at(column), row() + "not valid UTF-8 (at byte " + std::to_string(offset + 1) + ")");
+    return value;
   }
 };
 
@@ -164,11 +174,11 @@ bool isSqliteFile(const std::filesystem::path& path) {
 
 TrialSet readStudyDatabase(const std::filesystem::path& path) {
   const Db db(path.string());
-  checkSchema(db);
+  const int schemaVersion = checkSchema(db);
   TrialSet set;
   set.source = path.string();
   set.format = "study-db";
-  set.study = readStudy(db);
+  set.study = readStudy(db, schemaVersion);
   // The rows and order of Store::trials() / `fala session export`.
   Query q(db,
           "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "

@@ -69,6 +69,8 @@ void runAnalyze(AnalyzeOptions o) {
   o.analysis.protocol = findProtocol(o, trials);
   const analysis::Analysis result = analysis::runAnalysis(trials, o.analysis);
   analysis::writeReport(result, o.outDir);
+  // What a killed earlier run left (AtomicOutput temporaries of dead processes).
+  removeStaleTemporaries(o.outDir);
   std::printf("fala analyze: %zu trials, %zu subjects, reference %s (%s); report in %s\n",
               result.design.trials(), result.design.subjects.size(),
               result.reference_present ? result.options.reference.c_str() : "absent",

@@ -2,14 +2,15 @@
 // export the answers.
 #include <cstdio>
 
-#include "commands/progress.h"
-#include "commands/registry.h"
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/experiment/simulate.h"
 #include "fala/experiment/store.h"
 #include "fala/experiment/study_loader.h"
 #include "fala/experiment/voting_window.h"
+
+#include "commands/progress.h"
+#include "commands/registry.h"
 
 namespace fala::cli {
 namespace {
@@ -27,20 +28,23 @@ struct SimulateOptions {
 };
 
 void runSimulate(const SimulateOptions& o) {
-  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
-  const std::string dbPath = defaultDb(o.dir, o.db);
-  experiment::Store store(dbPath);
   experiment::SimulationOptions sim;
   sim.subjects = o.subjects;
   sim.seed = o.seed;
   sim.codePrefix = o.prefix;
+  experiment::checkSimulationOptions(sim);  // before the database is created
+  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
+  const std::string dbPath = defaultDb(o.dir, o.db);
+  experiment::Store store(dbPath);
   ProgressBar bar("simulate");
   const int perSubject = static_cast<int>(set.spec.stimuli.size());
-  sim.progress = [&](int s, int done, int) { bar.update(static_cast<int64_t>(s) * perSubject + done, int64_t{o.subjects} * perSubject); };
+  sim.progress = [&](int s, int done, int) {
+    bar.update(static_cast<int64_t>(s) * perSubject + done, int64_t{o.subjects} * perSubject);
+  };
   const auto summary = experiment::simulateSubjects(set, store, sim);
   bar.finish();
-  std::printf("simulated %d subject(s) of study '%s': %d new answer(s), %.1f %% correct, in %s\n", summary.subjects,
-              set.protocol.study.id.c_str(), summary.answered,
+  std::printf("simulated %d subject(s) of study '%s': %d new answer(s), %.1f %% correct, in %s\n",
+              summary.subjects, set.protocol.study.id.c_str(), summary.answered,
               summary.answered ? 100.0 * summary.correct / summary.answered : 0.0, dbPath.c_str());
 }
 
@@ -51,11 +55,14 @@ struct RunOptions {
 
 void parseSize(const std::string& size, int& w, int& h) {
   char tail = 0;
-  if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 240 || w > 16384 || h > 16384)
-    throw InputError({"--size"}, "expected WIDTHxHEIGHT in pixels, at least 320x240 (e.g. 1280x800), got \"" + size + "\"");
+  if (std::sscanf(size.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 320 || h < 240 || w > 16384 ||
+      h > 16384)
+    throw InputError({"--size"}, "expected WIDTHxHEIGHT in pixels, at least 320x240 (e.g. 1280x800), got \"" +
+                                     size + "\"");
 }
 
 void runSession(const RunOptions& o) {
+  experiment::checkSubjectCode(o.subject);
   experiment::VotingWindowOptions w;
   parseSize(o.size, w.width, w.height);
   w.fullscreen = o.fullscreen;
@@ -63,10 +70,10 @@ void runSession(const RunOptions& o) {
   // Every stimulus is checked against the manifest before the window opens.
   const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
   const std::string dbPath = defaultDb(o.dir, o.db);
-  experiment::Store store(dbPath);
-  const experiment::VotingRunSummary sum = experiment::runVotingWindow(set, store, o.subject, w);
+  const experiment::VotingRunSummary sum = experiment::runVotingWindow(set, dbPath, o.subject, w);
   std::printf("subject %s: %d answer(s) recorded in this run; session %s; database %s\n", o.subject.c_str(),
-              sum.answered, sum.completed ? "completed" : "aborted (run the same command to resume)", dbPath.c_str());
+              sum.answered, sum.completed ? "completed" : "aborted (run the same command to resume)",
+              dbPath.c_str());
 }
 
 struct ExportOptions {
@@ -77,8 +84,10 @@ void runExport(const ExportOptions& o) {
   if (!fs::is_regular_file(o.db)) throw InputError({o.db}, "no such study database");
   experiment::Store store(o.db);
   const std::string csv = experiment::trialsCsv(store.trials());
-  if (o.out == "-") std::fwrite(csv.data(), 1, csv.size(), stdout);
-  else writeFileAtomic(o.out, csv);
+  if (o.out == "-")
+    std::fwrite(csv.data(), 1, csv.size(), stdout);
+  else
+    writeFileAtomic(o.out, csv);
 }
 
 void setup(CLI::App& app) {
@@ -87,9 +96,14 @@ void setup(CLI::App& app) {
 
   auto sim = std::make_shared<SimulateOptions>();
   CLI::App* s = session->add_subcommand(
-      "simulate", "Simulated subjects (docs/simulated-subjects.md) through the same schedule and store as real ones");
-  s->add_option("stimulus-dir", sim->dir, "A built stimulus set (fala stimuli build)")->required()->check(CLI::ExistingDirectory);
-  s->add_option("--subjects", sim->subjects, "Number of simulated subjects")->capture_default_str()->check(CLI::Range(1, 10000));
+      "simulate",
+      "Simulated subjects (docs/simulated-subjects.md) through the same schedule and store as real ones");
+  s->add_option("stimulus-dir", sim->dir, "A built stimulus set (fala stimuli build)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  s->add_option("--subjects", sim->subjects, "Number of simulated subjects")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   s->add_option("--db", sim->db, "Study database (default: <stimulus-dir>/study.db)");
   s->add_option("--seed", sim->seed, "Seed of the observers")->capture_default_str();
   s->add_option("--prefix", sim->prefix, "Subject code prefix")->capture_default_str();
@@ -97,16 +111,21 @@ void setup(CLI::App& app) {
 
   auto run = std::make_shared<RunOptions>();
   CLI::App* r = session->add_subcommand(
-      "run", "Run one subject in the voting window (docs/session-gui.md); the same command resumes after a crash");
-  r->add_option("stimulus-dir", run->dir, "A built stimulus set (fala stimuli build)")->required()->check(CLI::ExistingDirectory);
-  r->add_option("--subject", run->subject, "Pseudonymous subject code (letters, digits, '-', '_')")->required();
+      "run",
+      "Run one subject in the voting window (docs/session-gui.md); the same command resumes after a crash");
+  r->add_option("stimulus-dir", run->dir, "A built stimulus set (fala stimuli build)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  r->add_option("--subject", run->subject, "Pseudonymous subject code (letters, digits, '-', '_')")
+      ->required();
   r->add_option("--db", run->db, "Study database (default: <stimulus-dir>/study.db)");
   r->add_flag("--fullscreen", run->fullscreen, "Full screen on the primary monitor");
   r->add_option("--size", run->size, "Window size WIDTHxHEIGHT (pixels)")->capture_default_str();
   r->callback([run] { runSession(*run); });
 
   auto ex = std::make_shared<ExportOptions>();
-  CLI::App* e = session->add_subcommand("export", "Write the tidy trial table (one row per answered trial) as CSV");
+  CLI::App* e =
+      session->add_subcommand("export", "Write the tidy trial table (one row per answered trial) as CSV");
   e->add_option("db", ex->db, "Study database")->required();
   e->add_option("-o,--out", ex->out, "Output CSV ('-' for standard output)")->capture_default_str();
   e->callback([ex] { runExport(*ex); });

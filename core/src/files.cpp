@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <openssl/evp.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -55,7 +57,8 @@ void AtomicOutput::commit() {
   fsyncPath(temp_, false);
   std::error_code ec;
   fs::rename(temp_, target_, ec);
-  if (ec) throw SystemError("cannot rename " + temp_.string() + " to " + target_.string() + ": " + ec.message());
+  if (ec)
+    throw SystemError("cannot rename " + temp_.string() + " to " + target_.string() + ": " + ec.message());
   committed_ = true;
   const fs::path dir = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   fsyncPath(dir, true);
@@ -73,6 +76,34 @@ void writeFileAtomic(const fs::path& path, std::string_view bytes) {
   out.commit();
 }
 
+// "<name>.tmp-<pid>-<n>" → pid; 0 when `name` is not an AtomicOutput temporary.
+static long temporaryPid(const std::string& name) {
+  const size_t tag = name.rfind(".tmp-");
+  if (tag == std::string::npos || tag == 0) return 0;
+  const std::string rest = name.substr(tag + 5);
+  const size_t dash = rest.find('-');
+  if (dash == std::string::npos || dash == 0 || dash + 1 == rest.size()) return 0;
+  for (size_t i = 0; i < rest.size(); ++i)
+    if (i != dash && !std::isdigit(static_cast<unsigned char>(rest[i]))) return 0;
+  if (dash > 9) return 0;  // not a pid
+  return std::stol(rest.substr(0, dash));
+}
+
+int removeStaleTemporaries(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const long pid = temporaryPid(it->path().filename().string());
+    if (pid <= 0 || pid == ::getpid()) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive (or not ours to judge)
+    std::error_code type;
+    if (!it->is_regular_file(type)) continue;
+    std::error_code rm;
+    if (fs::remove(it->path(), rm)) ++removed;
+  }
+  return removed;
+}
+
 static fs::path executableDir() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
@@ -82,7 +113,8 @@ static fs::path executableDir() {
 fs::path findDataFile(std::string_view relative) {
   std::vector<fs::path> roots;
   if (const char* env = std::getenv("FALA_DATA_DIR"); env && *env) roots.emplace_back(env);
-  if (const fs::path exe = executableDir(); !exe.empty()) roots.push_back(exe.parent_path() / "share" / "fala");
+  if (const fs::path exe = executableDir(); !exe.empty())
+    roots.push_back(exe.parent_path() / "share" / "fala");
   roots.emplace_back(FALA_INSTALL_DATA_DIR);
   roots.emplace_back(FALA_SOURCE_DATA_DIR);
   std::string searched;
@@ -114,6 +146,8 @@ std::string sha256Hex(std::string_view bytes) {
   return out;
 }
 
-std::string sha256File(const fs::path& path) { return sha256Hex(readFile(path)); }
+std::string sha256File(const fs::path& path) {
+  return sha256Hex(readFile(path));
+}
 
 }  // namespace fala

@@ -8,15 +8,29 @@ Session::Session(Store& store, const StudySpec& spec, const std::string& subject
     : store_(store), spec_(spec) {
   store_.bindStudy(spec_.info);
   subjectId_ = store_.subject(subjectCode);
+  // A subject who has answered everything gets no session row: a rerun must
+  // not add an empty "completed" session per finished subject.
+  if (store_.hasSchedule(subjectId_)) {
+    schedule_ = store_.loadSchedule(subjectId_);
+    position_ = store_.firstUnanswered(subjectId_);
+    if (done()) {
+      closed_ = true;
+      return;
+    }
+  }
+  // The session row (the subject's lock: refused while another live process
+  // runs this subject) comes before the schedule, so two processes starting a
+  // new subject at once cannot both make one.
+  sessionId_ = store_.beginSession(subjectId_, mode);
   if (!store_.hasSchedule(subjectId_)) {
     const Schedule fresh = makeSchedule(spec_.stimuli, spec_.schedule, subjectSeed(spec_.seed, subjectCode),
                                         store_.subjectOrdinal(subjectId_));
     store_.saveSchedule(subjectId_, fresh);
   }
   schedule_ = store_.loadSchedule(subjectId_);
-  sessionId_ = store_.beginSession(subjectId_, mode);
   position_ = store_.firstUnanswered(subjectId_);
-  if (position_ > 0 && !done()) store_.logEvent(sessionId_, "resume", "resumed at trial " + std::to_string(position_));
+  if (position_ > 0 && !done())
+    store_.logEvent(sessionId_, "resume", "resumed at trial " + std::to_string(position_));
 }
 
 const ScheduledTrial& Session::current() const {
@@ -48,7 +62,9 @@ bool Session::undo() {
   return true;
 }
 
-void Session::log(const std::string& kind, const std::string& detail) { store_.logEvent(sessionId_, kind, detail); }
+void Session::log(const std::string& kind, const std::string& detail) {
+  store_.logEvent(sessionId_, kind, detail);
+}
 
 void Session::close() {
   if (closed_) return;

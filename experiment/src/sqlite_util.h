@@ -10,6 +10,17 @@
 
 namespace fala::experiment::detail {
 
+/// An SQLite call failed; `code` is its primary result code (SQLITE_CORRUPT,
+/// SQLITE_READONLY …), so callers can tell a damaged file from a failing system.
+class SqliteError : public SystemError {
+ public:
+  SqliteError(const std::string& what, int code) : SystemError(what), code_(code) {}
+  int code() const { return code_; }
+
+ private:
+  int code_;
+};
+
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql, const std::string& dbPath) : db_(db), path_(dbPath) {
@@ -48,7 +59,8 @@ class Statement {
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
   std::string text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
-    return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
+    return p ? std::string(reinterpret_cast<const char*>(p),
+                           static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
              : std::string();
   }
   bool isNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
@@ -59,7 +71,8 @@ class Statement {
     return *this;
   }
   [[noreturn]] void fail(const char* what) const {
-    throw SystemError(path_ + ": SQLite " + what + " failed: " + sqlite3_errmsg(db_));
+    throw SqliteError(path_ + ": SQLite " + what + " failed: " + sqlite3_errmsg(db_),
+                      sqlite3_errcode(db_) & 0xff);
   }
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;

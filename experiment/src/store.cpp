@@ -1,14 +1,22 @@
 #include "fala/experiment/store.h"
 
+#include <signal.h>
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <climits>
 #include <condition_variable>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
+#include <iterator>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "fala/core/error.h"
@@ -19,6 +27,7 @@
 namespace fala::experiment {
 namespace {
 
+using detail::SqliteError;
 using detail::Statement;
 
 // Schema version 1 (docs/database.md). Responses are never deleted: an undo
@@ -57,6 +66,45 @@ CREATE TABLE events (
   id INTEGER PRIMARY KEY, session_id INTEGER REFERENCES sessions(id), at_utc TEXT NOT NULL,
   kind TEXT NOT NULL, detail TEXT NOT NULL);
 )sql";
+
+// Added by schema version 2: the process that owns a live ("running") session.
+// The row exists while that process runs the session; its heartbeat is
+// refreshed every kHeartbeatInterval_s. Migration from version 1 only adds
+// this table, so every saved row is kept as it was.
+const char* kSchemaV2 = R"sql(
+CREATE TABLE session_owners (
+  session_id INTEGER PRIMARY KEY REFERENCES sessions(id),
+  pid INTEGER NOT NULL, host TEXT NOT NULL, boot_id TEXT NOT NULL, process_start TEXT NOT NULL,
+  started_utc TEXT NOT NULL, heartbeat_ms INTEGER NOT NULL);
+)sql";
+
+int64_t unixNow_ms() {
+  using namespace std::chrono;
+  return duration_cast<milliseconds>(system_clock::now().time_since_epoch()).count();
+}
+
+std::string firstLine(const char* file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return line;
+}
+
+/// State (field 3) and start time since boot in clock ticks (field 22) of
+/// /proc/<pid>/stat; empty strings when it cannot be read. The command name
+/// (field 2) may hold spaces and parentheses, so fields are counted from the last ')'.
+std::pair<std::string, std::string> procStat(int64_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t close = stat.rfind(')');
+  if (close == std::string::npos) return {};
+  std::istringstream rest(stat.substr(close + 1));
+  std::string state, field;
+  rest >> state;
+  for (int i = 4; i <= 22 && rest >> field; ++i) {
+  }
+  return {state, rest ? field : std::string()};
+}
 
 /// Checkpoints the WAL into the database file on a second connection and
 /// thread, so that an answer's commit never waits for a checkpoint (the main
@@ -117,6 +165,77 @@ class Checkpointer {
   std::thread thread_;
 };
 
+/// Refreshes the heartbeat of this process's live sessions every
+/// kHeartbeatInterval_s on its own connection and thread, so that a session
+/// waiting on a break screen stays visibly alive. synchronous=NORMAL: a lost
+/// heartbeat costs nothing, and the answers' own commits sync the WAL.
+class Heartbeat {
+ public:
+  explicit Heartbeat(const std::string& path) {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+      sqlite3_close(db_);
+      db_ = nullptr;  // no heartbeat: on this host the pid still tells; elsewhere the session looks stale
+      return;
+    }
+    sqlite3_busy_timeout(db_, 2000);
+    sqlite3_exec(db_, "PRAGMA synchronous=NORMAL", nullptr, nullptr, nullptr);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~Heartbeat() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_.joinable()) thread_.join();
+    sqlite3_close(db_);
+  }
+  Heartbeat(const Heartbeat&) = delete;
+  Heartbeat& operator=(const Heartbeat&) = delete;
+
+  void add(int64_t sessionId) {
+    std::lock_guard lock(mutex_);
+    sessions_.insert(sessionId);
+  }
+  void remove(int64_t sessionId) {
+    std::lock_guard lock(mutex_);
+    sessions_.erase(sessionId);
+  }
+  std::set<int64_t> sessions() const {
+    std::lock_guard lock(mutex_);
+    return sessions_;
+  }
+
+ private:
+  void run() {
+    sqlite3_stmt* beat = nullptr;
+    sqlite3_prepare_v2(db_, "UPDATE session_owners SET heartbeat_ms = ? WHERE session_id = ? AND pid = ?", -1,
+                       &beat, nullptr);
+    std::unique_lock lock(mutex_);
+    const auto interval = std::chrono::duration<double>(kHeartbeatInterval_s);
+    while (!wake_.wait_for(lock, interval, [this] { return stop_; })) {
+      const std::set<int64_t> ids = sessions_;
+      lock.unlock();
+      for (int64_t id : ids) {
+        sqlite3_bind_int64(beat, 1, unixNow_ms());
+        sqlite3_bind_int64(beat, 2, id);
+        sqlite3_bind_int64(beat, 3, ::getpid());
+        sqlite3_step(beat);  // busy or failed: the next beat retries
+        sqlite3_reset(beat);
+      }
+      lock.lock();
+    }
+    sqlite3_finalize(beat);
+  }
+
+  sqlite3* db_ = nullptr;
+  mutable std::mutex mutex_;
+  std::condition_variable wake_;
+  std::set<int64_t> sessions_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
 // 4-KiB pages: about 80 answers with their playback logs. A checkpoint per
 // commit would cost each answer a second sync (the WAL header's, when the WAL
 // restarts); SQLite's own automatic checkpoint (1000 pages) runs inside the commit.
@@ -128,14 +247,52 @@ int afterCommit(void* checkpointer, sqlite3*, const char*, int walFrames) {
   return SQLITE_OK;
 }
 
-bool validCode(const std::string& code) {
+bool validCode(std::string_view code) {
   if (code.empty() || code.size() > 32) return false;
   for (unsigned char c : code)
     if (!(std::isalnum(c) || c == '-' || c == '_')) return false;
   return true;
 }
 
+std::string ownerText(const SessionOwner& o, int64_t now_ms) {
+  char age[32];
+  std::snprintf(age, sizeof age, "%.0f s", (now_ms - o.heartbeat_ms) / 1000.0);
+  return "pid " + std::to_string(o.pid) + " on host '" + o.host + "', last heartbeat " + age + " ago";
+}
+
 }  // namespace
+
+SessionOwner thisProcess() {
+  SessionOwner me;
+  me.pid = ::getpid();
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) == 0) me.host = host;
+  me.bootId = firstLine("/proc/sys/kernel/random/boot_id");
+  me.processStart = procStat(me.pid).second;
+  me.heartbeat_ms = unixNow_ms();
+  return me;
+}
+
+bool ownerAlive(const SessionOwner& o, int64_t now_ms) {
+  static const SessionOwner me = thisProcess();
+  if (o.host == me.host && !o.bootId.empty() && o.bootId == me.bootId) {
+    // This machine, this boot: the pid tells, unless it was reused (another start time).
+    if (o.pid <= 0 || o.pid > INT_MAX) return false;
+    if (::kill(static_cast<pid_t>(o.pid), 0) != 0 && errno == ESRCH) return false;
+    const auto [state, start] = procStat(o.pid);
+    if (state == "Z" || state == "X") return false;   // killed, not yet reaped
+    return start.empty() || start == o.processStart;  // /proc unreadable: trust the pid
+  }
+  // Another machine (a shared folder) or an earlier boot: only the heartbeat tells.
+  return static_cast<double>(now_ms - o.heartbeat_ms) < kOwnerStale_s * 1000.0;
+}
+
+void checkSubjectCode(std::string_view code, const std::string& key) {
+  if (!validCode(code))
+    throw InputError({"", 0, key}, "subject code '" + std::string(code) +
+                                       "' must be a pseudonymous code of letters, digits, '-' or '_' "
+                                       "(at most 32), never a name");
+}
 
 // Statements of the answer path, prepared once (after the schema exists).
 struct Store::Impl {
@@ -156,9 +313,13 @@ struct Store::Impl {
         insertEvent(db, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, ?, ?)", path),
         begin(db, "BEGIN IMMEDIATE", path),
         commit(db, "COMMIT", path),
-        checkpointer(path) {}
-  Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit;
+        owner(db, "SELECT pid, process_start FROM session_owners WHERE session_id = ?", path),
+        checkpointer(path),
+        heartbeat(path) {}
+  Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit, owner;
   Checkpointer checkpointer;
+  Heartbeat heartbeat;  // owns the sessions this Store began and has not ended
+  const SessionOwner me = thisProcess();
 };
 
 std::string utcNow() {
@@ -179,11 +340,23 @@ Store::Store(const std::filesystem::path& path) : path_(path.string()) {
                       nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
-    throw InputError({path_}, "cannot open the study database: " + why);
+    db_ = nullptr;
+    const std::filesystem::path parent = path.has_parent_path() ? path.parent_path() : ".";
+    std::error_code ec;
+    if (!std::filesystem::is_directory(parent, ec))
+      throw InputError({path_}, "cannot open the study database: its folder does not exist");
+    throw SystemError(path_ + ": cannot open or create the study database: " + why);
   }
   sqlite3_busy_timeout(db_, 5000);
   try {
-    // A file that is not SQLite fails here with "file is not a database".
+    // SQLite opens a write-protected file read-only without an error; every
+    // write would fail later, after the session has started.
+    if (sqlite3_db_readonly(db_, "main") == 1)
+      throw SystemError(path_ +
+                        ": the study database is read-only (file permissions or a read-only file system); "
+                        "a session must write every answer: make it writable or use another --db");
+    // Nothing is written before the file's structure is checked.
+    checkIntegrity();
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=FULL");
     exec("PRAGMA foreign_keys=ON");
@@ -191,17 +364,43 @@ Store::Store(const std::filesystem::path& path) : path_(path.string()) {
     impl_ = std::make_unique<Impl>(db_, path_);
     // Replaces the automatic checkpoint (which would run inside a commit).
     sqlite3_wal_hook(db_, afterCommit, &impl_->checkpointer);
-  } catch (const SystemError& e) {
+  } catch (...) {
     impl_.reset();
     sqlite3_close(db_);
     db_ = nullptr;
-    throw InputError({path_}, std::string("not a usable fala study database: ") + e.what());
+    try {
+      throw;
+    } catch (const SqliteError& e) {
+      // A damaged or foreign file is bad input; anything else (read-only,
+      // I/O error, disk full, locked) is the environment.
+      if (e.code() == SQLITE_NOTADB || e.code() == SQLITE_CORRUPT)
+        throw InputError({path_}, std::string("not a usable fala study database: ") + e.what());
+      throw;
+    }
   }
 }
 
 Store::~Store() {
-  impl_.reset();       // finalizes the statements, stops the checkpointer
+  releaseOwned();
+  impl_.reset();       // finalizes the statements, stops the checkpointer and the heartbeat
   sqlite3_close(db_);  // the last connection checkpoints everything and removes the WAL
+}
+
+void Store::releaseOwned() noexcept {
+  // Sessions not ended stay "running" without an owner: the next start marks
+  // them "interrupted", as after a crash.
+  if (!impl_) return;
+  for (int64_t id : impl_->heartbeat.sessions()) {
+    sqlite3_stmt* del = nullptr;
+    if (sqlite3_prepare_v2(db_, "DELETE FROM session_owners WHERE session_id = ? AND pid = ?", -1, &del,
+                           nullptr) == SQLITE_OK) {
+      sqlite3_bind_int64(del, 1, id);
+      sqlite3_bind_int64(del, 2, impl_->me.pid);
+      sqlite3_step(del);
+    }
+    sqlite3_finalize(del);
+    impl_->heartbeat.remove(id);
+  }
 }
 
 void Store::exec(const char* sql) const {
@@ -209,8 +408,26 @@ void Store::exec(const char* sql) const {
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg = err ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
-    throw SystemError(path_ + ": " + msg);
+    throw SqliteError(path_ + ": " + msg, sqlite3_errcode(db_) & 0xff);
   }
+}
+
+void Store::checkIntegrity() {
+  // quick_check reads every page and checks the b-trees (O(N)); it does not
+  // compare indexes with their tables (integrity_check, O(N log N)).
+  Statement q(db_, "PRAGMA quick_check(10)", path_);
+  std::vector<std::string> problems;
+  while (q.step()) {
+    const std::string row = q.text(0);
+    if (row != "ok") problems.push_back(row);
+  }
+  if (problems.empty()) return;
+  std::string list;
+  for (const std::string& p : problems) list += "\n  " + p.substr(0, 200);
+  throw InputError({path_},
+                   "the study database is damaged (SQLite quick_check found:" + list +
+                       "\n); nothing was written to it: restore it from a backup, or copy it away and "
+                       "recover what is readable (sqlite3 <copy> .recover)");
 }
 
 void Store::migrate() {
@@ -222,6 +439,7 @@ void Store::migrate() {
     if (any.integer(0) != 0) throw InputError({path_}, "an SQLite database, but not a fala study database");
     exec("BEGIN IMMEDIATE");
     exec(kSchemaV1);
+    exec(kSchemaV2);
     Statement(db_, "INSERT INTO meta VALUES ('schema_version', ?)", path_)
         .bind(1, std::to_string(kSchemaVersion))
         .run();
@@ -231,11 +449,27 @@ void Store::migrate() {
   }
   Statement v(db_, "SELECT value FROM meta WHERE key='schema_version'", path_);
   const int version = v.step() ? std::stoi(v.text(0)) : 0;
+  v.reset();
   if (version > kSchemaVersion)
     throw InputError({path_}, "database schema version " + std::to_string(version) +
                                   " is newer than this fala (" + std::to_string(kSchemaVersion) +
                                   "): use a newer fala");
   if (version < 1) throw InputError({path_}, "database has no schema version: not a fala study database");
+  if (version == 1) {
+    // 1 → 2 adds a table; no existing row is touched.
+    exec("BEGIN IMMEDIATE");
+    try {
+      exec(kSchemaV2);
+      exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+      Statement(db_, "INSERT OR REPLACE INTO meta VALUES ('migrated_1_to_2', ?)", path_)
+          .bind(1, utcNow() + " " + versionLine())
+          .run();
+      exec("COMMIT");
+    } catch (...) {
+      exec("ROLLBACK");
+      throw;
+    }
+  }
 }
 
 void Store::bindStudy(const StudyInfo& s) {
@@ -266,10 +500,7 @@ std::optional<StudyInfo> Store::study() const {
 }
 
 int64_t Store::subject(const std::string& code) {
-  if (!validCode(code))
-    throw InputError({"", 0, "--subject"}, "subject code '" + code +
-                                               "' must be a pseudonymous code of letters, digits, '-' or '_' "
-                                               "(at most 32), never a name");
+  checkSubjectCode(code);
   Statement(db_, "INSERT OR IGNORE INTO subjects(code, created_utc) VALUES (?, ?)", path_)
       .bind(1, code)
       .bind(2, utcNow())
@@ -347,20 +578,37 @@ Schedule Store::loadSchedule(int64_t subjectId) const {
 }
 
 int64_t Store::beginSession(int64_t subjectId, const std::string& mode) {
+  // One write transaction: two processes starting the same subject at once
+  // are serialised here, and the second sees the first's owner row.
   exec("BEGIN IMMEDIATE");
   try {
-    Statement stale(db_, "SELECT id FROM sessions WHERE subject_id = ? AND status = 'running'", path_);
-    stale.bind(1, subjectId);
-    std::vector<int64_t> interrupted;
-    while (stale.step()) interrupted.push_back(stale.integer(0));
-    for (int64_t id : interrupted) {
+    Statement running(db_, "SELECT id, started_utc FROM sessions WHERE subject_id = ? AND status = 'running'",
+                      path_);
+    running.bind(1, subjectId);
+    std::vector<std::pair<int64_t, std::string>> open;
+    while (running.step()) open.emplace_back(running.integer(0), running.text(1));
+    const int64_t now = unixNow_ms();
+    std::vector<std::pair<int64_t, std::string>> gone;  // session, why
+    for (const auto& [id, started] : open) {
+      const std::optional<SessionOwner> owner = sessionOwner(id);
+      if (owner && ownerAlive(*owner, now))
+        throw LiveSessionError(
+            path_ + ": subject " + subjectCode(subjectId) + " is in a live session (session " +
+            std::to_string(id) + ", started " + started + " by " + ownerText(*owner, now) +
+            "): one subject cannot run in two sessions at once; wait for it to end or stop "
+            "that process (a session whose process is gone is taken over)");
+      gone.emplace_back(id, owner ? "its process (" + ownerText(*owner, now) + ") is gone"
+                                  : std::string("it had no live process"));
+    }
+    for (const auto& [id, why] : gone) {
       Statement(db_, "UPDATE sessions SET status = 'interrupted' WHERE id = ?", path_).bind(1, id).run();
-      Statement(db_,
-                "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'interrupted', "
-                "'session ended without closing (crash, kill or power cut); found on next start')",
+      Statement(db_, "DELETE FROM session_owners WHERE session_id = ?", path_).bind(1, id).run();
+      Statement(db_, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, 'interrupted', ?)",
                 path_)
           .bind(1, id)
           .bind(2, utcNow())
+          .bind(3,
+                "session ended without closing (crash, kill or power cut): " + why + "; found on next start")
           .run();
     }
     Statement(db_,
@@ -373,20 +621,63 @@ int64_t Store::beginSession(int64_t subjectId, const std::string& mode) {
         .bind(4, versionLine())
         .run();
     const int64_t id = sqlite3_last_insert_rowid(db_);
+    const SessionOwner& me = impl_->me;
+    Statement(db_, "INSERT INTO session_owners VALUES (?, ?, ?, ?, ?, ?, ?)", path_)
+        .bind(1, id)
+        .bind(2, me.pid)
+        .bind(3, me.host)
+        .bind(4, me.bootId)
+        .bind(5, me.processStart)
+        .bind(6, utcNow())
+        .bind(7, unixNow_ms())
+        .run();
     exec("COMMIT");
+    impl_->heartbeat.add(id);
     return id;
   } catch (...) {
-    exec("ROLLBACK");
+    if (!sqlite3_get_autocommit(db_)) exec("ROLLBACK");
     throw;
   }
 }
 
 void Store::endSession(int64_t sessionId, const std::string& status) {
-  Statement(db_, "UPDATE sessions SET status = ?, ended_utc = ? WHERE id = ?", path_)
-      .bind(1, status)
-      .bind(2, utcNow())
-      .bind(3, sessionId)
-      .run();
+  exec("BEGIN IMMEDIATE");
+  try {
+    // A session taken over meanwhile stays "interrupted".
+    Statement(db_, "UPDATE sessions SET status = ?, ended_utc = ? WHERE id = ? AND status = 'running'", path_)
+        .bind(1, status)
+        .bind(2, utcNow())
+        .bind(3, sessionId)
+        .run();
+    Statement(db_, "DELETE FROM session_owners WHERE session_id = ? AND pid = ?", path_)
+        .bind(1, sessionId)
+        .bind(2, impl_->me.pid)
+        .run();
+    exec("COMMIT");
+  } catch (...) {
+    if (!sqlite3_get_autocommit(db_)) exec("ROLLBACK");
+    throw;
+  }
+  impl_->heartbeat.remove(sessionId);
+}
+
+std::optional<SessionOwner> Store::sessionOwner(int64_t sessionId) const {
+  Statement q(
+      db_, "SELECT pid, host, boot_id, process_start, heartbeat_ms FROM session_owners WHERE session_id = ?",
+      path_);
+  if (!q.bind(1, sessionId).step()) return std::nullopt;
+  return SessionOwner{q.integer(0), q.text(1), q.text(2), q.text(3), q.integer(4)};
+}
+
+int Store::countSessions(int64_t subjectId) const {
+  Statement q(db_, "SELECT count(*) FROM sessions WHERE subject_id = ?", path_);
+  q.bind(1, subjectId).step();
+  return static_cast<int>(q.integer(0));
+}
+
+std::string Store::subjectCode(int64_t subjectId) const {
+  Statement q(db_, "SELECT code FROM subjects WHERE id = ?", path_);
+  return q.bind(1, subjectId).step() ? q.text(0) : std::to_string(subjectId);
 }
 
 int Store::firstUnanswered(int64_t subjectId) const {
@@ -430,6 +721,23 @@ void Store::recordResponse(const Response& r) {
       .bind(20, r.frameLog);
   impl_->begin.run();
   impl_->begin.reset();
+  // Still this process's session? Another process takes it over only when
+  // this one looked gone (a heartbeat older than kOwnerStale_s, seen from
+  // another machine); then this one must stop, not answer beside it.
+  Statement& owner = impl_->owner;
+  owner.bind(1, r.sessionId);
+  const bool mine =
+      owner.step() && owner.integer(0) == impl_->me.pid && owner.text(1) == impl_->me.processStart;
+  owner.reset();
+  if (!mine) {
+    ins.reset();
+    exec("ROLLBACK");
+    throw LiveSessionError(
+        path_ + ": session " + std::to_string(r.sessionId) +
+        " is no longer owned by this process (ended, or taken over by another); the answer "
+        "to trial " +
+        std::to_string(r.trial) + " was not recorded");
+  }
   try {
     ins.run();
   } catch (const SystemError&) {
@@ -481,7 +789,11 @@ int Store::undoLast(int64_t subjectId, int64_t sessionId) {
 
 void Store::logEvent(int64_t sessionId, const std::string& kind, const std::string& detail) {
   Statement& ins = impl_->insertEvent;
-  ins.bind(1, sessionId).bind(2, utcNow()).bind(3, kind).bind(4, detail);
+  if (sessionId > 0)
+    ins.bind(1, sessionId);
+  else
+    ins.bindNull(1);  // no session (a subject who had answered everything)
+  ins.bind(2, utcNow()).bind(3, kind).bind(4, detail);
   try {
     ins.run();
   } catch (...) {

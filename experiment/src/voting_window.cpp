@@ -759,14 +759,19 @@ VotingWindowOptions votingOptionsFromEnv(VotingWindowOptions base) {
   return base;
 }
 
-VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
-                                 const VotingWindowOptions& opt) {
+namespace {
+
+std::string windowTitle(const StimulusSetInfo& set, const std::string& subjectCode) {
+  return "fala session - " + set.protocol.study.id + " - " + subjectCode;
+}
+
+VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
+                             const VotingWindowOptions& opt, Gui& gui) {
   Session session(store, set.spec, subjectCode, opt.autoAnswer ? "window-auto" : "window");
   AvClipPlayer player(set.dir);
   const std::string firstCondition =
       set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
   TrialFlow flow(session, set.spec, practiceStimuli(set.spec, firstCondition), player, steadyMs);
-  Gui gui(opt, "fala session - " + set.protocol.study.id + " - " + subjectCode);
   Drawer drawer{set, flow, gui, opt};
   VotingRunSummary sum;
   gKeys.clear();
@@ -873,6 +878,24 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const
   sum.load_ms = player.loadTimes_ms();
   sum.realtime = realtime.granted();
   return sum;
+}
+
+}  // namespace
+
+VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
+                                 const VotingWindowOptions& opt) {
+  Gui gui(opt, windowTitle(set, subjectCode));
+  return runInWindow(set, store, subjectCode, opt, gui);
+}
+
+VotingRunSummary runVotingWindow(const StimulusSetInfo& set, const std::filesystem::path& db,
+                                 const std::string& subjectCode, const VotingWindowOptions& opt) {
+  // A bad code or no display fails before the database is opened, so a failed
+  // start never creates a study database.
+  checkSubjectCode(subjectCode);
+  Gui gui(opt, windowTitle(set, subjectCode));
+  Store store(db);
+  return runInWindow(set, store, subjectCode, opt, gui);
 }
 
 }  // namespace fala::experiment

@@ -120,12 +120,20 @@ TEST(AnalysisStudyDb, FilesThatAreNotFalaStudiesAreNamed) {
 }
 
 TEST(AnalysisStudyDb, AnUnknownSchemaVersionIsRefused) {
-  const fs::path db = studyDb("db-v2", "UPDATE meta SET value = '2' WHERE key = 'schema_version';");
+  const fs::path db = studyDb("db-v3", "UPDATE meta SET value = '3' WHERE key = 'schema_version';");
   const std::string e = errorOf(db);
-  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 2 is not one this fala's analysis reads"),
+  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 3 is not one this fala's analysis reads"),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("use a newer fala"), std::string::npos) << e;
+}
+
+TEST(AnalysisStudyDb, TextThatIsNotUtf8NamesTheRowAndTheColumn) {
+  // A subject code written by another tool in Latin-1 ("José").
+  const std::string e =
+      errorOf(studyDb("db-utf8", "UPDATE subjects SET code = CAST(X'4A6F73E9' AS TEXT) WHERE id = 1;"));
+  EXPECT_NE(e.find("study.db: subjects.code: row id "), std::string::npos) << e;
+  EXPECT_NE(e.find("not valid UTF-8 (at byte 4)"), std::string::npos) << e;
 }
 
 TEST(AnalysisStudyDb, BadValuesNameTheRowAndTheColumn) {

@@ -1,8 +1,11 @@
 #include "fala/core/files.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "fala/core/error.h"
+
 #include "support/test_support.h"
 
 namespace fala {
@@ -35,6 +38,31 @@ TEST(Files, AtomicOutputLeavesNothingWithoutCommit) {
   }
   EXPECT_EQ(readFile(target), "complete");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+}
+
+TEST(Files, StaleTemporariesOfDeadProcessesAreRemovedAndNothingElse) {
+  const fs::path dir = test::scratchDir("stale");
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(dead, &status, 0);  // reaped: no process has this pid now
+  const std::string d = std::to_string(dead), me = std::to_string(::getpid());
+  const std::vector<std::string> stale = {"results.json.tmp-" + d + "-0", "index.html.tmp-" + d + "-17"};
+  const std::vector<std::string> kept = {
+      "results.json",                   // a real output
+      "results.json.tmp-" + me + "-3",  // a live process's (this one's) temporary
+      "notes.tmp-" + d,                 // not AtomicOutput's pattern (no counter)
+      "notes.tmp-" + d + "-x",          // nor this
+      "trials.tmp-abc-1",               // nor this
+  };
+  for (const auto& f : stale) test::writeText(dir / f, "partial");
+  for (const auto& f : kept) test::writeText(dir / f, "keep");
+  fs::create_directory(dir / ("plots.tmp-" + d + "-2"));  // a folder is never removed
+  EXPECT_EQ(removeStaleTemporaries(dir), 2);
+  for (const auto& f : stale) EXPECT_FALSE(fs::exists(dir / f)) << f;
+  for (const auto& f : kept) EXPECT_TRUE(fs::exists(dir / f)) << f;
+  EXPECT_TRUE(fs::is_directory(dir / ("plots.tmp-" + d + "-2")));
+  EXPECT_EQ(removeStaleTemporaries(dir / "missing"), 0);
 }
 
 TEST(Files, Sha256KnownVectors) {

@@ -10,9 +10,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <map>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -251,6 +253,39 @@ TEST(VotingWindowGui, ATamperedStimulusIsRefusedBeforeAnyWindowOpens) {
   EXPECT_EQ(r.exitCode, 2) << r.err;
   EXPECT_NE(r.err.find(clips[2].file), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir / "study.db"));
+}
+
+// Two live sessions for one subject (issue 17, item 4), with two fala
+// processes: while a window runs SIM001, `session simulate` and a second
+// `session run` for SIM001 are refused (exit 3) and write nothing; after the
+// window is killed with SIGKILL, the next simulate takes the session over.
+TEST(VotingWindowGui, ALiveWindowRefusesASecondSessionOfItsSubjectUntilKilled) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY: run through ctest (xvfb-run)";
+  const fs::path dir = scratchDir("gui-live");
+  writeSyntheticSet(dir, {});
+  const fs::path db = dir / "study.db";
+  auto app = std::make_unique<FalaProcess>(
+      std::vector<std::string>{"session", "run", dir.string(), "--subject", "SIM001", "--size", "1024x640"},
+      dir / "first.txt",
+      std::map<std::string, std::string>{{"ALSOFT_DRIVERS", "null"}, {"FALA_TEST_HOOKS", "1"}});
+  ASSERT_TRUE(app->waitFor("fala-hook screen=instructions", 1)) << app->log();
+
+  RunResult r = runFala({"session", "simulate", dir.string(), "--subjects", "1", "--db", db.string()});
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_NE(r.err.find("subject SIM001 is in a live session"), std::string::npos) << r.err;
+  FalaProcess second({"session", "run", dir.string(), "--subject", "SIM001", "--size", "1024x640"},
+                     dir / "second.txt", {{"ALSOFT_DRIVERS", "null"}});
+  EXPECT_EQ(second.wait(), 3) << second.log();
+  EXPECT_NE(second.log().find("is in a live session"), std::string::npos) << second.log();
+  r = runFala({"session", "export", db.string()});
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;  // the header: no answer
+
+  app.reset();  // SIGKILL, reaped
+  r = runFala({"session", "simulate", dir.string(), "--subjects", "1", "--db", db.string()});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  r = runFala({"session", "export", db.string()});
+  EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
 
 }  // namespace

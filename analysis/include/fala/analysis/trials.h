@@ -43,8 +43,10 @@ inline constexpr std::string_view kRequiredColumns[] = {"subject", "condition", 
 
 /// Parses a trials CSV (header + rows, RFC 4180). Required columns: subject,
 /// condition, snr_db, item, correct (0/1, also true/false); optional: response,
-/// session, rt_ms; other columns are ignored. Throws InputError naming the file,
-/// the line and the column of the first bad field.
+/// session, rt_ms, trial; other columns are ignored. Throws InputError naming
+/// the file, the line and the column of the first bad field: a field that is not
+/// valid UTF-8, and (with a trial column) a (subject, trial) pair that repeats,
+/// naming both lines.
 TrialSet parseTrialsCsv(std::string_view text, const std::string& file);
 
 /// Reads the live answers (undone = 0) of a fala study database, schema

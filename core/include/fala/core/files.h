@@ -38,6 +38,12 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
+/// Removes the temporaries that AtomicOutput left in `dir` (files named
+/// "<name>.tmp-<pid>-<n>") when process <pid> no longer runs on this machine:
+/// what a killed run left behind. Temporaries of live processes, and any other
+/// file, are kept. Returns the number removed.
+int removeStaleTemporaries(const std::filesystem::path& dir);
+
 /// Finds a bundled data file (e.g. "visemes/cdv.toml"). Search order:
 /// $FALA_DATA_DIR, <executable dir>/../share/fala, the source tree's data/.
 /// Throws InputError listing the places searched when none has it.

@@ -16,10 +16,10 @@ namespace fala::experiment {
 /// What a session needs to know about its study.
 struct StudySpec {
   StudyInfo info;
-  uint64_t seed = 0;                 ///< the protocol's study seed
+  uint64_t seed = 0;  ///< the protocol's study seed
   ScheduleOptions schedule;
-  std::vector<Stimulus> stimuli;     ///< every test stimulus
-  std::vector<std::string> itemIds;  ///< response options, in protocol order
+  std::vector<Stimulus> stimuli;        ///< every test stimulus
+  std::vector<std::string> itemIds;     ///< response options, in protocol order
   std::vector<std::string> itemLabels;  ///< what the buttons show (orthography)
   std::string noneLabel = "Nenhuma das anteriores";
   bool allowUndo = false;
@@ -34,10 +34,11 @@ inline constexpr const char* kNoneAnswer = "none";
 
 class Session {
  public:
-  /// Binds the study, enrols the subject, makes and stores the schedule on
-  /// first use (seed from the study seed and the subject code) and opens a
-  /// session row. A subject who has answered everything gets a session that
-  /// is immediately done().
+  /// Binds the study, enrols the subject, opens a session row owned by this
+  /// process (LiveSessionError while another live process runs the subject),
+  /// then makes and stores the schedule on first use (seed from the study seed
+  /// and the subject code). A subject who has answered everything gets a
+  /// Session that is immediately done(), with no session row (sessionId() 0).
   Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode);
 
   bool done() const { return position_ >= static_cast<int>(schedule_.trials.size()); }

@@ -30,7 +30,15 @@ struct SimulationSummary {
 /// independent model's viseme for it): what a lip-reader can tell apart.
 std::vector<ItemInfo> itemClasses(const stimuli::Protocol& protocol);
 
+/// The code of simulated subject `index` (0-based): prefix + 1-based number, 3 digits at least.
+std::string simulatedSubjectCode(const std::string& prefix, int index);
+
+/// InputError naming --prefix (or --subjects) when the codes the options make
+/// are not valid subject codes (Store::subject): call before opening a database.
+void checkSimulationOptions(const SimulationOptions& options);
+
 /// Runs (or resumes) each simulated subject to the end of its schedule.
-SimulationSummary simulateSubjects(const StimulusSetInfo& set, Store& store, const SimulationOptions& options);
+SimulationSummary simulateSubjects(const StimulusSetInfo& set, Store& store,
+                                   const SimulationOptions& options);
 
 }  // namespace fala::experiment

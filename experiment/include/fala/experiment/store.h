@@ -12,15 +12,52 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "fala/core/error.h"
 #include "fala/experiment/schedule.h"
 
 struct sqlite3;
 
 namespace fala::experiment {
 
-inline constexpr int kSchemaVersion = 1;
+/// 2 added `session_owners` (the live-session lock); version 1 databases are
+/// migrated in place on opening, keeping every row (docs/database.md).
+inline constexpr int kSchemaVersion = 2;
+
+/// A live session refreshes its owner row this often (background thread).
+inline constexpr double kHeartbeatInterval_s = 5.0;
+/// A session owned by a process on another machine (or another boot of this
+/// one), whose pid cannot be checked, counts as gone when its heartbeat is
+/// older than this (12 missed heartbeats; mind the clocks of both machines).
+inline constexpr double kOwnerStale_s = 60.0;
+
+/// The process that owns a live session (docs/database.md, "Live sessions").
+struct SessionOwner {
+  int64_t pid = 0;
+  std::string host;          ///< gethostname()
+  std::string bootId;        ///< /proc/sys/kernel/random/boot_id (empty when unknown)
+  std::string processStart;  ///< start time of the process since boot, clock ticks (/proc/<pid>/stat)
+  int64_t heartbeat_ms = 0;  ///< Unix time of the last heartbeat, ms
+};
+
+/// This process's identity (heartbeat = now).
+SessionOwner thisProcess();
+/// Whether the owner still runs: on this host and boot, its pid is alive with
+/// the same start time; elsewhere, its heartbeat is younger than kOwnerStale_s.
+bool ownerAlive(const SessionOwner& owner, int64_t now_ms);
+
+/// The subject already has a session whose process is alive: a second one is
+/// refused (an environment condition: exit 3).
+class LiveSessionError : public SystemError {
+ public:
+  using SystemError::SystemError;
+};
+
+/// InputError (key `key`, e.g. "--subject") unless `code` is a pseudonymous
+/// code: letters, digits, '-', '_', 1 to 32 bytes.
+void checkSubjectCode(std::string_view code, const std::string& key = "--subject");
 
 struct StudyInfo {
   std::string studyId;       ///< protocol's study id
@@ -56,8 +93,10 @@ struct TrialRow {
 
 class Store {
  public:
-  /// Opens (creating if needed) the database; InputError naming the file when
-  /// it is not a fala database or has a newer schema.
+  /// Opens (creating if needed) the database. Before anything is written it
+  /// checks the file's structure (PRAGMA quick_check): InputError naming the
+  /// file when it is damaged, not a fala database or has a newer schema;
+  /// SystemError when it cannot be written (read-only file or folder).
   explicit Store(const std::filesystem::path& path);
   ~Store();
   Store(const Store&) = delete;
@@ -79,10 +118,17 @@ class Store {
   void saveSchedule(int64_t subjectId, const Schedule& schedule);
   Schedule loadSchedule(int64_t subjectId) const;
 
-  /// A new session row (status "running"); sessions left "running" by a
-  /// crash are marked "interrupted" first.
+  /// A new session row (status "running") owned by this process, whose
+  /// heartbeat a background thread refreshes until endSession() or the Store
+  /// closes. A "running" session of the subject whose owner is alive
+  /// (ownerAlive) is refused with LiveSessionError; one whose owner is gone
+  /// (crash, kill, power cut) or that has none is marked "interrupted" first.
   int64_t beginSession(int64_t subjectId, const std::string& mode);
   void endSession(int64_t sessionId, const std::string& status);  ///< "completed" | "aborted"
+  /// The owner of a "running" session, if it has one.
+  std::optional<SessionOwner> sessionOwner(int64_t sessionId) const;
+  /// Number of sessions of a subject (all statuses).
+  int countSessions(int64_t subjectId) const;
 
   /// The first schedule position without a (non-undone) answer; the schedule
   /// size when all are answered.
@@ -105,6 +151,9 @@ class Store {
   struct Impl;
   void exec(const char* sql) const;
   void migrate();
+  void checkIntegrity();
+  std::string subjectCode(int64_t subjectId) const;
+  void releaseOwned() noexcept;
   sqlite3* db_ = nullptr;
   std::string path_;
   std::unique_ptr<Impl> impl_;  // prepared statements, the background checkpointer

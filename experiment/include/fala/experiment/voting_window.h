@@ -5,6 +5,7 @@
 // test hooks: docs/session-gui.md.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,11 @@ struct VotingRunSummary {
 /// Runs one subject's session (or resumes it) in a window until it ends or is aborted.
 VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
                                  const VotingWindowOptions& options);
+/// The same on the database at `db`, opened (created on first use) only
+/// after the subject code is checked and the window is open: a start that
+/// fails (bad code, no display) leaves no database behind.
+VotingRunSummary runVotingWindow(const StimulusSetInfo& set, const std::filesystem::path& db,
+                                 const std::string& subjectCode, const VotingWindowOptions& options);
 
 // ---- layout (pure; deterministic for a given framebuffer size) ----
 
