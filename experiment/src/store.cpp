@@ -373,7 +373,12 @@ Store::Store(const std::filesystem::path& path) : path_(path.string()) {
     } catch (const SqliteError& e) {
       // A damaged or foreign file is bad input; anything else (read-only,
       // I/O error, disk full, locked) is the environment.
-      if (e.code() == SQLITE_NOTADB || e.code() == SQLITE_CORRUPT)
+      if (e.code() == SQLITE_CORRUPT)
+        throw InputError({path_},
+                         std::string("the study database is damaged (") + e.what() +
+                             "); nothing was written to it: restore it from a backup, or copy it away "
+                             "and recover what is readable (sqlite3 <copy> .recover)");
+      if (e.code() == SQLITE_NOTADB)
         throw InputError({path_}, std::string("not a usable fala study database: ") + e.what());
       throw;
     }
