@@ -2,11 +2,10 @@
 // committed answer is there exactly once, the schedule never changes, and the
 // finished study equals one that was never interrupted (issue 5, "Proof").
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <gtest/gtest.h>
 
 #include <chrono>
 #include <map>
@@ -14,7 +13,9 @@
 #include <set>
 #include <thread>
 
+#include "fala/core/files.h"
 #include "fala/experiment/store.h"
+
 #include "experiment/gui/synthetic_set.h"
 #include "support/test_support.h"
 
@@ -24,15 +25,16 @@ namespace fs = std::filesystem;
 
 constexpr int kSubjects = 4;
 
-pid_t spawnSimulate(const fs::path& set, const fs::path& db) {
+// stderr goes to `errFile` when given (to show why a resume failed), else nowhere.
+pid_t spawnSimulate(const fs::path& set, const fs::path& db, const fs::path& errFile = {}) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     ::dup2(devnull, 1);
-    ::dup2(devnull, 2);
+    ::dup2(errFile.empty() ? devnull : ::open(errFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
     const std::string subjects = std::to_string(kSubjects);
-    ::execl(FALA_BINARY, FALA_BINARY, "session", "simulate", set.c_str(), "--subjects", subjects.c_str(), "--db",
-            db.c_str(), "--seed", "5", static_cast<char*>(nullptr));
+    ::execl(FALA_BINARY, FALA_BINARY, "session", "simulate", set.c_str(), "--subjects", subjects.c_str(),
+            "--db", db.c_str(), "--seed", "5", static_cast<char*>(nullptr));
     ::_exit(127);
   }
   return pid;
@@ -87,7 +89,8 @@ TEST(CrashResume, KillNineAtRandomInstantsLosesAndDuplicatesNothing) {
   // Time one full run to spread the kills over it.
   const auto t0 = std::chrono::steady_clock::now();
   ::waitpid(spawnSimulate(set, dir / "timing.db"), &status, 0);
-  const double full_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  const double full_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 
   std::mt19937 rng(20261212);
   std::uniform_real_distribution<double> when(0.0, full_us);
@@ -106,18 +109,22 @@ TEST(CrashResume, KillNineAtRandomInstantsLosesAndDuplicatesNothing) {
       if (!fs::exists(db)) continue;
       const auto now = answers(db);  // no duplicates (checked inside)
       ASSERT_GE(now.size(), before) << "answers lost after a kill";
-      for (const auto& [key, value] : now) ASSERT_EQ(value, reference.at(key)) << key.first << " " << key.second;
+      for (const auto& [key, value] : now)
+        ASSERT_EQ(value, reference.at(key)) << key.first << " " << key.second;
       before = now.size();
       if (finished) break;
     }
     // Resume to the end and compare with the unbroken run.
-    ::waitpid(spawnSimulate(set, db), &status, 0);
-    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+    const fs::path errFile = dir / "resume.err";
+    ::waitpid(spawnSimulate(set, db, errFile), &status, 0);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
+        << "resume of " << db << ": status " << status << ", stderr: " << readFile(errFile);
     EXPECT_EQ(answers(db), reference);
     EXPECT_EQ(schedules(db), refSchedules);
   }
   EXPECT_GE(killPoints, 200);
-  std::printf("crash-resume: %d kill points over %d studies, full run %.0f ms\n", killPoints, cycles, full_us / 1e3);
+  std::printf("crash-resume: %d kill points over %d studies, full run %.0f ms\n", killPoints, cycles,
+              full_us / 1e3);
 }
 
 }  // namespace
