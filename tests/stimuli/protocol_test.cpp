@@ -250,6 +250,18 @@ TEST(ProtocolErrors, UnknownVisemeModel) {
                   "did you mean \"cdv\"");
 }
 
+TEST(ProtocolErrors, UnknownTiming) {
+  EXPECT_ERROR_AT(loadError(withLine(44, "model = \"cdv\"\ntiming = \"physiologic\"")), 45, "conditions[1].timing",
+                  "did you mean \"physiological\"");
+}
+
+TEST(Protocol, TalkingHeadTimingDefaultsToPhysiologicalAndTakesPaper) {
+  EXPECT_EQ(loadProtocol(test::fixture("protocols/minimal.toml")).conditions[1].timing, "physiological");
+  const auto path = test::scratchDir("protocol-timing") / "paper.toml";
+  test::writeText(path, withLine(44, "model = \"cdv\"\ntiming = \"paper\""));
+  EXPECT_EQ(loadProtocol(path).conditions[1].timing, "paper");
+}
+
 TEST(ProtocolErrors, DuplicateConditionId) {
   EXPECT_ERROR_AT(loadError(withLine(42, "id = \"audio\"")), 42, "conditions[1].id",
                   "duplicate condition id");
