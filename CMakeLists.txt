@@ -12,7 +12,8 @@ endif()
 
 option(FALA_BUILD_TESTS "Build the test suite" ON)
 option(FALA_BUILD_BENCH "Build the benchmarks" ON)
-option(FALA_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+# (A new name: build folders still cache the former FALA_BUILD_FUZZ=OFF.)
+option(FALA_FUZZERS "Build the libFuzzer targets and their fuzz.* tests (needs clang; skipped with a message without it)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(FalaHelpers)
@@ -41,7 +42,7 @@ endif()
 if(FALA_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-if(FALA_BUILD_FUZZ)
+if(FALA_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 

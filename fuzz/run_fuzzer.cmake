@@ -2,8 +2,11 @@
 # fuzzer adds inputs to the corpus folder, so the fixtures are never touched).
 #   cmake -DFUZZER=<binary> -DSEEDS=<folder> -DWORK=<folder> [-DSECONDS=20] -P run_fuzzer.cmake
 if(NOT FUZZER)
-  message(FATAL_ERROR "clang++ is missing, so the fuzzer was not built: install clang and libclang-rt-14-dev "
-                      "(scripts/install-deps.sh) and re-run cmake")
+  message(FATAL_ERROR "no fuzzer given: fuzz/CMakeLists.txt builds them when clang++ with libFuzzer is "
+                      "present (scripts/install-deps.sh installs clang and libclang-rt-14-dev)")
+endif()
+if(NOT EXISTS ${FUZZER})
+  message(FATAL_ERROR "${FUZZER} is not built: cmake --build build --target fala_fuzzers")
 endif()
 if(NOT SECONDS)
   set(SECONDS 20)

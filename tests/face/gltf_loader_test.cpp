@@ -97,6 +97,24 @@ TEST(GltfLoader, GlbAndGltfGiveTheSameMesh) {
     EXPECT_EQ(glb.mesh.parts[p].positions, gltf.mesh.parts[p].positions);
 }
 
+TEST(GltfLoader, FromMemoryGivesTheFilesMeshAndNamesTheGivenName) {
+  const auto dir = fala::test::scratchDir("memory");
+  const std::string glb = twoMeshHead().glbBytes();
+  { std::ofstream(dir / "head.glb", std::ios::binary).write(glb.data(), glb.size()); }
+  const GltfHead file = loadGltf(dir / "head.glb"), memory = loadGltfFromMemory(glb, "memory.glb", dir);
+  ASSERT_EQ(memory.mesh.parts.size(), file.mesh.parts.size());
+  for (size_t p = 0; p < file.mesh.parts.size(); ++p) {
+    EXPECT_EQ(memory.mesh.parts[p].positions, file.mesh.parts[p].positions);
+    EXPECT_EQ(memory.mesh.parts[p].primitives.size(), file.mesh.parts[p].primitives.size());
+  }
+  try {
+    loadGltfFromMemory(glb.substr(0, glb.size() / 2), "half.glb", dir);
+    ADD_FAILURE() << "half a .glb loaded";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("half.glb"), std::string::npos) << e.what();
+  }
+}
+
 TEST(GltfLoader, DecodesBaseColorTextureToRgba8) {
   const auto dir = fala::test::scratchDir("tex");
   std::filesystem::copy_file(fala::test::fixture("heads/texture_2x2_rgba.png"), dir / "skin.png");

@@ -7,8 +7,11 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fala/core/error.h"
+#include "fala/core/files.h"
 
 #include "support/test_support.h"
 
@@ -216,6 +219,41 @@ TEST(AudioOddInputs, ClearErrorsNamingTheFile) {
   expectInputError(test::fixture("audio/vorbis_lossy.ogg"), "unsupported sample encoding");
   expectInputError(test::fixture("audio/does_not_exist.wav"), "not found");
   expectInputError(test::fixture("audio"), "folder");
+}
+
+std::vector<uint8_t> fileBytes(const fs::path& path) {
+  const std::string s = readFile(path);
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+// The fuzzer's entry (sf_open_virtual) decodes exactly what the file reader does.
+TEST(AudioFromMemory, SameSamplesAsFromTheFile) {
+  for (const char* f : {"audio/pcm_u8_mono_8k.wav", "audio/flac16_mono_8k.flac"}) {
+    const fs::path path = test::fixture(f);
+    const AudioBuffer fromFile = readAudio(path);
+    const AudioBuffer fromMemory = readAudioFromMemory(fileBytes(path), "memory");
+    EXPECT_EQ(fromMemory.encoding, fromFile.encoding) << f;
+    EXPECT_EQ(fromMemory.sampleRate, fromFile.sampleRate) << f;
+    EXPECT_EQ(fromMemory.channels, fromFile.channels) << f;
+    EXPECT_TRUE(fromMemory.pcm == fromFile.pcm) << f;
+  }
+}
+
+TEST(AudioFromMemory, SameErrorsNamingTheGivenName) {
+  for (const auto& [f, phrase] : std::vector<std::pair<const char*, std::string>>{
+           {"audio/zero_frames.wav", "no samples"},
+           {"audio/truncated_header.wav", "not a readable audio file"},
+           {"audio/not_audio.wav", "not a readable audio file"},
+           {"audio/vorbis_lossy.ogg", "unsupported sample encoding"}}) {
+    try {
+      readAudioFromMemory(fileBytes(test::fixture(f)), "memory.wav");
+      ADD_FAILURE() << f << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, "memory.wav");
+      EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(readAudioFromMemory({}, "empty.wav"), InputError);
 }
 
 }  // namespace

@@ -150,6 +150,20 @@ TEST(ModelFile, TinyValidModelLoads) {
   EXPECT_EQ(m.choose(test::phones("sil p ˈa sil"), 1).viseme, "p1");
 }
 
+TEST(ModelFile, TextInMemoryParsesLikeTheFileAndNamesTheGivenPath) {
+  const VisemeModel m = VisemeModel::parse(kValid, "memory.toml");
+  EXPECT_EQ(m.name(), "tiny");
+  EXPECT_EQ(m.visemes().size(), 4u);
+  EXPECT_EQ(m.choose(test::phones("sil p ˈa sil"), 1).viseme, "p1");
+  try {
+    VisemeModel::parse(replaced(kValid, "name = \"tiny\"", "name = 3"), "memory.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, "memory.toml");
+    EXPECT_EQ(e.where().line, 3) << e.what();
+  }
+}
+
 TEST(ModelFile, MalformedFilesNameFileLineAndKey) {
   const auto dir = fala::test::scratchDir("visemes-broken");
   int n = 0;

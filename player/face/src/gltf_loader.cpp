@@ -454,14 +454,17 @@ std::string collectExtras(const tinygltf::Model& model) {
 }  // namespace
 
 GltfHead loadGltf(const std::filesystem::path& file) {
-  const std::string name = file.string();
-  const std::string bytes = readFile(file);
+  return loadGltfFromMemory(readFile(file), file.string(), file.parent_path());
+}
+
+GltfHead loadGltfFromMemory(std::string_view bytes, const std::string& name,
+                            const std::filesystem::path& baseDirectory) {
   tinygltf::TinyGLTF gltf;
   gltf.SetStoreOriginalJSONForExtrasAndExtensions(true);
   tinygltf::Model model;
   std::string err, warn;
-  const std::string baseDir = file.parent_path().string();
-  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  const std::string baseDir = baseDirectory.string();
+  const bool binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
   bool ok = false;
   if (binary) {
     ok = gltf.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),

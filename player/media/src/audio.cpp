@@ -9,8 +9,10 @@
 
 #include <sndfile.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -108,6 +110,37 @@ SndfilePtr openForRead(const fs::path& path, SF_INFO& info) {
   return SndfilePtr(f);
 }
 
+/// sf_open_virtual() over bytes in memory: a read-only cursor.
+struct MemoryFile {
+  std::span<const uint8_t> bytes;
+  sf_count_t pos = 0;
+
+  static sf_count_t length(void* self) {
+    return static_cast<sf_count_t>(static_cast<MemoryFile*>(self)->bytes.size());
+  }
+  static sf_count_t seek(sf_count_t offset, int whence, void* self) {
+    auto* m = static_cast<MemoryFile*>(self);
+    const sf_count_t size = static_cast<sf_count_t>(m->bytes.size());
+    const sf_count_t base = whence == SEEK_CUR ? m->pos : whence == SEEK_END ? size : 0;
+    // Offsets come from the file's own header: like a file, allow past the end
+    // (reads there give 0 bytes) but refuse a negative position or an overflow.
+    if ((offset > 0 && base > std::numeric_limits<sf_count_t>::max() - offset) || base + offset < 0)
+      return -1;
+    m->pos = base + offset;
+    return m->pos;
+  }
+  static sf_count_t read(void* ptr, sf_count_t count, void* self) {
+    auto* m = static_cast<MemoryFile*>(self);
+    const sf_count_t size = static_cast<sf_count_t>(m->bytes.size());
+    const sf_count_t n = count <= 0 || m->pos >= size ? 0 : std::min(count, size - m->pos);
+    if (n > 0) std::memcpy(ptr, m->bytes.data() + m->pos, static_cast<size_t>(n));
+    m->pos += n;
+    return n;
+  }
+  static sf_count_t write(const void*, sf_count_t, void*) { return 0; }
+  static sf_count_t tell(void* self) { return static_cast<MemoryFile*>(self)->pos; }
+};
+
 /// Reads all frames with `readChunk(ptr, frames)`; fails if fewer than the
 /// header announced could be read (a truncated data chunk).
 template <typename T, typename ReadFn>
@@ -159,9 +192,10 @@ std::vector<double> AudioBuffer::mono() const {
   return out;
 }
 
-AudioBuffer readAudio(const fs::path& path) {
-  SF_INFO info;
-  SndfilePtr file = openForRead(path, info);
+namespace {
+
+/// The decoding both readers share, from a file libsndfile has opened.
+AudioBuffer readOpened(const fs::path& path, SNDFILE* f, const SF_INFO& info) {
   if (info.channels <= 0 || info.samplerate <= 0) {
     throw InputError({path.string()}, "audio header gives no channels or no sample rate");
   }
@@ -170,7 +204,6 @@ AudioBuffer readAudio(const fs::path& path) {
   audio.sampleRate = info.samplerate;
   audio.channels = info.channels;
   audio.encoding = encodingOf(info.format & SF_FORMAT_SUBMASK, path);
-  SNDFILE* f = file.get();
   if (audio.encoding == SampleEncoding::Float32) {
     const std::vector<float> data =
         readAll<float>(path, info, [f](float* p, sf_count_t n) { return sf_readf_float(f, p, n); });
@@ -181,6 +214,28 @@ AudioBuffer readAudio(const fs::path& path) {
     audio.pcm = readAll<int32_t>(path, info, [f](int* p, sf_count_t n) { return sf_readf_int(f, p, n); });
   }
   return audio;
+}
+
+}  // namespace
+
+AudioBuffer readAudio(const fs::path& path) {
+  SF_INFO info;
+  SndfilePtr file = openForRead(path, info);
+  return readOpened(path, file.get(), info);
+}
+
+AudioBuffer readAudioFromMemory(std::span<const uint8_t> bytes, const std::string& name) {
+  MemoryFile memory{bytes};
+  SF_VIRTUAL_IO io{&MemoryFile::length, &MemoryFile::seek, &MemoryFile::read, &MemoryFile::write,
+                   &MemoryFile::tell};
+  SF_INFO info{};
+  SNDFILE* f = sf_open_virtual(&io, SFM_READ, &info, &memory);
+  if (!f) {
+    throw InputError({name},
+                     std::string("not a readable audio file (libsndfile: ") + sf_strerror(nullptr) + ")");
+  }
+  SndfilePtr file(f);
+  return readOpened(name, f, info);
 }
 
 /// Quantises one value to a left-justified int32 of `bits` significant bits.

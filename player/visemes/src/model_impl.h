@@ -61,5 +61,7 @@ const std::vector<std::string>& corpusContextKeys();
 
 /// Parses and validates a model file (model_loader.cpp).
 std::shared_ptr<const VisemeModel::Impl> loadModel(const std::filesystem::path& path);
+/// loadModel() of text already in memory; `path` is used in messages.
+std::shared_ptr<const VisemeModel::Impl> parseModel(std::string_view text, const std::filesystem::path& path);
 
 }  // namespace fala::visemes

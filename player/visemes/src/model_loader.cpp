@@ -338,7 +338,11 @@ void fillVisemePhones(VisemeModel::Impl& m) {
 }  // namespace
 
 std::shared_ptr<const VisemeModel::Impl> loadModel(const std::filesystem::path& path) {
-  const std::string text = readFile(path);
+  return parseModel(readFile(path), path);
+}
+
+std::shared_ptr<const VisemeModel::Impl> parseModel(std::string_view text,
+                                                    const std::filesystem::path& path) {
   const Reader r(path.string());
   toml::table root;
   try {

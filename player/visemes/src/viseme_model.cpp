@@ -23,6 +23,10 @@ VisemeModel VisemeModel::load(const std::filesystem::path& path) {
   return VisemeModel(loadModel(path));
 }
 
+VisemeModel VisemeModel::parse(std::string_view text, const std::filesystem::path& path) {
+  return VisemeModel(parseModel(text, path));
+}
+
 VisemeModel VisemeModel::builtin(std::string_view name) {
   const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';

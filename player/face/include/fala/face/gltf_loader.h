@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fala/face/mesh.h"
@@ -42,5 +43,10 @@ struct GltfHead {
 /// is not a loadable glTF head: not glTF, truncated, bad accessors or buffer
 /// views, indices out of range, missing buffers or images, no triangles.
 GltfHead loadGltf(const std::filesystem::path& file);
+
+/// loadGltf() of a file's bytes already in memory; `name` is used in messages
+/// and relative buffer and image URIs resolve against `baseDirectory`.
+GltfHead loadGltfFromMemory(std::string_view bytes, const std::string& name,
+                            const std::filesystem::path& baseDirectory);
 
 }  // namespace fala::face

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,10 @@ struct AudioBuffer {
 /// Reads any file libsndfile reads (WAV, FLAC, AIFF …; any rate and layout).
 /// InputError naming the file when it is missing, unreadable or empty.
 AudioBuffer readAudio(const std::filesystem::path& path);
+
+/// readAudio() of a file's bytes already in memory (libsndfile virtual I/O);
+/// `name` is used in messages.
+AudioBuffer readAudioFromMemory(std::span<const uint8_t> bytes, const std::string& name);
 
 /// A buffer of doubles (±1 full scale) quantised to `encoding` (round to
 /// nearest; values beyond full scale are an error, never silently clipped).

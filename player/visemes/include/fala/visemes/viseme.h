@@ -54,6 +54,8 @@ class VisemeModel {
  public:
   /// Loads a model file; InputError (file:line:key) on any problem.
   static VisemeModel load(const std::filesystem::path& path);
+  /// load() of a model file's text already in memory; `path` names it in messages.
+  static VisemeModel parse(std::string_view text, const std::filesystem::path& path);
   /// A bundled model by name: "cdv" (context-dependent, default) or "civ"
   /// (context-independent baseline), from data/visemes/<name>.toml.
   static VisemeModel builtin(std::string_view name);

@@ -1,0 +1,86 @@
+// libFuzzer target for the stimulus-set manifest reader of sessions
+// (experiment::openStimulusSet: manifest.json against the set's protocol.toml,
+// then every stimulus entry). Each input is written as manifest.json into a
+// private folder holding a fixed valid protocol.toml; "@PROTOCOL_SHA256@" in
+// the input is replaced by that protocol's hash so that mutations get past
+// the hash check. The stimulus files themselves are not read (verifyFiles =
+// false): the target is the parser, not the file system. A fala::Error is the
+// expected outcome for bad input; anything else (a crash, a sanitizer report,
+// another exception) is a bug.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+#include "fala/core/error.h"
+#include "fala/core/files.h"
+#include "fala/experiment/study_loader.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::string_view kProtocol = R"(# The protocol of the manifest fuzzer's set.
+[study]
+id = "fuzz"
+title = "Two logatomes"
+seed = 42
+
+[carrier]
+text = "Eu falo"
+transcription = "ew ˈfalʊ"
+
+[[items]]
+id = "papa"
+orthography = "PAPA"
+transcription = "ˈpapɐ"
+
+[[items]]
+id = "lhalha"
+orthography = "LHALHA"
+transcription = "ˈʎaʎɐ"
+
+[noise]
+snrs_db = [0, -12]
+
+[[conditions]]
+id = "audio"
+kind = "audio-only"
+)";
+
+constexpr std::string_view kPlaceholder = "@PROTOCOL_SHA256@";
+
+void writeBytes(const fs::path& path, std::string_view bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) __builtin_trap();  // the fuzzer's own folder: not the parser's fault
+}
+
+fs::path makeSetFolder() {
+  const fs::path dir = fs::temp_directory_path() / ("fala-manifest-fuzzer-" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  writeBytes(dir / "protocol.toml", kProtocol);
+  return dir;
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const fs::path dir = makeSetFolder();
+  static const std::string hash = fala::sha256Hex(kProtocol);
+  std::string manifest(reinterpret_cast<const char*>(data), size);
+  for (size_t at = manifest.find(kPlaceholder); at != std::string::npos; at = manifest.find(kPlaceholder, at))
+    manifest.replace(at, kPlaceholder.size(), hash);
+  writeBytes(dir / "manifest.json", manifest);
+  try {
+    const auto info = fala::experiment::openStimulusSet(dir, false);
+    if (info.spec.info.protocolHash != hash) __builtin_trap();
+  } catch (const fala::Error&) {
+  }
+  return 0;
+}
