@@ -11,6 +11,7 @@
 
 #include "fala/core/files.h"
 #include "fala/core/text.h"
+#include "fala/core/toml_precheck.h"
 #include "fala/phonetics/inventory.h"
 
 #include "toml_reader.h"
@@ -339,6 +340,7 @@ OutputSettings readOutput(TableReader& root) {
 
 Protocol parseProtocol(std::string_view bytes, const std::string& name,
                        const std::filesystem::path& baseDir) {
+  checkTomlText(bytes, name);
   toml::table doc;
   try {
     doc = toml::parse(bytes, name);

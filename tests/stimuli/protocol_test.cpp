@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "fala/core/error.h"
@@ -285,6 +286,38 @@ TEST(ProtocolErrors, NamingWithWrongExtension) {
 
 TEST(ProtocolErrors, MissingFile) {
   EXPECT_THROW(loadProtocol(test::scratchDir("protocol") / "absent.toml"), InputError);
+}
+
+// Regression (fuzz/protocol_fuzzer): a table header with no key after "[["
+// made toml++ 3.3.0 abort on an assertion; now an InputError at its line.
+TEST(ProtocolErrors, TomlArrayHeaderWithoutKey) {
+  const auto path = test::fixture("protocols/toml_array_header_without_key.toml");
+  try {
+    loadProtocol(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().file, path.string());
+    EXPECT_EQ(e.where().line, 16) << e.what();
+    EXPECT_NE(std::string(e.what()).find("table header needs a key"), std::string::npos) << e.what();
+  }
+}
+
+// Regression (fuzz/protocol_fuzzer): a non-ASCII character right after a
+// closed string made toml++ 3.3.0 reach __builtin_unreachable(); now an
+// InputError at its line.
+TEST(ProtocolErrors, TomlIpaAfterString) {
+  const auto path = test::fixture("protocols/toml_ipa_after_string.toml");
+  const std::string text = readFile(path);
+  const int line = 1 + static_cast<int>(std::count(
+                           text.begin(), text.begin() + static_cast<long>(text.find("naming")), '\n'));
+  try {
+    loadProtocol(path);
+    ADD_FAILURE() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, line) << e.what();
+    EXPECT_NE(std::string(e.what()).find("non-ASCII character outside a string"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -164,6 +164,19 @@ TEST(ModelFile, TextInMemoryParsesLikeTheFileAndNamesTheGivenPath) {
   }
 }
 
+// Regression (fuzz/protocol_fuzzer, same TOML reader): a table header with no
+// key after "[[" made toml++ 3.3.0 abort on an assertion.
+TEST(ModelFile, TomlArrayHeaderWithoutKeyIsAnInputError) {
+  const std::string text = replaced(kValid, "[rules]", "[[ (no key)\n[rules]");
+  try {
+    VisemeModel::parse(text, "memory.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().line, lineOf(text, "[[ (no key)")) << e.what();
+    EXPECT_NE(std::string(e.what()).find("table header needs a key"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ModelFile, MalformedFilesNameFileLineAndKey) {
   const auto dir = fala::test::scratchDir("visemes-broken");
   int n = 0;

@@ -9,6 +9,7 @@
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
+#include "fala/core/toml_precheck.h"
 
 #include "model_impl.h"
 
@@ -344,6 +345,7 @@ std::shared_ptr<const VisemeModel::Impl> loadModel(const std::filesystem::path& 
 std::shared_ptr<const VisemeModel::Impl> parseModel(std::string_view text,
                                                     const std::filesystem::path& path) {
   const Reader r(path.string());
+  checkTomlText(text, path.string());
   toml::table root;
   try {
     root = toml::parse(text, path.string());
