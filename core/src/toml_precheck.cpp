@@ -49,37 +49,43 @@ size_t skipString(std::string_view text, size_t i, size_t& badLineEnd) {
 
 }  // namespace
 
+/// toml++'s value terminators (is_value_terminator for ASCII).
+bool terminator(char c) {
+  return blank(c) || (c >= '\n' && c <= '\r') || c == ',' || c == ']' || c == '}' || c == '#';
+}
+
 void checkTomlText(std::string_view text, const std::string& file) {
-  int line = 1, depth = 0;  // depth: open [ and { of values
-  bool lineStart = true;
+  int line = 1;
+  std::string open;          // brackets of values, innermost last: '[' array, '{' inline table
+  bool lineStart = true;     // only blanks since the last newline
+  bool expectValue = false;  // the next token is a value (after '=', or in an array)
   size_t i = 0;
-  auto skipLine = [&] {
-    while (i < text.size() && text[i] != '\n') ++i;
-  };
+  auto fail = [&](const std::string& what) { throw InputError({file, line, ""}, what); };
   while (i < text.size()) {
     const char c = text[i];
     if (c == '\n') {
       ++line;
       lineStart = true;
+      if (open.empty()) expectValue = false;
       ++i;
     } else if (blank(c) || c == '\r') {
       ++i;
     } else if (c == '#') {
-      skipLine();
+      while (i < text.size() && text[i] != '\n') ++i;
     } else if (c == '"' || c == '\'') {
       size_t badLineEnd = std::string_view::npos;
       const size_t end = skipString(text, i, badLineEnd);
       if (badLineEnd != std::string_view::npos) {
         for (size_t j = i; j < badLineEnd; ++j) line += text[j] == '\n';
-        throw InputError(
-            {file, line, ""},
+        fail(
             "a line-ending backslash in a multi-line string is followed by a non-ASCII character, "
             "which toml++ 3.3.0 cannot read safely: put that character on the backslash's line");
       }
       for (size_t j = i; j < end; ++j) line += text[j] == '\n';
       i = end;
       lineStart = false;
-    } else if (c == '[' && depth == 0 && lineStart) {
+      expectValue = false;
+    } else if (c == '[' && open.empty() && lineStart) {
       // A table header: what toml++ would hand its key parser.
       size_t j = i + 1;
       bool spaced = false;
@@ -90,16 +96,50 @@ void checkTomlText(std::string_view text, const std::string& file) {
         spaced = false;  // "[[ [" reaches the key parser too
       }
       if (j < text.size() && !keyStart(text[j]) && text[j] != ']' && !(text[j] == '[' && spaced))
-        throw InputError({file, line, ""}, "not valid TOML: a table header needs a key after '['");
-      i = j;  // the key and closing brackets are read on as any text (closing ones at depth 0 are ignored)
+        fail("not valid TOML: a table header needs a key after '['");
+      i = j;  // the key and the closing brackets are read on as any text
       lineStart = false;
     } else if (static_cast<unsigned char>(c) >= 0x80) {
-      throw InputError({file, line, ""},
-                       "not valid TOML: a non-ASCII character outside a string or a comment (keys with "
-                       "such characters must be quoted)");
+      fail(
+          "not valid TOML: a non-ASCII character outside a string or a comment (keys with such characters "
+          "must be quoted)");
+    } else if (expectValue && c == '[') {
+      open += '[';
+      ++i;
+      lineStart = false;
+    } else if (expectValue && c == '{') {
+      open += '{';
+      expectValue = false;  // a key comes first
+      ++i;
+      lineStart = false;
+    } else if (expectValue) {
+      // A bare value (number, date, boolean, inf, nan): toml++ reads on to
+      // the next terminator, also into a string that follows without one.
+      size_t j = i;
+      auto scan = [&] {
+        while (j < text.size() && !terminator(text[j])) {
+          if (static_cast<unsigned char>(text[j]) >= 0x80)
+            fail("not valid TOML: a value runs into a non-ASCII character (a separator is missing)");
+          ++j;
+        }
+      };
+      scan();
+      // "1979-05-27 07:32:00": toml++ reads on past the space of a date-time.
+      if (j - i == 10 && text[i + 4] == '-' && text[i + 7] == '-' && j + 1 < text.size() && text[j] == ' ' &&
+          text[j + 1] >= '0' && text[j + 1] <= '9') {
+        ++j;
+        scan();
+      }
+      i = j;
+      expectValue = false;
+      lineStart = false;
     } else {
-      if (c == '[' || c == '{') ++depth;
-      if ((c == ']' || c == '}') && depth > 0) --depth;
+      if (c == '=') expectValue = true;
+      if (c == ',' && !open.empty()) expectValue = open.back() == '[';
+      if ((c == ']' || c == '}') && !open.empty()) {
+        open.pop_back();
+        expectValue = false;
+      }
       lineStart = false;
       ++i;
     }

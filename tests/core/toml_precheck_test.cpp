@@ -45,6 +45,11 @@ TEST(TomlPrecheck, NonAsciiWhereWhitespaceIsTestedIsAnInputErrorAtItsLine) {
   EXPECT_EQ(errorLine("\u02C8a = 1\n"), 1);
   EXPECT_EQ(errorLine("[a \u00e9]\n"), 1);
   EXPECT_EQ(errorLine("s = \"\"\"\nab \\\n   \u028E\"\"\"\n"), 3);  // after a line-ending backslash
+  // A bare value that runs into a string holding IPA (the fuzzer's second case: "id = 0\"papa\u0250\"").
+  EXPECT_EQ(errorLine("\nid = 0\"papa\u0250\"\n"), 2);
+  EXPECT_EQ(errorLine("m = [1, 2[\"\u0250\"]]\n"), 1);
+  EXPECT_EQ(errorLine("t = {a = true\"\u0250\"}\n"), 1);
+  EXPECT_EQ(errorLine("d = 1979-05-27 07:32\"\u0250\"\n"), 1);
 }
 
 TEST(TomlPrecheck, ValidTomlPasses) {
@@ -59,6 +64,9 @@ TEST(TomlPrecheck, ValidTomlPasses) {
       "[ [a]]\n",  // toml++ reports it (brackets not contiguous)
       "t = \"\u02C8pap\u0250\" # \u028E\n[\"\u028Ea\"]\nm = [\"\u02C8a\", '\u028E']\n",
       "s = \"\"\"\nab \\\n   x\u028E\\n\u028E\"\"\"\n",
+      "m = [\n  1,\n  \"\u0250\", # \u0250\n  {a = 1, b = \"\u0250\"},\n  1979-05-27 07:32:00, "
+      "\"\u0250\"\n]\n",
+      "d = 1979-05-27 07:32:00 # \u0250\nx = -inf\ny = [true,\"\u0250\"]\n",
   };
   for (const char* text : valid) EXPECT_EQ(errorLine(text), 0) << text;
 }
