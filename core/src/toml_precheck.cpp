@@ -112,7 +112,7 @@ void checkTomlText(std::string_view text, const std::string& file) {
       expectValue = false;  // a key comes first
       ++i;
       lineStart = false;
-    } else if (expectValue) {
+    } else if (expectValue && !terminator(c)) {
       // A bare value (number, date, boolean, inf, nan): toml++ reads on to
       // the next terminator, also into a string that follows without one.
       size_t j = i;
@@ -134,6 +134,10 @@ void checkTomlText(std::string_view text, const std::string& file) {
       expectValue = false;
       lineStart = false;
     } else {
+      // toml++ hands '}' to its value parser where an array expects a value
+      // (an assertion in a debug build).
+      if (c == '}' && expectValue && !open.empty() && open.back() == '[')
+        fail("not valid TOML: '}' where an array value is expected");
       if (c == '=') expectValue = true;
       if (c == ',' && !open.empty()) expectValue = open.back() == '[';
       if ((c == ']' || c == '}') && !open.empty()) {

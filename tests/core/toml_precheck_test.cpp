@@ -38,6 +38,12 @@ TEST(TomlPrecheck, HeadersWithoutKeyAreInputErrorsAtTheirLine) {
   EXPECT_EQ(errorLine("[\n"), 1);
 }
 
+TEST(TomlPrecheck, ClosingBraceWhereAnArrayExpectsAValueIsAnInputError) {
+  EXPECT_EQ(errorLine("a = [}\n"), 1);
+  EXPECT_EQ(errorLine("a = [1,\n# c\n}\n"), 3);
+  EXPECT_EQ(errorLine("snrs_db = [0, [[[[}.mkv\"\n"), 1);  // the fuzzer's case
+}
+
 TEST(TomlPrecheck, NonAsciiWhereWhitespaceIsTestedIsAnInputErrorAtItsLine) {
   // The fuzzer's case: a closed string followed by IPA (U+02C8).
   EXPECT_EQ(errorLine("a = 1\nnaming = \"{item} \"\u02C8\u028Ea\"\n"), 2);
@@ -67,6 +73,7 @@ TEST(TomlPrecheck, ValidTomlPasses) {
       "m = [\n  1,\n  \"\u0250\", # \u0250\n  {a = 1, b = \"\u0250\"},\n  1979-05-27 07:32:00, "
       "\"\u0250\"\n]\n",
       "d = 1979-05-27 07:32:00 # \u0250\nx = -inf\ny = [true,\"\u0250\"]\n",
+      "e = []\nf = [ ]\ng = [1, 2,]\nh = [[], [1,], {}]\ni = {}\n",
   };
   for (const char* text : valid) EXPECT_EQ(errorLine(text), 0) << text;
 }

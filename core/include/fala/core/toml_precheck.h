@@ -1,10 +1,12 @@
 // A check run on TOML text before toml++ parses it (protocols, viseme models),
-// refusing two kinds of input that toml++ 3.3.0 (Debian 12) cannot read
+// refusing three kinds of input that toml++ 3.3.0 (Debian 12) cannot read
 // safely; both found by fuzz/protocol_fuzzer (docs/fuzzing.md):
 //  - a table header whose first character after "[" or "[[" is neither a key
 //    character nor a quote ("[[[1]]]", "[[=", "[#"): toml++ calls its key
 //    parser against that function's precondition (a debug build aborts on an
 //    assertion; fixed upstream in marzer/tomlplusplus PR #301);
+//  - a '}' where an array expects a value ("a = [}"): toml++ hands it to its
+//    value parser against that function's precondition (an assertion);
 //  - a non-ASCII character where toml++ tests for whitespace: outside strings
 //    and comments (never valid TOML), or first after a line-ending backslash
 //    of a multi-line string. Its whitespace test reaches
@@ -18,7 +20,7 @@
 
 namespace fala {
 
-/// Throws InputError at `file`:line for either problem above. Text it finds
+/// Throws InputError at `file`:line for any problem above. Text it finds
 /// nothing wrong in is left to toml++, which reports every other error. Valid
 /// TOML passes, except a multi-line string's line-ending backslash followed
 /// by a non-ASCII character (the message says how to write it instead).
