@@ -25,9 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::string_view kProtocol = R"(# The protocol of the manifest fuzzer's set.
+constexpr std::string_view kProtocol = R"(# The protocol of the manifest fuzzer's set (tests/fixtures/protocols/minimal.toml).
 [study]
-id = "fuzz"
+id = "mini"
 title = "Two logatomes"
 seed = 42
 
@@ -45,12 +45,31 @@ id = "lhalha"
 orthography = "LHALHA"
 transcription = "ˈʎaʎɐ"
 
+[speech]
+source = "tts"
+
+[speech.tts]
+voice = "pt-br"
+
 [noise]
 snrs_db = [0, -12]
+lead_in_s = 0.3
+lead_out_s = 0.3
+ramp_s = 0.05
+
+[levels]
+policy = "fixed-speech"
+speech_rms_dbfs = -30
 
 [[conditions]]
 id = "audio"
 kind = "audio-only"
+
+[session]
+practice_items = ["papa"]
+
+[output]
+naming = "{item}_{snr}_{condition}.mkv"
 )";
 
 constexpr std::string_view kPlaceholder = "@PROTOCOL_SHA256@";
@@ -61,10 +80,20 @@ void writeBytes(const fs::path& path, std::string_view bytes) {
   if (!out) __builtin_trap();  // the fuzzer's own folder: not the parser's fault
 }
 
+fs::path setFolder() {
+  return fs::temp_directory_path() / ("fala-manifest-fuzzer-" + std::to_string(getpid()));
+}
+
+void removeSetFolder() {
+  std::error_code ec;
+  fs::remove_all(setFolder(), ec);
+}
+
 fs::path makeSetFolder() {
-  const fs::path dir = fs::temp_directory_path() / ("fala-manifest-fuzzer-" + std::to_string(getpid()));
+  const fs::path dir = setFolder();
   fs::create_directories(dir);
   writeBytes(dir / "protocol.toml", kProtocol);
+  std::atexit(removeSetFolder);
   return dir;
 }
 

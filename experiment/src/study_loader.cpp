@@ -69,9 +69,12 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   } catch (const json::parse_error& e) {
     throw InputError({manifestPath.string()}, std::string("not valid JSON: ") + e.what());
   }
+  if (!m.is_object()) throw InputError({manifestPath.string()}, "expected a JSON object (a fala manifest)");
   info.protocol = stimuli::loadProtocol(dir / "protocol.toml");
   // Keys of the manifest `fala stimuli build` writes (docs/stimuli.md, "Manifest").
-  const std::string protocolHash = m.value("protocol_sha256", "");
+  const auto hashField = m.find("protocol_sha256");
+  const std::string protocolHash =
+      hashField != m.end() && hashField->is_string() ? hashField->get<std::string>() : "";
   if (protocolHash != info.protocol.hash)
     throw InputError({manifestPath.string(), 0, "protocol_sha256"},
                      "the manifest was built from another protocol than " + (dir / "protocol.toml").string() +

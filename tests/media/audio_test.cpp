@@ -217,6 +217,9 @@ TEST(AudioOddInputs, ClearErrorsNamingTheFile) {
   expectInputError(test::fixture("audio/truncated_header.wav"), "not a readable audio file");
   expectInputError(test::fixture("audio/not_audio.wav"), "not a readable audio file");
   expectInputError(test::fixture("audio/vorbis_lossy.ogg"), "unsupported sample encoding");
+  // Regression (fuzz/wav_fuzzer): a FLAC header of unknown length (SF_COUNT_MAX
+  // frames) made the buffer's size overflow: an uncaught std::length_error.
+  expectInputError(test::fixture("audio/flac_header_unknown_length.flac"), "number of frames");
   expectInputError(test::fixture("audio/does_not_exist.wav"), "not found");
   expectInputError(test::fixture("audio"), "folder");
 }

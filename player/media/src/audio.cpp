@@ -142,18 +142,26 @@ struct MemoryFile {
 };
 
 /// Reads all frames with `readChunk(ptr, frames)`; fails if fewer than the
-/// header announced could be read (a truncated data chunk).
+/// header announced could be read (a truncated data chunk). The buffer grows
+/// with what is decoded, never to the header's count up front: a header may
+/// announce any number of frames (SF_COUNT_MAX for a FLAC stream of unknown
+/// length); sizing it from the header threw an uncaught std::length_error
+/// (found by fuzz/wav_fuzzer).
 template <typename T, typename ReadFn>
 std::vector<T> readAll(const fs::path& path, const SF_INFO& info, ReadFn readChunk) {
-  const auto total = static_cast<size_t>(info.frames) * static_cast<size_t>(info.channels);
-  std::vector<T> out(total);
+  const auto channels = static_cast<size_t>(info.channels);
+  const size_t chunk = std::max<size_t>(1, (size_t{1} << 16) / channels);  // frames per read
+  std::vector<T> out;
   size_t done = 0;  // in frames
   const size_t wanted = static_cast<size_t>(info.frames);
   while (done < wanted) {
-    const sf_count_t n = readChunk(out.data() + done * info.channels, static_cast<sf_count_t>(wanted - done));
-    if (n <= 0) break;
-    done += static_cast<size_t>(n);
+    const size_t n = std::min(chunk, wanted - done);
+    out.resize((done + n) * channels);
+    const sf_count_t got = readChunk(out.data() + done * channels, static_cast<sf_count_t>(n));
+    if (got <= 0) break;
+    done += static_cast<size_t>(got);
   }
+  out.resize(done * channels);
   if (done != wanted) {
     throw InputError({path.string()}, "truncated audio: the header announces " + std::to_string(wanted) +
                                           " frames but only " + std::to_string(done) + " could be read");
@@ -200,6 +208,10 @@ AudioBuffer readOpened(const fs::path& path, SNDFILE* f, const SF_INFO& info) {
     throw InputError({path.string()}, "audio header gives no channels or no sample rate");
   }
   if (info.frames <= 0) throw InputError({path.string()}, "audio file holds no samples (0 frames)");
+  if (info.frames == SF_COUNT_MAX)
+    throw InputError({path.string()},
+                     "the audio header does not give the number of frames (a stream of unknown length); "
+                     "convert it to WAV or FLAC with a complete header");
   AudioBuffer audio;
   audio.sampleRate = info.samplerate;
   audio.channels = info.channels;
