@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
+
+#include "fala/core/files.h"
 
 #include "face/gltf_builder.h"
 #include "face/synthetic_head.h"
@@ -77,6 +81,25 @@ TEST(Landmarks, RoundTripAndDefaults) {
   // 50 mm corners distance in a mm head: units_per_mm = 50 / 50.
   EXPECT_NEAR(lm.unitsPerMm, 1.0f, 1e-6f);
   EXPECT_NEAR(lm.tmjAxis.x, 1.0f, 1e-6f);
+}
+
+// Regression (trapped by fuzz/landmarks_fuzzer's checks): corners whose float distance overflows
+// gave a NaN TMJ axis and an infinite scale; lengths are now taken in double.
+TEST(Landmarks, MouthWidthOverflow) {
+  auto h = fala::test::makeSyntheticHead();
+  const std::string text = readFile(test::fixture("heads/landmarks_mouth_width_overflow.landmarks.json"));
+  const Landmarks lm = parseLandmarks(text, h.mesh, {}, {"x.json", 0, ""});
+  EXPECT_NEAR(lm.tmjAxis.x, 1.0f, 1e-6f);
+  EXPECT_NEAR(lm.tmjAxis.y, 0.0f, 1e-6f);
+  EXPECT_TRUE(std::isfinite(lm.unitsPerMm));
+  EXPECT_NEAR(lm.unitsPerMm / 1.2e37f, 1.0f, 1e-5f);  // 6e38 / 50 mm
+  Json j = Json::parse(text);
+  j["tmj_axis"] = {3e38, 3e38, 0};
+  EXPECT_NEAR(parseLandmarks(j.dump(), h.mesh, {}, {"x.json", 0, ""}).tmjAxis.y, std::sqrt(0.5f), 1e-6f);
+  for (double bad : {1e39, 1e-50}) {
+    j["units_per_mm"] = bad;  // beyond float, or 0 as a float
+    EXPECT_THROW(parseLandmarks(j.dump(), h.mesh, {}, {"x.json", 0, ""}), InputError) << bad;
+  }
 }
 
 TEST(Landmarks, FromMeshExtrasOrSidecar) {

@@ -1,6 +1,7 @@
 #include "fala/face/landmarks_io.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include <glm/geometric.hpp>
@@ -45,25 +46,31 @@ class Parser {
     lm.f1 = position(j, "f1");
     lm.f3 = position(j, "f3");
     lm.neck = position(j, "neck");
-    const glm::vec3 corners = lm.p2.position - lm.p2Mirror.position;
-    const float mouthWidth = glm::length(corners);
-    if (!(mouthWidth > 0.0f)) error("p2", "the mouth corners p2 and p2_mirror coincide");
+    // Lengths in double: a float difference or length may overflow to
+    // infinity (a NaN axis and an infinite scale; trapped by fuzz/landmarks_fuzzer's checks).
+    const glm::dvec3 corners = glm::dvec3(lm.p2.position) - glm::dvec3(lm.p2Mirror.position);
+    const double mouthWidth = glm::length(corners);
+    if (!(mouthWidth > 0.0)) error("p2", "the mouth corners p2 and p2_mirror coincide");
     if (j.contains("tmj_axis")) {
-      lm.tmjAxis = position(j, "tmj_axis");
-      if (!(glm::length(lm.tmjAxis) > 0.0f)) error("tmj_axis", "expected a non-zero direction");
-      lm.tmjAxis = glm::normalize(lm.tmjAxis);
+      const glm::dvec3 axis(position(j, "tmj_axis"));
+      const double length = glm::length(axis);
+      if (!(length > 0.0)) error("tmj_axis", "expected a non-zero direction");
+      lm.tmjAxis = glm::vec3(axis / length);
     } else {
-      lm.tmjAxis = corners / mouthWidth;  // lateral, as the corners' line
+      lm.tmjAxis = glm::vec3(corners / mouthWidth);  // lateral, as the corners' line
     }
     lm.jawParts = parts(j, "jaw_meshes", JawRole::Jaw);
     lm.rigidParts = parts(j, "rigid_meshes", JawRole::Rigid);
     if (j.contains("units_per_mm")) {
       const Json& u = j["units_per_mm"];
-      if (!u.is_number() || !(u.get<double>() > 0.0) || !std::isfinite(u.get<double>()))
-        error("units_per_mm", "expected a positive number (head units per millimetre)");
-      lm.unitsPerMm = u.get<float>();
+      const double v = u.is_number() ? u.get<double>() : 0.0;
+      if (!(v > 0.0) || !(v <= std::numeric_limits<float>::max()) || !(static_cast<float>(v) > 0.0f))
+        error("units_per_mm", "expected a positive number (head units per millimetre) within float range");
+      lm.unitsPerMm = static_cast<float>(v);
     } else {
       lm.unitsPerMm = static_cast<float>(mouthWidth / kReferenceMouthWidth_mm);
+      if (!(lm.unitsPerMm > 0.0f))
+        error("p2", "the mouth corners p2 and p2_mirror are too close to give the head's scale");
     }
     return lm;
   }
