@@ -16,8 +16,8 @@ bool keyStart(char c) {
 
 /// Past the end of a string starting at text[i] (a quote), single- or
 /// multi-line, basic (backslash escapes) or literal, as TOML 1.0 reads it.
-/// `badLineEnd` receives the offset of a non-ASCII character that is the first
-/// one after a line-ending backslash of a multi-line basic string.
+/// `badLineEnd` receives the offset of a non-ASCII character right after a
+/// backslash of a multi-line basic string, or first after a line-ending one.
 size_t skipString(std::string_view text, size_t i, size_t& badLineEnd) {
   const char q = text[i];
   const bool basic = q == '"';
@@ -28,6 +28,8 @@ size_t skipString(std::string_view text, size_t i, size_t& badLineEnd) {
         while (k < text.size() && (blank(text[k]) || text[k] == '\r' || text[k] == '\n')) ++k;
         const bool lineEnd = text.find('\n', j + 1) < k;
         if (lineEnd && k < text.size() && static_cast<unsigned char>(text[k]) >= 0x80) badLineEnd = k;
+        // "\ˈ" is no escape, but toml++ tests the character for whitespace first.
+        if (j + 1 < text.size() && static_cast<unsigned char>(text[j + 1]) >= 0x80) badLineEnd = j + 1;
         ++j;
       } else if (text.substr(j, 3) == text.substr(i, 3)) {
         j += 3;
@@ -78,8 +80,9 @@ void checkTomlText(std::string_view text, const std::string& file) {
       if (badLineEnd != std::string_view::npos) {
         for (size_t j = i; j < badLineEnd; ++j) line += text[j] == '\n';
         fail(
-            "a line-ending backslash in a multi-line string is followed by a non-ASCII character, "
-            "which toml++ 3.3.0 cannot read safely: put that character on the backslash's line");
+            "a backslash in a multi-line string is followed by a non-ASCII character (directly: not an "
+            "escape; or on the next line, after a line-ending backslash), which toml++ 3.3.0 cannot read "
+            "safely: remove the backslash or put that character on its line");
       }
       for (size_t j = i; j < end; ++j) line += text[j] == '\n';
       i = end;

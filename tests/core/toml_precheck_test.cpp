@@ -51,7 +51,10 @@ TEST(TomlPrecheck, NonAsciiWhereWhitespaceIsTestedIsAnInputErrorAtItsLine) {
   EXPECT_EQ(errorLine("\u02C8a = 1\n"), 1);
   EXPECT_EQ(errorLine("[a \u00e9]\n"), 1);
   EXPECT_EQ(errorLine("s = \"\"\"\nab \\\n   \u028E\"\"\"\n"), 3);  // after a line-ending backslash
-  // A bare value that runs into a string holding IPA (the fuzzer's second case: "id = 0\"papa\u0250\"").
+  EXPECT_EQ(errorLine("s = \"\"\"\nab \\\u02C8\"\"\"\n"),
+            2);  // no escape (the fuzzer's fifth case)
+                 // A bare value that runs into a string holding IPA (the fuzzer's second case: "id =
+                 // 0\"papa\u0250\"").
   EXPECT_EQ(errorLine("\nid = 0\"papa\u0250\"\n"), 2);
   EXPECT_EQ(errorLine("m = [1, 2[\"\u0250\"]]\n"), 1);
   EXPECT_EQ(errorLine("t = {a = true\"\u0250\"}\n"), 1);

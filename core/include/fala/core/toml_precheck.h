@@ -8,8 +8,9 @@
 //  - a '}' where an array expects a value ("a = [}"): toml++ hands it to its
 //    value parser against that function's precondition (an assertion);
 //  - a non-ASCII character where toml++ tests for whitespace: outside strings
-//    and comments (never valid TOML), or first after a line-ending backslash
-//    of a multi-line string. Its whitespace test reaches
+//    and comments (never valid TOML), right after a backslash of a
+//    multi-line string (no valid escape), or first after a line-ending
+//    backslash of one. Its whitespace test reaches
 //    __builtin_unreachable() for most code points in U+00A1–U+0499 (IPA
 //    included), U+2C4E–U+3047 and U+FB26–U+FEFE: undefined behaviour, also in
 //    the release build.
