@@ -8,6 +8,7 @@
 
 #include "fala/core/error.h"
 #include "fala/phonetics/transcription_io.h"
+
 #include "transcription_check.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -47,7 +47,9 @@ HeadMesh makeHead(std::vector<PartOrigin>& origins) {
   return mesh;
 }
 
-bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
 
 void checkPoint(const fala::face::LandmarkPoint& p, const HeadMesh& mesh) {
   if (!finite(p.position)) __builtin_trap();
@@ -66,7 +68,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   for (int defaultPart : {-1, 0}) {
     HeadMesh mesh = head;  // roles are set in it
     try {
-      const auto lm = fala::face::parseLandmarks(json, mesh, origins, {"fuzz.landmarks.json", 0, ""}, defaultPart);
+      const auto lm =
+          fala::face::parseLandmarks(json, mesh, origins, {"fuzz.landmarks.json", 0, ""}, defaultPart);
       for (const auto* p : {&lm.p1, &lm.p2, &lm.p2Mirror, &lm.p3, &lm.p4}) checkPoint(*p, mesh);
       if (!finite(lm.tmjCentre) || !finite(lm.f1) || !finite(lm.f3) || !finite(lm.neck)) __builtin_trap();
       if (!finite(lm.tmjAxis) || std::fabs(glm::length(lm.tmjAxis) - 1.0f) > 1e-4f) __builtin_trap();

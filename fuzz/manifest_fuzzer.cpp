@@ -25,7 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr std::string_view kProtocol = R"(# The protocol of the manifest fuzzer's set (tests/fixtures/protocols/minimal.toml).
+constexpr std::string_view kProtocol =
+    R"(# The protocol of the manifest fuzzer's set (tests/fixtures/protocols/minimal.toml).
 [study]
 id = "mini"
 title = "Two logatomes"

@@ -16,7 +16,8 @@ namespace {
 // "Eu falo papa, lhalha" in the paper's phone-duration text: stressed and
 // unstressed vowels, pauses and consonants of several homophene groups.
 constexpr std::string_view kPhrase =
-    "_ 100\ne 80\nw 60\nf 90\nˈa 120\nl 70\nʊ 80\np 90\nˈa 120\np 80\nɐ 90\n_ 50\nʎ 90\nˈa 120\nʎ 80\nɐ 90\n_ 100\n";
+    "_ 100\ne 80\nw 60\nf 90\nˈa 120\nl 70\nʊ 80\np 90\nˈa 120\np 80\nɐ 90\n_ 50\nʎ 90\nˈa 120\nʎ 80\nɐ "
+    "90\n_ 100\n";
 
 }  // namespace
 
