@@ -8,8 +8,11 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fala/core/error.h"
+#include "fala/core/files.h"
 
 #include "support/float_wav.h"
 #include "support/test_support.h"
@@ -216,6 +219,9 @@ TEST(AudioOddInputs, ClearErrorsNamingTheFile) {
   expectInputError(test::fixture("audio/truncated_header.wav"), "not a readable audio file");
   expectInputError(test::fixture("audio/not_audio.wav"), "not a readable audio file");
   expectInputError(test::fixture("audio/vorbis_lossy.ogg"), "unsupported sample encoding");
+  // Regression (fuzz/wav_fuzzer): a FLAC header of unknown length (SF_COUNT_MAX
+  // frames) made the buffer's size overflow: an uncaught std::length_error.
+  expectInputError(test::fixture("audio/flac_header_unknown_length.flac"), "number of frames");
   expectInputError(test::fixture("audio/does_not_exist.wav"), "not found");
   expectInputError(test::fixture("audio"), "folder");
 }
@@ -255,6 +261,41 @@ TEST(ReadAudio, NonFiniteSamplesAreAnInputErrorNamingFileAndTime) {
   std::vector<float> fine(2 * 16000, 0.25f);
   test::writeFloatWav(dir / "finite.wav", fine, rate, 2);
   EXPECT_EQ(readAudio(dir / "finite.wav").frames(), 16000);
+}
+
+std::vector<uint8_t> fileBytes(const fs::path& path) {
+  const std::string s = readFile(path);
+  return std::vector<uint8_t>(s.begin(), s.end());
+}
+
+// The fuzzer's entry (sf_open_virtual) decodes exactly what the file reader does.
+TEST(AudioFromMemory, SameSamplesAsFromTheFile) {
+  for (const char* f : {"audio/pcm_u8_mono_8k.wav", "audio/flac16_mono_8k.flac"}) {
+    const fs::path path = test::fixture(f);
+    const AudioBuffer fromFile = readAudio(path);
+    const AudioBuffer fromMemory = readAudioFromMemory(fileBytes(path), "memory");
+    EXPECT_EQ(fromMemory.encoding, fromFile.encoding) << f;
+    EXPECT_EQ(fromMemory.sampleRate, fromFile.sampleRate) << f;
+    EXPECT_EQ(fromMemory.channels, fromFile.channels) << f;
+    EXPECT_TRUE(fromMemory.pcm == fromFile.pcm) << f;
+  }
+}
+
+TEST(AudioFromMemory, SameErrorsNamingTheGivenName) {
+  for (const auto& [f, phrase] : std::vector<std::pair<const char*, std::string>>{
+           {"audio/zero_frames.wav", "no samples"},
+           {"audio/truncated_header.wav", "not a readable audio file"},
+           {"audio/not_audio.wav", "not a readable audio file"},
+           {"audio/vorbis_lossy.ogg", "unsupported sample encoding"}}) {
+    try {
+      readAudioFromMemory(fileBytes(test::fixture(f)), "memory.wav");
+      ADD_FAILURE() << f << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.where().file, "memory.wav");
+      EXPECT_NE(std::string(e.what()).find(phrase), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(readAudioFromMemory({}, "empty.wav"), InputError);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,10 @@ struct AudioBuffer {
 /// InputError naming the file when it is missing, unreadable or empty, and when
 /// a float file holds a NaN or an infinite sample (naming the first one's time).
 AudioBuffer readAudio(const std::filesystem::path& path);
+
+/// readAudio() of a file's bytes already in memory (libsndfile virtual I/O);
+/// `name` is used in messages.
+AudioBuffer readAudioFromMemory(std::span<const uint8_t> bytes, const std::string& name);
 
 /// A buffer of doubles (±1 full scale) quantised to `encoding` (round to
 /// nearest; values beyond full scale are an error, never silently clipped).
