@@ -107,8 +107,11 @@ endmacro()
 file(GLOB _core CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/src/*.cpp)
 file(GLOB _phonetics CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/player/phonetics/src/*.cpp)
 file(GLOB _visemes CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/player/visemes/src/*.cpp)
+# The protocol reader checks [speech.tts] voice against espeak-ng's own voice list (tts_espeak.cpp).
 set(_protocol ${_core} ${_phonetics} ${CMAKE_SOURCE_DIR}/stimuli/src/protocol.cpp
-              ${CMAKE_SOURCE_DIR}/stimuli/src/toml_reader.cpp)
+              ${CMAKE_SOURCE_DIR}/stimuli/src/toml_reader.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/tts_espeak.cpp
+              ${CMAKE_SOURCE_DIR}/player/media/src/audio.cpp)
+set(_protocol_libs -lespeak-ng -lsndfile -lcrypto)
 set(_face ${_core} ${CMAKE_SOURCE_DIR}/player/face/src/gltf_loader.cpp
           ${CMAKE_SOURCE_DIR}/player/face/src/landmarks_io.cpp ${CMAKE_SOURCE_DIR}/player/face/src/mesh.cpp
           ${CMAKE_CURRENT_SOURCE_DIR}/tinygltf_impl.cpp)
@@ -116,14 +119,16 @@ set(_face ${_core} ${CMAKE_SOURCE_DIR}/player/face/src/gltf_loader.cpp
 fala_fuzzer(textgrid SOURCES ${_core} ${_phonetics} LIBS -lcrypto)
 fala_fuzzer(lab SOURCES ${_core} ${_phonetics} LIBS -lcrypto)
 fala_fuzzer(phone_durations SOURCES ${_core} ${_phonetics} LIBS -lcrypto)
-fala_fuzzer(protocol SOURCES ${_protocol} LIBS -lcrypto)
+fala_fuzzer(protocol SOURCES ${_protocol} LIBS ${_protocol_libs})
 fala_fuzzer(viseme_model SOURCES ${_core} ${_phonetics} ${_visemes} LIBS -lcrypto)
 fala_fuzzer(landmarks SOURCES ${_face} LIBS -lcrypto)
 fala_fuzzer(gltf SOURCES ${_face} LIBS -lcrypto)
 fala_fuzzer(trials_csv SOURCES ${_core} ${CMAKE_SOURCE_DIR}/analysis/src/trials_csv.cpp
                                ${CMAKE_SOURCE_DIR}/analysis/src/csv.cpp ${CMAKE_SOURCE_DIR}/analysis/src/trials_db.cpp
             LIBS -lsqlite3 -lcrypto)
-fala_fuzzer(manifest SOURCES ${_protocol} ${CMAKE_SOURCE_DIR}/experiment/src/study_loader.cpp LIBS -lcrypto)
+fala_fuzzer(manifest SOURCES ${_protocol} ${CMAKE_SOURCE_DIR}/experiment/src/study_loader.cpp
+                             ${CMAKE_SOURCE_DIR}/stimuli/src/set_check.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/manifest.cpp
+            LIBS ${_protocol_libs})
 fala_fuzzer(wav SOURCES ${_core} ${CMAKE_SOURCE_DIR}/player/media/src/audio.cpp LIBS -lsndfile -lcrypto)
 
 if(_fuzz_enabled)
