@@ -12,6 +12,7 @@
 // Eq. 1 still joins consecutive knots, so the curves stay C¹.
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -35,10 +36,10 @@ constexpr double kMinKnotGap_s = 1e-6;  // knots closer than this are not distin
 constexpr double kMinHold_s = 0.002;    // a contact shorter than this is one knot
 // Eq. 1's peak speed is 1.5 |R − L| / (t_R − t_L), at the middle of the segment.
 constexpr double kHermitePeak = 1.5;
-constexpr int kMaxSweeps = 4000;
 constexpr double kTolerance_mm = 1e-7;
 constexpr int kContactRounds = 8;
-constexpr double kContactTolerance_s = 0.0005;  // contact timed to the acoustic boundary within this
+constexpr double kContactTolerance_s = 0.0005;
+constexpr double kSearch_s = 0.3;  // contact timed to the acoustic boundary within this
 
 bool isPause(const VisemeSegment& s) {
   return s.phone == phonetics::kPause;
@@ -185,35 +186,73 @@ bool sameTimes(const std::vector<PointKnot>& a, const std::vector<PointKnot>& b)
   return true;
 }
 
-// Step 3: cyclic projections onto every limit until none is exceeded
-// (alternating sweeps; a point only moves where a limit binds).
+// A 1-D speed limit on the lips' vertical motion (lips on knots of their own).
+double projectVertical(std::vector<PointKnot>& ks, size_t i, double maxRate) {
+  const double reach = maxRate * (ks[i + 1].t_s - ks[i].t_s) / kHermitePeak;
+  const double dy = ks[i + 1].value.y - ks[i].value.y;
+  if (std::abs(dy) <= reach + kTolerance_mm) return 0.0;
+  return split(ks[i], ks[i + 1], glm::dvec3(0, (std::abs(dy) - reach) * (dy > 0 ? 1 : -1), 0))
+             ? std::abs(dy) - reach
+             : 0.0;
+}
+
+// The limits as constraints on knot pairs: kind 0..3 a point's speed, 4 the
+// aperture (P1 and P3 on shared knots), 5/6 P1's/P3's vertical speed (on knots of their own).
+struct Limit {
+  int kind;
+  size_t pair;
+};
+
+// Step 3: projections onto every limit in turn until none is exceeded, from a
+// work list: a projection that moved knots puts the limits on the pairs next
+// to them back on the list, so a point only moves where a limit binds and
+// the work stays near the binding limits (each limit is a convex set of the
+// knot values: the projections converge to values that satisfy all of them).
 void undershoot(PointKnots& pts, const ArticulationLimits& l) {
   for (auto& ks : pts)
     for (auto& k : ks) k.value = k.target;
   const bool joint = sameTimes(pts[P1], pts[P3]);
-  // Lips on knots of their own: each takes half of the aperture limit vertically.
-  const double lipVertical = 0.5 * l.maxApertureSpeed_mm_s;
-  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-    double worst = 0;
-    for (size_t p = 0; p < pts.size(); ++p) {
-      auto& ks = pts[p];
-      for (size_t n = 0; n + 1 < ks.size(); ++n) {
-        const size_t i = sweep % 2 ? ks.size() - 2 - n : n;
-        worst = std::max(worst, projectSpeed(ks, i, l.maxSpeed_mm_s[p]));
-        if (!joint && (p == P1 || p == P3)) {
-          std::vector<PointKnot>& other = ks;  // vertical only: a 1-D speed limit on y
-          const double reach = lipVertical * (other[i + 1].t_s - other[i].t_s) / kHermitePeak;
-          const double dy = other[i + 1].value.y - other[i].value.y;
-          if (std::abs(dy) > reach + kTolerance_mm &&
-              split(other[i], other[i + 1], glm::dvec3(0, (std::abs(dy) - reach) * (dy > 0 ? 1 : -1), 0)))
-            worst = std::max(worst, std::abs(dy) - reach);
-        }
-      }
-    }
-    if (joint)
-      for (size_t n = 0; n + 1 < pts[P1].size(); ++n)
-        worst = std::max(worst, projectAperture(pts[P1], pts[P3], n, l.maxApertureSpeed_mm_s));
-    if (worst <= kTolerance_mm) return;
+  size_t pairs = 0;
+  for (const auto& ks : pts) pairs = std::max(pairs, ks.size());
+  std::vector<char> queued(7 * pairs, 0);
+  std::deque<Limit> work;
+  auto push = [&](int kind, long pair) {
+    const size_t count = kind < 4 ? pts[static_cast<size_t>(kind)].size()
+                                  : pts[kind == 6 ? P3 : P1].size();  // knots of the pair's point(s)
+    if (pair < 0 || static_cast<size_t>(pair) + 1 >= count) return;
+    if (kind == 4 && !joint) return;
+    if ((kind == 5 || kind == 6) && joint) return;
+    char& q = queued[static_cast<size_t>(kind) * pairs + static_cast<size_t>(pair)];
+    if (!q) q = 1, work.push_back({kind, static_cast<size_t>(pair)});
+  };
+  for (int kind = 0; kind < 7; ++kind)
+    for (size_t i = 0; i < pairs; ++i) push(kind, static_cast<long>(i));
+  const size_t budget = 400 * work.size() + 1000;
+  for (size_t step = 0; step < budget && !work.empty(); ++step) {
+    const Limit c = work.front();
+    work.pop_front();
+    queued[static_cast<size_t>(c.kind) * pairs + c.pair] = 0;
+    double moved = 0;
+    if (c.kind < 4)
+      moved = projectSpeed(pts[static_cast<size_t>(c.kind)], c.pair,
+                           l.maxSpeed_mm_s[static_cast<size_t>(c.kind)]);
+    if (c.kind == 4) moved = projectAperture(pts[P1], pts[P3], c.pair, l.maxApertureSpeed_mm_s);
+    if (c.kind >= 5)
+      moved = projectVertical(pts[c.kind == 5 ? P1 : P3], c.pair, 0.5 * l.maxApertureSpeed_mm_s);
+    if (moved <= kTolerance_mm) continue;
+    // The limits sharing a knot with this pair.
+    const long i = static_cast<long>(c.pair);
+    std::vector<int> kinds;
+    if (c.kind < 4) kinds = {c.kind};
+    if (c.kind == 4) kinds = {P1, P3};
+    if (c.kind >= 5) kinds = {c.kind == 5 ? P1 : P3};
+    if (c.kind != 4 && (c.kind == P1 || c.kind == P3 || c.kind >= 5)) kinds.push_back(4);
+    if (c.kind == P1 || c.kind == P3) kinds.push_back(c.kind == P1 ? 5 : 6);
+    if (c.kind >= 5) kinds.push_back(c.kind == 5 ? P1 : P3);
+    if (c.kind == 4) kinds.push_back(4);
+    for (int k : kinds)
+      for (long j = i - 1; j <= i + 1; ++j)
+        if (k != c.kind || j != i) push(k, j);
   }
 }
 
@@ -235,17 +274,26 @@ double apertureAt(const PointKnots& pts, double t, double restGap) {
 
 // Moves the lips' knot of `segment` with `role` to t_s (the chin and the
 // corners keep theirs on the acoustic boundary).
+// The index of the knot of `segment` with `role` in a point's knots (their
+// segment indices never decrease along the list), or ks.size().
+size_t knotIndex(const std::vector<PointKnot>& ks, size_t segment, Role role) {
+  auto it = std::lower_bound(ks.begin(), ks.end(), segment,
+                             [](const PointKnot& k, size_t seg) { return k.segment < seg; });
+  for (; it != ks.end() && it->segment == segment; ++it)
+    if (it->role == role) return static_cast<size_t>(it - ks.begin());
+  return ks.size();
+}
+
 void moveKnots(PointKnots& pts, size_t segment, Role role, double t_s) {
-  for (int p : {P1, P3})
-    for (auto& k : pts[static_cast<size_t>(p)])
-      if (k.segment == segment && k.role == role) k.t_s = t_s, k.moved = true;
+  for (int p : {P1, P3}) {
+    auto& ks = pts[static_cast<size_t>(p)];
+    if (const size_t i = knotIndex(ks, segment, role); i < ks.size()) ks[i].t_s = t_s, ks[i].moved = true;
+  }
 }
 
 const PointKnot* lipKnot(const PointKnots& pts, size_t segment, Role role, size_t& index) {
-  const auto& up = pts[P1];
-  for (index = 0; index < up.size(); ++index)
-    if (up[index].segment == segment && up[index].role == role) return &up[index];
-  return nullptr;
+  index = knotIndex(pts[P1], segment, role);
+  return index < pts[P1].size() ? &pts[P1][index] : nullptr;
 }
 
 // Where the lips meet before `from_s` (searching back) or part after it
@@ -279,7 +327,9 @@ double retimeContact(PointKnots& pts, const VisemeTrack& track, size_t segment, 
   if (!onset || !release) return 0.0;
   const auto& up = pts[P1];
   double worst = 0;
-  const double t0 = up.front().t_s, t1 = up.back().t_s;
+  // The lips meet and part within kSearch_s of the knots (a contact lasting longer began at rest).
+  const double t0 = std::max(up.front().t_s, onset->t_s - kSearch_s),
+               t1 = std::min(up.back().t_s, release->t_s + kSearch_s);
   if (const auto meet = crossing(pts, onset->t_s, t0, o.restLipGap_mm); meet && on > 0) {
     const double error = *meet - (s.start_s + l.contactOnsetOffset_s);  // < 0: the lips meet early
     const double t =
