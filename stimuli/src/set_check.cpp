@@ -67,7 +67,8 @@ struct Checker {
       fail(std::string("protocol.toml: cannot be read: ") + e.what());
       return;
     }
-    const std::string recorded = m.value("protocol_sha256", std::string());
+    const auto field = m.find("protocol_sha256");
+    const std::string recorded = field != m.end() && field->is_string() ? field->get<std::string>() : "";
     if (recorded != out.protocol->hash)
       fail("protocol.toml: edited since the build (SHA-256 " + out.protocol->hash.substr(0, 12) +
            ", the manifest's protocol_sha256 " + text::excerpt(recorded, 12) + ")");

@@ -39,10 +39,11 @@ TEST(StudyLoader, ManifestTopLevelArray) {
   expectManifestError(setWith("manifest-array", "manifest_top_level_array.json"), "expected a JSON object");
 }
 
-// type_error 302 (a number read as a string) escaped before.
+// type_error 302 (a number read as a string) escaped before; the set-folder
+// check (which reads protocol_sha256 first) names the protocol's hash.
 TEST(StudyLoader, ManifestProtocolSha256Number) {
   expectManifestError(setWith("manifest-hash-number", "manifest_protocol_sha256_number.json"),
-                      "another protocol");
+                      "protocol.toml: edited since the build");
 }
 
 }  // namespace
