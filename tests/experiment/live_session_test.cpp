@@ -21,15 +21,7 @@ namespace fala::experiment {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path smallSet(const fs::path& dir) {
-  test::SyntheticSetOptions o;
-  o.snrs_db = {0, -12};
-  o.clip_s = 0.2;
-  o.width = 32;
-  o.height = 24;
-  test::writeSyntheticSet(dir / "set", o);
-  return dir / "set";
-}
+fs::path smallSet(const fs::path& dir) { return test::writeSmallSyntheticSet(dir); }
 
 /// A child process that opens a session for `subject`, answers `answers`
 /// trials, tells the parent through a pipe, then waits to be killed.

@@ -20,15 +20,7 @@ namespace fala::experiment {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path smallSet(const fs::path& dir) {
-  test::SyntheticSetOptions o;
-  o.snrs_db = {0, -12};
-  o.clip_s = 0.2;
-  o.width = 32;
-  o.height = 24;
-  test::writeSyntheticSet(dir / "set", o);
-  return dir / "set";
-}
+fs::path smallSet(const fs::path& dir) { return test::writeSmallSyntheticSet(dir); }
 
 test::RunResult simulate(const fs::path& set, const fs::path& db, int subjects,
                          std::vector<std::string> extra = {}) {

@@ -111,4 +111,16 @@ inline std::vector<SyntheticClip> writeSyntheticSet(const std::filesystem::path&
   return clips;
 }
 
+/// A tiny set in `dir`/set for the session tests that need only a few short
+/// clips (2 SNRs, 0.2-s clips of 32x24); returns its folder.
+inline std::filesystem::path writeSmallSyntheticSet(const std::filesystem::path& dir) {
+  SyntheticSetOptions o;
+  o.snrs_db = {0, -12};
+  o.clip_s = 0.2;
+  o.width = 32;
+  o.height = 24;
+  writeSyntheticSet(dir / "set", o);
+  return dir / "set";
+}
+
 }  // namespace fala::test
