@@ -3,7 +3,8 @@
 // then every stimulus entry). Each input is written as manifest.json into a
 // private folder holding a fixed valid protocol.toml; "@PROTOCOL_SHA256@" in
 // the input is replaced by that protocol's hash so that mutations get past
-// the hash check. The stimulus files themselves are not read (verifyFiles =
+// the hash check, and "@MANIFEST_SHA256@" by the manifest's own hash
+// (the set-folder check's first test). The stimulus files themselves are not read (verifyFiles =
 // false): the target is the parser, not the file system. A fala::Error is the
 // expected outcome for bad input; anything else (a crash, a sanitizer report,
 // another exception) is a bug.
@@ -20,6 +21,7 @@
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/experiment/study_loader.h"
+#include "fala/stimuli/manifest.h"
 
 namespace {
 
@@ -74,6 +76,14 @@ naming = "{item}_{snr}_{condition}.mkv"
 )";
 
 constexpr std::string_view kPlaceholder = "@PROTOCOL_SHA256@";
+// The manifest's own hash (stimuli::manifestContentHash), so that inputs get
+// past the set-folder check's first test and reach the entries and the loader.
+constexpr std::string_view kSelfPlaceholder = "@MANIFEST_SHA256@";
+
+void replaceAll(std::string& text, std::string_view from, const std::string& to) {
+  for (size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+}
 
 void writeBytes(const fs::path& path, std::string_view bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -104,8 +114,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const fs::path dir = makeSetFolder();
   static const std::string hash = fala::sha256Hex(kProtocol);
   std::string manifest(reinterpret_cast<const char*>(data), size);
-  for (size_t at = manifest.find(kPlaceholder); at != std::string::npos; at = manifest.find(kPlaceholder, at))
-    manifest.replace(at, kPlaceholder.size(), hash);
+  replaceAll(manifest, kPlaceholder, hash);
+  if (manifest.find(kSelfPlaceholder) != std::string::npos) {
+    try {  // the placeholder's value does not enter the hash (the self-hash key is left out)
+      replaceAll(manifest, kSelfPlaceholder, fala::stimuli::manifestContentHash(manifest));
+    } catch (const fala::Error&) {  // not a JSON object: the loader refuses it as it stands
+    }
+  }
   writeBytes(dir / "manifest.json", manifest);
   try {
     const auto info = fala::experiment::openStimulusSet(dir, false);
