@@ -20,7 +20,9 @@ namespace fala::experiment {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path smallSet(const fs::path& dir) { return test::writeSmallSyntheticSet(dir); }
+fs::path smallSet(const fs::path& dir) {
+  return test::writeSmallSyntheticSet(dir);
+}
 
 test::RunResult simulate(const fs::path& set, const fs::path& db, int subjects,
                          std::vector<std::string> extra = {}) {
@@ -32,8 +34,23 @@ test::RunResult simulate(const fs::path& set, const fs::path& db, int subjects,
 
 /// Runs fala as an unprivileged user when the tests run as root (for whom
 /// file permissions do not apply); returns the exit code, stderr in `err`.
+// The unprivileged user must reach the binary and the scratch folders: a
+// checkout under a 0700 folder (mktemp -d) gives every parent o+x (traverse only).
+void letOthersTraverse(fs::path p) {
+  for (p = fs::absolute(p).parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
+    std::error_code ec;
+    const fs::perms perms = fs::status(p, ec).permissions();
+    if (!ec && (perms & fs::perms::others_exec) == fs::perms::none)
+      fs::permissions(p, fs::perms::others_exec, fs::perm_options::add, ec);
+  }
+}
+
 int runUnprivileged(const std::vector<std::string>& args, std::string& err) {
   const fs::path errFile = test::scratchDir("unpriv") / "stderr";
+  letOthersTraverse(FALA_BINARY);
+  letOthersTraverse(errFile);
+  for (const std::string& a : args)
+    if (a.find('/') != std::string::npos) letOthersTraverse(a);
   ::chmod(errFile.parent_path().c_str(), 0777);
   const pid_t pid = ::fork();
   if (pid == 0) {

@@ -100,8 +100,12 @@ std::vector<Phone> assemblePhones(const RawTier& tier, const std::string& name, 
     appendPause(out, *tier.xmin_s, tier.intervals.front().start_s, tier.intervals.front().line);
   for (const RawInterval& iv : tier.intervals) {
     validateInterval(iv, previous, name);
-    if (previous && iv.start_s > previous->end_s + kBoundaryTolerance_s)
-      appendPause(out, previous->end_s, iv.start_s, iv.line);  // gap → pause
+    if (previous && iv.start_s > previous->end_s + kBoundaryTolerance_s) {
+      // Gap → pause; an absorbed label waiting for a phone before the gap becomes part of it
+      // (fuzz regression lab_absorbed_label_before_gap: the next phone took its start across the pause).
+      appendPause(out, pending.valueOr(previous->end_s), iv.start_s, iv.line);
+      pending.active = false;
+    }
     RawInterval snapped = iv;
     if (previous && !out.empty() && std::abs(iv.start_s - previous->end_s) <= kBoundaryTolerance_s)
       snapped.start_s = out.back().end_s;
