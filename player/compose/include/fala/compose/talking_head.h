@@ -95,6 +95,8 @@ class TalkingHead {
   const Head& head() const { return head_; }
   const face::FaceRig& rig() const { return rig_; }
   const render::Camera& camera() const { return camera_; }
+  /// Replaces the clip camera (the Fig. 13 frontal framing by default).
+  void setCamera(const render::Camera& camera) { camera_ = camera; }
   render::OffscreenRenderer& renderer() { return renderer_; }
 
  private:
