@@ -45,6 +45,18 @@ render::Image enlarged(const render::Image& in, int f) {
   return out;
 }
 
+// A shot's material mask as a picture: each class one flat colour.
+render::Image maskPicture(const compose::AtlasShot& shot) {
+  static const uint8_t kColours[][3] = {{40, 40, 160},  {230, 180, 150}, {255, 255, 255}, {255, 255, 0},
+                                        {0, 200, 0},    {255, 0, 255},   {0, 0, 0},       {255, 0, 0},     {255, 255, 180}};
+  render::Image out{shot.crop.width, shot.crop.height, {}};
+  for (compose::MaskClass c : shot.mask) {
+    const uint8_t* k = kColours[static_cast<int>(c)];
+    out.rgba.insert(out.rgba.end(), {k[0], k[1], k[2], 255});
+  }
+  return out;
+}
+
 // The shots in a grid of `columns`, 4-px white gaps, row-major in model order.
 render::Image sheet(const std::vector<render::Image>& shots, int columns) {
   const int w = shots.front().width, h = shots.front().height, gap = 4;
@@ -71,10 +83,11 @@ int main(int argc, char** argv) {
   }
   try {
     compose::FrameSize size{640, 480};
-    bool markdown = true;
+    bool markdown = true, masks = false;  // --masks: also the material masks (for inspection)
     for (int i = 2; i < argc; ++i) {
       if (std::strcmp(argv[i], "--size") == 0 && i + 1 < argc) size = compose::parseSize(argv[++i]);
       else if (std::strcmp(argv[i], "--no-markdown") == 0) markdown = false;
+      else if (std::strcmp(argv[i], "--masks") == 0) masks = true;
       else throw std::runtime_error(std::string("unknown argument ") + argv[i]);
     }
     const fs::path docs = argv[1], images = docs / "images" / "atlas";
@@ -89,12 +102,13 @@ int main(int argc, char** argv) {
       std::string cells[2];
       compose::MouthMeasures front;
       for (compose::AtlasView view : {compose::AtlasView::Front, compose::AtlasView::ThreeQuarter}) {
-        const compose::AtlasShot shot = atlas.shoot(v.name, v.target, view);
+        const compose::AtlasShot shot = atlas.shoot(v.name, compose::atlasPosture(v), view);
         const std::string file = slug(v.name) + "-" + compose::atlasViewName(view) + ".png";
         render::writePng(images / file, enlarged(shot.crop, 3));
         sheets[view == compose::AtlasView::Front ? 0 : 1].push_back(enlarged(shot.crop, 2));
+        if (masks) render::writePng(images / ("mask-" + file), enlarged(maskPicture(shot), 3));
         cells[view == compose::AtlasView::Front ? 0 : 1] = "![" + v.name + "](images/atlas/" + file + ")";
-        if (view == compose::AtlasView::Front) front = compose::measureMouth(shot, atlas.stomionRow(view));
+        if (view == compose::AtlasView::Front) front = compose::measureMouth(shot);
       }
       std::string phones;
       for (const std::string& p : v.phones) phones += (phones.empty() ? "" : " ") + p;

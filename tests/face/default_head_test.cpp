@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include <glm/geometric.hpp>
@@ -148,12 +149,23 @@ TEST(DefaultHead, MouthIsClosedAtRestButLipsAreNotConnected) {
       midline = true;
   }
   EXPECT_TRUE(midline);
+  // Each coincident cleft vertex belongs to one lip: the side its triangles
+  // lie on (the lip edges and their inner-lip copies, docs/default-head.md).
+  std::map<uint32_t, double> height;
+  for (auto [a, b] : twins) height[a] = height[b] = 0.0;
+  for (const Primitive& prim : skin.primitives)
+    for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
+      const float centroidY = (skin.positions[prim.indices[t]].y + skin.positions[prim.indices[t + 1]].y +
+                               skin.positions[prim.indices[t + 2]].y) / 3.0f;
+      for (int k = 0; k < 3; ++k)
+        if (auto it = height.find(prim.indices[t + k]); it != height.end()) it->second += centroidY;
+    }
   std::set<uint32_t> upper, lower;
-  for (auto [a, b] : twins) {
-    EXPECT_LT(std::abs(skin.positions[a].x), std::abs(lm.p2.position.x));
-    upper.insert(a);  // the originals have the lower indices
-    lower.insert(b);
+  for (auto [v, h] : height) {
+    EXPECT_LT(std::abs(skin.positions[v].x), std::abs(lm.p2.position.x));
+    (h > 0 ? upper : lower).insert(v);
   }
+  EXPECT_EQ(upper.size(), lower.size());
   size_t bridging = 0;
   for (const Primitive& prim : skin.primitives) {
     for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
@@ -215,21 +227,26 @@ TEST(DefaultHead, BuildsARig) {
 }
 
 TEST(DefaultHead, OpeningTheJawOpensTheMouth) {
-  // The midline cleft: exactly two coincident vertices at x = y = 0 (origin =
-  // stomion), one per lip. Lowering the chin 10 mm through the rig must part them.
+  // The midline cleft: four coincident vertices at x = y = 0 (origin =
+  // stomion), per lip its edge and the inner lip's copy of it (a crease).
+  // Lowering the chin 10 mm through the rig must part the lips.
   const MeshPart& skin = part("skin");
   std::vector<size_t> cleft;
   for (size_t i = 0; i < skin.positions.size(); ++i)
     if (std::abs(skin.positions[i].x) < 1e-4f && std::abs(skin.positions[i].y) < 1e-4f) cleft.push_back(i);
-  ASSERT_EQ(cleft.size(), 2u);
+  ASSERT_EQ(cleft.size(), 4u);
   const FaceRig rig(head().mesh, head().landmarks);
   visemes::Posture open;  // mm from rest: P1, P2, P3, P4
   open.p[2] = {0.0, -9.0, -1.5};
   open.p[3] = {0.0, -10.0, -2.5};
   HeadMesh out;
   rig.deform(open, out);
-  const glm::vec3 a = out.parts[0].positions[cleft[0]], b = out.parts[0].positions[cleft[1]];
-  EXPECT_GT(glm::length(a - b), 5.0f);
+  float highest = -1e9f, lowest = 1e9f;
+  for (size_t v : cleft) {
+    highest = std::max(highest, out.parts[0].positions[v].y);
+    lowest = std::min(lowest, out.parts[0].positions[v].y);
+  }
+  EXPECT_GT(highest - lowest, 5.0f);
 }
 
 TEST(DefaultHead, IsDeterministic) {

@@ -8,6 +8,7 @@
 
 #include "fala/compose/face_view.h"
 #include "fala/core/error.h"
+#include "fala/motion/tongue.h"
 
 namespace fala::compose {
 namespace {
@@ -23,26 +24,40 @@ float linearFromSrgb(int v) {
   return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-MaskClass classOfMaterial(const std::string& name) {
-  auto has = [&](const char* s) { return name.find(s) != std::string::npos; };
-  if (has("tooth") || has("teeth")) return MaskClass::Tooth;
-  if (has("gum")) return MaskClass::Gum;
-  if (has("tongue")) return MaskClass::Tongue;
-  if (has("cavity") || has("mouth")) return MaskClass::Cavity;
-  if (has("eye")) return MaskClass::Eye;
-  if (has("skin") || has("face") || has("head")) return MaskClass::Skin;
+MaskClass classOf(const std::string& material, const std::string& part) {
+  auto has = [](const std::string& s, const char* what) { return s.find(what) != std::string::npos; };
+  if (has(material, "tooth") || has(material, "teeth"))
+    return has(part, "lower") ? MaskClass::LowerTooth : MaskClass::Tooth;
+  if (has(material, "gum")) return MaskClass::Gum;
+  if (has(material, "tongue")) return MaskClass::Tongue;
+  if (has(material, "cavity") || has(material, "mouth")) return MaskClass::Cavity;
+  if (has(material, "eye")) return MaskClass::Eye;
+  if (has(material, "skin") || has(material, "face") || has(material, "head")) return MaskClass::Skin;
   return MaskClass::Other;
 }
 
-Head maskHead(const Head& head) {
+// The mask head: one flat material per (part, primitive), its class in `classes`.
+Head maskHead(const Head& head, std::vector<MaskClass>& classes) {
   Head m = head;
-  for (size_t i = 0; i < m.mesh.materials.size(); ++i) {
-    face::Material& mat = m.mesh.materials[i];
-    mat.baseColor = {linearFromSrgb(kMaskStep * static_cast<int>(i + 1)), 0.0f, 0.0f, 1.0f};
-    mat.texture = -1;
-    mat.specular = 0.0f;
+  m.mesh.materials.clear();
+  m.mesh.textures.clear();
+  for (face::MeshPart& part : m.mesh.parts) {
+    for (face::Primitive& prim : part.primitives) {
+      const bool known = prim.material >= 0 && prim.material < static_cast<int>(head.mesh.materials.size());
+      const std::string material = known ? head.mesh.materials[static_cast<size_t>(prim.material)].name : "skin";
+      const int id = static_cast<int>(m.mesh.materials.size());
+      if (kMaskStep * (id + 1) > 255)
+        throw InputError({head.name, 0, "materials"}, "too many primitives for a material mask (at most 21)");
+      face::Material flat;
+      flat.name = "mask";
+      flat.baseColor = {linearFromSrgb(kMaskStep * (id + 1)), 0.0f, 0.0f, 1.0f};
+      flat.specular = 0.0f;
+      m.mesh.materials.push_back(flat);
+      classes.push_back(classOf(material, part.name));
+      prim.material = id;
+    }
+    std::fill(part.colors.begin(), part.colors.end(), glm::vec4(1.0f));
   }
-  for (face::MeshPart& part : m.mesh.parts) std::fill(part.colors.begin(), part.colors.end(), glm::vec4(1.0f));
   return m;
 }
 
@@ -78,7 +93,7 @@ int AtlasShot::countOf(MaskClass c) const {
   return static_cast<int>(std::count(mask.begin(), mask.end(), c));
 }
 
-MouthMeasures measureMouth(const AtlasShot& shot, int stomionRow) {
+MouthMeasures measureMouth(const AtlasShot& shot) {
   MouthMeasures m;
   const int w = shot.crop.width, h = shot.crop.height;
   int left = w, right = -1, tallest = 0;
@@ -86,10 +101,10 @@ MouthMeasures measureMouth(const AtlasShot& shot, int stomionRow) {
     int top = h, bottom = -1;
     for (int y = 0; y < h; ++y) {
       const MaskClass c = shot.mask[static_cast<size_t>(y) * w + x];
-      const bool tooth = c == MaskClass::Tooth;
+      const bool tooth = c == MaskClass::Tooth || c == MaskClass::LowerTooth;
       m.toothPixels += tooth;
-      m.upperToothPixels += tooth && y < stomionRow;
-      m.lowerToothPixels += tooth && y >= stomionRow;
+      m.upperToothPixels += c == MaskClass::Tooth;
+      m.lowerToothPixels += c == MaskClass::LowerTooth;
       m.tonguePixels += c == MaskClass::Tongue;
       const bool opening = tooth || c == MaskClass::Gum || c == MaskClass::Tongue || c == MaskClass::Cavity;
       if (!opening) continue;
@@ -105,6 +120,12 @@ MouthMeasures measureMouth(const AtlasShot& shot, int stomionRow) {
   return m;
 }
 
+visemes::Posture atlasPosture(const visemes::Viseme& viseme) {
+  visemes::Posture p = viseme.target;
+  p.tongue = motion::TongueTargets::builtin().forViseme(viseme.name);
+  return p;
+}
+
 double differingShare(const render::Image& a, const render::Image& b, float threshold) {
   if (a.width != b.width || a.height != b.height)
     throw InputError({"", 0, "crop"}, "mouth crops of different sizes cannot be compared");
@@ -118,11 +139,9 @@ double differingShare(const render::Image& a, const render::Image& b, float thre
 }
 
 VisemeAtlas::VisemeAtlas(const Head& head, FrameSize size, face::RigOptions rig)
-    : size_(size), shaded_(head, size, rig), masked_(maskHead(head), size, rig) {
+    : size_(size), shaded_(head, size, rig), masked_(maskHead(head, classOfColour_), size, rig) {
   masked_.renderer().renderer().setLighting(maskLighting());
   front_ = shaded_.camera();
-  for (const face::Material& mat : head.mesh.materials) classOfColour_.push_back(classOfMaterial(mat.name));
-  if (classOfColour_.empty()) classOfColour_.push_back(MaskClass::Skin);  // the implicit default material
 }
 
 render::Camera VisemeAtlas::camera(AtlasView view) const {

@@ -77,6 +77,9 @@ DefaultHead makeDefaultHead() {
   const glm::vec3 cleft = skin.positions.at(static_cast<size_t>(marks.cleftUpper));  // the stomion
   lm.f3 = 0.5f * (cleft + lm.p4.position);  // halfway cleft – chin tip (§V B)
   lm.neck = skin.positions.at(static_cast<size_t>(marks.neck));
+  // Upper central incisors: edge 2.5 mm below the cleft, labial face about
+  // 3 mm in front of the arch centre line (z = -13.5; default_head_parts.cpp).
+  lm.upperIncisalEdge = glm::vec3(0.0f, -2.5f, -10.5f);
   lm.jawParts = {3, 4};          // lower teeth, tongue
   lm.rigidParts = {1, 2, 5, 6};  // eyes, upper teeth, mouth cavity, ears
   lm.unitsPerMm = 1.0f;

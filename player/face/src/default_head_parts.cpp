@@ -156,11 +156,17 @@ MeshPart buildTeeth(bool upper) {
   MeshPart part;
   part.name = upper ? "upper_teeth" : "lower_teeth";
   part.role = upper ? JawRole::Rigid : JawRole::Jaw;
-  // Upper incisal edge 1 mm below the cleft, the lower one 2.5 mm below it
-  // and behind it (overjet), the teeth apart at rest (freeway space).
+  // Upper incisal edge 2.5 mm below the cleft: the maxillary incisor exposure
+  // of lips apart at rest, 1.9 mm (men) and 3.4 mm (women) (Vig RG & Brundo
+  // GC 1978, "The kinetics of anterior tooth display", J Prosthet Dent 39).
+  // The lower one behind it (2 mm overjet) and 2 mm above it: the teeth in
+  // occlusion with the normal 2 mm overbite (Proffit WR 2007, "Contemporary
+  // Orthodontics", 4th ed.: 1-3 mm normal); every open target lowers the jaw.
+  // With the lower edge 2 mm higher than before, the lower incisors show
+  // above the lower lip at [a] as in most speakers.
   const Arch arch = upper ? Arch{-13.5f, 26.0f, 20.0f} : Arch{-15.5f, 23.0f, 18.0f};
   const auto& specs = upper ? kUpperTeeth : kLowerTeeth;
-  const float edgeY = upper ? -1.0f : -3.5f;
+  const float edgeY = upper ? -2.5f : -0.5f;
   const float incisal = upper ? -1.0f : 1.0f;
   float s = 0.0f;
   for (size_t n = 0; n < specs.size(); ++n) {
@@ -186,7 +192,12 @@ MeshPart buildTongue() {
   MeshPart part;
   part.name = "tongue";
   part.role = JawRole::Jaw;
-  const vec3 centre{0.0f, -13.0f, -40.0f};
+  // Rest: the tip just behind the lower incisors' lingual faces (arch centre
+  // line z = -15.5, crowns about 6 mm thick), the dorsum's top 1 mm above the
+  // lower incisal edge (y = -0.5): the tongue fills the floor of the mouth, as
+  // in a relaxed closed mouth, and its dorsum shows behind the lower teeth
+  // when the jaw opens.
+  const vec3 centre{0.0f, -6.0f, -41.0f};
   auto f = [=](float u, float v) {
     // Pole along z: v = 0 is the tip. The top is flattened and has a median groove.
     const float a = 2.0f * kPi * u, b = kPi * v;

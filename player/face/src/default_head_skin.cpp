@@ -252,7 +252,12 @@ void innerLip(SkinBuilder& b, const std::vector<uint32_t>& edge, uint32_t corner
               float upward) {
   constexpr int kRows = 4;
   constexpr float kDepth = 8.0f, kRise = 3.0f;  // mm: to just in front of the incisors
-  std::vector<uint32_t> prev = edge;
+  // The strip starts on copies of the edge vertices: a crease, so that the
+  // edge's normals come from the lip's front surface alone. Shared with the
+  // strip, which faces into the mouth, they turned down and back and the
+  // closed lips' seam shaded as a dark line.
+  std::vector<uint32_t> prev;
+  for (uint32_t e : edge) prev.push_back(b.add(b.part.positions[e], b.part.colors[e]));
   for (int k = 1; k <= kRows; ++k) {
     const float s = static_cast<float>(k) / kRows;
     std::vector<uint32_t> row;

@@ -3,6 +3,7 @@
 #include "fala/face/face_rig.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -68,6 +69,32 @@ FaceRig::FaceRig(const HeadMesh& rest, const Landmarks& lm, RigOptions options)
   resolveFiducials(lm);
   buildFrame(lm);
   buildRegions();
+  buildTongueWeights();
+  if (lm.upperIncisalEdge) incisalEdge_ = glm::dvec3(*lm.upperIncisalEdge);
+}
+
+// The tongue's controls (docs/face.md "Tongue"): along the tongue's length
+// (rig z, back to tip), the tip controls bend its front half, smoothly from
+// 45 % to 95 % of the length; the body controls move a bump centred at 45 %.
+void FaceRig::buildTongueWeights() {
+  for (size_t p = 0; p < rest_.parts.size(); ++p) {
+    std::string name = rest_.parts[p].name;
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (parts_[p].role != JawRole::Jaw || name.find("tongue") == std::string::npos) continue;
+    PartRig& rig = parts_[p];
+    double zMin = std::numeric_limits<double>::infinity(), zMax = -zMin;
+    for (const glm::dvec3& v : rig.restPositions) {
+      const double z = frame_.toLocal(v).z;
+      zMin = std::min(zMin, z), zMax = std::max(zMax, z);
+    }
+    if (!(zMax > zMin)) continue;
+    for (const glm::dvec3& v : rig.restPositions) {
+      const double u = (frame_.toLocal(v).z - zMin) / (zMax - zMin);  // 0 back, 1 tip
+      const double t = std::clamp((u - 0.45) / 0.5, 0.0, 1.0);
+      rig.tongueTip.push_back(t * t * (3.0 - 2.0 * t));
+      rig.tongueBody.push_back(std::exp(-((u - 0.45) / 0.25) * ((u - 0.45) / 0.25)));
+    }
+  }
 }
 
 glm::dvec3 FaceRig::restPosition(VertexRef v) const {
@@ -362,6 +389,66 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
   for (PartRig& rig : parts_)
     for (uint32_t v = 0; v < rig.weights.size(); ++v)
       if (rig.weights[v].jaw > 0 || rig.weights[v].region != 0) rig.active.push_back(v);
+  buildEdgeBins();
+}
+
+// The free edges for rounding: per 1-mm bin across the mouth, the lowest
+// upper-lip and the highest lower-lip vertex near the corners' line (ties to the
+// front-most). Lip vertices near the edges learn their share and position.
+void FaceRig::buildEdgeBins() {
+  const double mm = unitsPerMm_, a = upper_.a;
+  const int bins = std::max(1, static_cast<int>(std::floor(2.0 * a / mm)));
+  struct Best {
+    VertexRef v;
+    double y = 0, z = 0;
+  };
+  std::vector<Best> upper(static_cast<size_t>(bins)), lower(static_cast<size_t>(bins));
+  for (size_t p = 0; p < parts_.size(); ++p) {
+    PartRig& rig = parts_[p];
+    if (rig.role != JawRole::Skin) continue;
+    for (uint32_t v : rig.active) {
+      VertexWeights& w = rig.weights[v];
+      if (w.region == 0) continue;
+      const glm::dvec3 d = rig.restPositions[v] - upper_.centre;
+      const double x = glm::dot(d, upper_.ex), y = glm::dot(d, upper_.ey), z = glm::dot(d, upper_.ez);
+      w.axisX = x;
+      const bool isFiducial = std::any_of(fiducials_.begin(), fiducials_.end(), [&](VertexRef f) {
+        return f.part == static_cast<int>(p) && f.vertex == static_cast<int>(v);
+      });
+      w.edge = isFiducial ? 0.0 : lipEdgeWeight(y / mm, options_.lipShape);
+      if (std::abs(x) >= a || std::abs(y) > options_.lipShape.edgeBandFull_mm * mm) continue;
+      Best& best = (w.region == 1 ? upper : lower)[static_cast<size_t>(std::min(bins - 1, static_cast<int>((x + a) / (2 * a) * bins)))];
+      const bool better = best.v.part < 0 || (w.region == 1 ? y < best.y - 1e-9 : y > best.y + 1e-9) ||
+                          (std::abs(y - best.y) <= 1e-9 && z > best.z);
+      if (better) best = {{static_cast<int>(p), static_cast<int>(v)}, y, z};
+    }
+  }
+  for (int b = 0; b < bins; ++b) {
+    const Best &u = upper[static_cast<size_t>(b)], &l = lower[static_cast<size_t>(b)];
+    if (u.v.part < 0 || l.v.part < 0) continue;
+    // Interpolation nodes at the edge vertices themselves (the slit's vertices are
+    // not on the bins' centres; interpolating from those left the lips crossing).
+    const double x = 0.5 * (glm::dot(restPosition(u.v) - upper_.centre, upper_.ex) +
+                            glm::dot(restPosition(l.v) - upper_.centre, upper_.ex));
+    edgeBins_.push_back({x, u.v, l.v, 0.5 * (u.y + l.y), 0.5 * (u.z + l.z), (u.y - l.y) / mm});
+  }
+  if (edgeBins_.empty()) return;
+  // The inner lip: lip vertices behind the edge, within the vermilion band.
+  std::vector<double> restY, restZ;
+  for (const EdgeBin& bin : edgeBins_) restY.push_back(bin.restY), restZ.push_back(bin.restZ);
+  for (size_t p = 0; p < parts_.size(); ++p) {
+    PartRig& rig = parts_[p];
+    if (rig.role != JawRole::Skin) continue;
+    for (uint32_t v : rig.active) {
+      VertexWeights& w = rig.weights[v];
+      if (w.region == 0 || w.edge <= 0 || std::abs(w.axisX) >= a) continue;
+      const glm::dvec3 d = rig.restPositions[v] - upper_.centre;
+      const double behind = (binValue(restZ, w.axisX) - glm::dot(d, upper_.ez)) / mm;
+      if (behind <= 0.05) continue;
+      w.inner = std::min(1.0, behind) * w.edge;  // full from 1 mm behind the edge
+      w.innerRise = glm::dot(d, upper_.ey) - binValue(restY, w.axisX);
+    }
+  }
 }
 
 VertexWeights FaceRig::weights(VertexRef v) const {
@@ -405,9 +492,103 @@ TmjPose FaceRig::tmjPose(const visemes::Posture& posture) const {
   return tmj_.pose(posture.p[visemes::P4] * static_cast<double>(unitsPerMm_));
 }
 
+// A per-bin value at lateral position x: linear between bin centres, 0 beyond the outer bins.
+double FaceRig::binValue(const std::vector<double>& values, double x) const {
+  if (values.empty() || x < edgeBins_.front().x || x > edgeBins_.back().x) return 0.0;
+  auto it = std::lower_bound(edgeBins_.begin(), edgeBins_.end(), x,
+                             [](const EdgeBin& b, double v) { return b.x < v; });
+  const size_t hi = static_cast<size_t>(it - edgeBins_.begin());
+  if (hi == 0) return values[0];
+  const double t = (x - edgeBins_[hi - 1].x) / (edgeBins_[hi].x - edgeBins_[hi - 1].x);
+  return (1.0 - t) * values[hi - 1] + t * values[hi];
+}
+
+struct FaceRig::DeformState {
+  glm::dmat3 rotMinusI{0.0};
+  glm::dvec3 translation{0.0}, c{0.0};
+  glm::dvec3 middleTarget[4], middleJaw[4];
+  glm::dvec3 cornerTarget[2], cornerJaw[2];
+  glm::dvec3 jawDisp(const glm::dvec3& p) const { return rotMinusI * (p - c) + translation; }
+};
+
+glm::dvec3 FaceRig::skinDisplacement(const DeformState& st, const glm::dvec3& rest,
+                                     const VertexWeights& w) const {
+  glm::dvec3 disp = w.jaw * st.jawDisp(rest);
+  if (w.region == 0) return disp;
+  // Eq. 6 on the voluntary components.
+  const glm::dvec3 corner = st.cornerTarget[w.corner] - w.jaw * st.cornerJaw[w.corner];
+  const glm::dvec3 middle = st.middleTarget[w.region] - w.jaw * st.middleJaw[w.region];
+  glm::dvec3 lip = w.r * (w.d * corner + (1.0 - w.d) * middle);
+  if (w.otherShare > 0) {  // beyond a corner, in the band across the corners' line
+    const int otherRegion = 4 - w.region;
+    const glm::dvec3 otherMiddle = st.middleTarget[otherRegion] - w.jaw * st.middleJaw[otherRegion];
+    const glm::dvec3 otherLip = w.otherR * (w.otherD * corner + (1.0 - w.otherD) * otherMiddle);
+    lip = (1.0 - w.otherShare) * lip + w.otherShare * otherLip;
+  }
+  return disp + lip;
+}
+
+// The lips' free edges (lip_shape.h): per edge bin, the eq. 6 opening height
+// g there and the height it may have, clamp(g, min(0, g0), max(0, g0 + P1y − P3y))
+// with g0 the rest height: the edges never pass through each other, and open
+// no more than the middle aperture says (the labrale points P1 and P3 do not
+// sit on the edges, so eq. 6 left the edges 0.3 mm apart at a bilabial closure
+// and overlapping 0.6 mm beside it); then the rounded profile when the posture
+// rounds. Each edge moves by half the difference.
+void FaceRig::edgeCorrections(const DeformState& st, const visemes::Posture& posture, double compression_mm,
+                              EdgeShape& out) const {
+  std::vector<double>& closeBy = out.closeBy;
+  std::vector<double>& contact = out.contact;
+  closeBy.assign(edgeBins_.size(), 0.0);
+  contact.assign(edgeBins_.size(), 0.0);
+  out.tuckDown.assign(edgeBins_.size(), 0.0);
+  out.tuckBack.assign(edgeBins_.size(), 0.0);
+  if (!options_.lipRounding || edgeBins_.empty()) return;
+  const double rho = roundingIndex(posture, options_.lipShape);
+  auto height = [&](VertexRef v) {
+    const glm::dvec3 rest = restPosition(v);
+    const glm::dvec3 moved = rest + skinDisplacement(st, rest, parts_[v.part].weights[v.vertex]);
+    return glm::dot(moved - upper_.centre, upper_.ey);
+  };
+  const double mm = unitsPerMm_;
+  const double opened = posture.p[visemes::P1].y - posture.p[visemes::P3].y;  // mm, from rest
+  std::vector<double> target(edgeBins_.size()), gap(edgeBins_.size());
+  double targetMid = 0, nearest = std::numeric_limits<double>::infinity();
+  for (size_t b = 0; b < edgeBins_.size(); ++b) {
+    const EdgeBin& bin = edgeBins_[b];
+    gap[b] = (height(bin.upper) - height(bin.lower)) / mm;
+    target[b] = std::min(std::max(gap[b], std::min(0.0, bin.restGap_mm)), std::max(0.0, bin.restGap_mm + opened));
+    if (std::abs(bin.x) < nearest) nearest = std::abs(bin.x), targetMid = target[b];
+  }
+  const double cornersIn = -posture.p[visemes::P2].x;
+  const double pressed = std::clamp(compression_mm / options_.lipShape.fullFlatteningCompression_mm, 0.0, 1.0);
+  for (size_t b = 0; b < edgeBins_.size(); ++b) {
+    if (rho > 0)
+      target[b] = std::min(target[b], roundedGap_mm(edgeBins_[b].x / mm, upper_.a / mm, cornersIn, target[b],
+                                                    targetMid, rho, options_.lipShape));
+    closeBy[b] = 0.5 * (gap[b] - target[b]) * mm;
+    // Pressed flat: in contact (1, fading to 0 at 1 mm apart) and as far as the lips aim beyond it.
+    contact[b] = std::clamp(1.0 - target[b], 0.0, 1.0) * pressed;
+  }
+  // Labiodental tuck: the lower edge under the upper incisors' edge, rolled back.
+  const LipShapeOptions& o = options_.lipShape;
+  const double tau = incisalEdge_ ? labiodentalTuck(posture, o) : 0.0;
+  if (tau <= 0) return;
+  const double under = glm::dot(*incisalEdge_ - upper_.centre, upper_.ey) - o.tuckBelowEdge_mm * mm;
+  for (size_t b = 0; b < edgeBins_.size(); ++b) {
+    const double side = std::abs(edgeBins_[b].x) / mm - o.tuckHalfWidth_mm;
+    const double f = side <= 0 ? 1.0 : std::max(0.0, 1.0 - side / o.tuckFade_mm);
+    const double fade = f * f * (3.0 - 2.0 * f);
+    const double lowerNow = height(edgeBins_[b].lower) + closeBy[b];
+    out.tuckDown[b] = tau * fade * std::max(0.0, lowerNow - under);
+    out.tuckBack[b] = tau * fade * o.tuckRollBack_mm * mm;
+  }
+}
+
 void FaceRig::deform(const visemes::Posture& aimed, HeadMesh& out) const {
-  const visemes::Posture posture =
-      options_.lipContact ? resolveLipContact(aimed, options_.restLipGap_mm).posture : aimed;
+  const LipContact resolved =
+      options_.lipContact ? resolveLipContact(aimed, options_.restLipGap_mm) : LipContact{aimed, 0.0};
+  const visemes::Posture& posture = resolved.posture;
   bool sameShape = out.parts.size() == rest_.parts.size();
   for (size_t p = 0; sameShape && p < rest_.parts.size(); ++p)
     sameShape = out.parts[p].positions.size() == rest_.parts[p].positions.size() &&
@@ -415,11 +596,11 @@ void FaceRig::deform(const visemes::Posture& aimed, HeadMesh& out) const {
   if (!sameShape) out = rest_;
 
   // The mandible (eq. 2–3): rotation about the TMJ axis through C(t0), then translation.
+  DeformState st;
   const TmjPose pose = tmjPose(posture);
-  const glm::dmat3 rotMinusI = rotationMinusIdentity(frame_.ex, pose.deltaTheta_rad);
-  const glm::dvec3 translation = frame_.vectorToModel(pose.translation);
-  const glm::dvec3 c = frame_.origin;
-  auto jawDisp = [&](const glm::dvec3& p) { return rotMinusI * (p - c) + translation; };
+  st.rotMinusI = rotationMinusIdentity(frame_.ex, pose.deltaTheta_rad);
+  st.translation = frame_.vectorToModel(pose.translation);
+  st.c = frame_.origin;
 
   // Voluntary lip components (§V.B): each fiducial's displacement less what the
   // jaw does there, in the share the vertex itself follows the jaw: a vertex
@@ -428,18 +609,20 @@ void FaceRig::deform(const visemes::Posture& aimed, HeadMesh& out) const {
   // vertices different jaw shares; subtracting the fiducial's own share left
   // the slit open there at a bilabial closure). At a fiducial the two shares
   // are the same. P1's jaw share is normally 0 ("P1 alone").
-  const glm::dvec3 middleTarget[4] = {
-      {}, displacementModel(kP1, posture), {}, displacementModel(kP3, posture)};
-  const glm::dvec3 middleJaw[4] = {
-      {}, jawDisp(restPosition(fiducials_[kP1])), {}, jawDisp(restPosition(fiducials_[kP3]))};
-  glm::dvec3 cornerTarget[2], cornerJaw[2];
+  st.middleTarget[1] = displacementModel(kP1, posture);
+  st.middleTarget[3] = displacementModel(kP3, posture);
+  st.middleJaw[1] = st.jawDisp(restPosition(fiducials_[kP1]));
+  st.middleJaw[3] = st.jawDisp(restPosition(fiducials_[kP3]));
   for (int ci = 0; ci < 2; ++ci) {
     const RigFiducial f = ci == 0 ? kP2 : kP2Mirror;
-    cornerTarget[ci] = displacementModel(f, posture);
-    cornerJaw[ci] = jawDisp(restPosition(fiducials_[f]));
+    st.cornerTarget[ci] = displacementModel(f, posture);
+    st.cornerJaw[ci] = st.jawDisp(restPosition(f == kP2 ? fiducials_[kP2] : fiducials_[kP2Mirror]));
   }
+  EdgeShape shape;
+  edgeCorrections(st, posture, resolved.compression_mm, shape);
+  const std::vector<double>& closeBy = shape.closeBy;
 
-  const glm::dmat3 rotation = rotMinusI + glm::dmat3(1.0);
+  const glm::dmat3 rotation = st.rotMinusI + glm::dmat3(1.0);
   for (size_t p = 0; p < rest_.parts.size(); ++p) {
     const PartRig& rig = parts_[p];
     MeshPart& dst = out.parts[p];
@@ -448,28 +631,35 @@ void FaceRig::deform(const visemes::Posture& aimed, HeadMesh& out) const {
     std::copy(src.normals.begin(), src.normals.end(), dst.normals.begin());
     if (rig.role == JawRole::Rigid) continue;
     if (rig.role == JawRole::Jaw) {
+      const auto& tg = posture.tongue;
+      const bool shaped = !rig.tongueTip.empty() && tg != std::array<double, 4>{};
+      const glm::dvec3 tip = frame_.vectorToModel(
+          glm::dvec3(0.0, tg[visemes::kTongueTipUp], tg[visemes::kTongueTipForward]) * unitsPerMm_);
+      const glm::dvec3 body = frame_.vectorToModel(
+          glm::dvec3(0.0, tg[visemes::kTongueBodyUp], tg[visemes::kTongueBodyForward]) * unitsPerMm_);
       for (size_t v = 0; v < src.positions.size(); ++v) {
-        dst.positions[v] = glm::vec3(rig.restPositions[v] + jawDisp(rig.restPositions[v]));
+        glm::dvec3 q = rig.restPositions[v];
+        if (shaped) q += rig.tongueTip[v] * tip + rig.tongueBody[v] * body;  // in the mandible's frame
+        dst.positions[v] = glm::vec3(q + st.jawDisp(q));
         dst.normals[v] = glm::vec3(glm::normalize(rotation * glm::dvec3(src.normals[v])));
       }
+      if (shaped) recomputeNormals(dst);
       continue;
     }
     bool moved = false;
     for (uint32_t v : rig.active) {
       const VertexWeights& w = rig.weights[v];
       const glm::dvec3 rest = rig.restPositions[v];
-      glm::dvec3 disp = w.jaw * jawDisp(rest);
-      if (w.region != 0) {  // eq. 6 on the voluntary components
-        const glm::dvec3 corner = cornerTarget[w.corner] - w.jaw * cornerJaw[w.corner];
-        const glm::dvec3 middle = middleTarget[w.region] - w.jaw * middleJaw[w.region];
-        glm::dvec3 lip = w.r * (w.d * corner + (1.0 - w.d) * middle);
-        if (w.otherShare > 0) {  // beyond a corner, in the band across the corners' line
-          const int otherRegion = 4 - w.region;
-          const glm::dvec3 otherMiddle = middleTarget[otherRegion] - w.jaw * middleJaw[otherRegion];
-          const glm::dvec3 otherLip = w.otherR * (w.otherD * corner + (1.0 - w.otherD) * otherMiddle);
-          lip = (1.0 - w.otherShare) * lip + w.otherShare * otherLip;
+      glm::dvec3 disp = skinDisplacement(st, rest, w);
+      if ((w.edge > 0 || w.inner > 0) && !closeBy.empty()) {
+        const double sign = w.region == 3 ? 1.0 : -1.0;  // the lower edge rises, the upper one comes down
+        const double close = w.edge * binValue(closeBy, w.axisX);
+        const double flatten = w.inner * binValue(shape.contact, w.axisX) * w.innerRise;
+        disp += (sign * close - flatten) * upper_.ey;
+        if (w.region == 3 && w.edge > 0) {  // labiodental tuck
+          disp -= w.edge * binValue(shape.tuckDown, w.axisX) * upper_.ey;
+          disp -= w.edge * binValue(shape.tuckBack, w.axisX) * upper_.ez;
         }
-        disp += lip;
       }
       if (disp != glm::dvec3(0.0)) {
         dst.positions[v] = glm::vec3(rest + disp);

@@ -1,5 +1,7 @@
 #include "fala/motion/trajectory.h"
 
+#include "fala/motion/tongue.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,8 +65,11 @@ FiducialTrajectory::FiducialTrajectory(std::array<std::vector<PointKnot>, viseme
 // Eq. 1 on one point's knots: the first knot's value before it, the last's after it.
 FiducialTrajectory FiducialTrajectory::build(const visemes::VisemeTrack& track,
                                              const TrajectoryOptions& options) {
-  return options.timing == Timing::Paper ? paperTrajectory(track, options)
-                                         : physiologicalTrajectory(track, options);
+  FiducialTrajectory t = options.timing == Timing::Paper ? paperTrajectory(track, options)
+                                                         : physiologicalTrajectory(track, options);
+  if (options.tongue)
+    t.tongue_ = tongueKnots(track, options.tongueTargets ? *options.tongueTargets : TongueTargets::builtin());
+  return t;
 }
 
 Posture FiducialTrajectory::at(double t_s) const {
@@ -87,6 +92,7 @@ Posture FiducialTrajectory::at(double t_s) const {
     const double w = detail::hermiteWeight((t_s - L.t_s) / (R.t_s - L.t_s));
     out.p[p] = L.value + (R.value - L.value) * w;
   }
+  if (!tongue_.empty()) out.tongue = tongueAt(tongue_, t_s);
   return out;
 }
 

@@ -27,7 +27,7 @@ enum class AtlasView {
 const char* atlasViewName(AtlasView view);  ///< "front", "three-quarter"
 
 /// What a pixel of a material mask shows (AtlasShot::mask).
-enum class MaskClass : uint8_t { Background, Skin, Eye, Tooth, Gum, Tongue, Cavity, Other };
+enum class MaskClass : uint8_t { Background, Skin, Eye, Tooth, Gum, Tongue, Cavity, Other, LowerTooth };
 
 struct AtlasShot {
   std::string viseme;
@@ -40,15 +40,19 @@ struct AtlasShot {
 /// The measures of one shot.
 struct MouthMeasures {
   int toothPixels = 0;       ///< upper + lower incisors (any tooth) visible
-  int upperToothPixels = 0;  ///< teeth above the crop's stomion row
-  int lowerToothPixels = 0;  ///< teeth below it
+  int upperToothPixels = 0;  ///< upper teeth (Tooth)
+  int lowerToothPixels = 0;  ///< lower teeth (LowerTooth: a tooth material on a part named "lower…")
   int tonguePixels = 0;
   int openingPixels = 0;     ///< anything seen through the lips (teeth, gum, tongue, cavity)
   double openingWidth_px = 0.0;   ///< horizontal extent of the opening
   double openingHeight_px = 0.0;  ///< vertical extent at the opening's widest... its tallest column
   double heightOverWidth() const { return openingWidth_px > 0 ? openingHeight_px / openingWidth_px : 0.0; }
 };
-MouthMeasures measureMouth(const AtlasShot& shot, int stomionRow);
+MouthMeasures measureMouth(const AtlasShot& shot);
+
+/// The posture the atlas shows for a viseme: its target with its group's
+/// tongue target (motion::TongueTargets::builtin()).
+visemes::Posture atlasPosture(const visemes::Viseme& viseme);
 
 /// Share (0..1) of pixels whose grey level (Rec. 709 luma) differs by more
 /// than `threshold` between two crops of the same size; throws InputError
@@ -56,8 +60,8 @@ MouthMeasures measureMouth(const AtlasShot& shot, int stomionRow);
 double differingShare(const render::Image& a, const render::Image& b, float threshold = 20.0f);
 
 /// Renders atlas shots of one head: a shaded pass and a material-mask pass
-/// (flat, unlit colours per material: what each pixel shows) of the same
-/// posture through the same camera.
+/// (flat, unlit colours per part and material: what each pixel shows) of the
+/// same posture through the same camera.
 class VisemeAtlas {
  public:
   VisemeAtlas(const Head& head, FrameSize size, face::RigOptions rig = {});
@@ -70,10 +74,10 @@ class VisemeAtlas {
 
  private:
   FrameSize size_;
+  std::vector<MaskClass> classOfColour_;  // index: mask material (declared before masked_, which fills it)
   TalkingHead shaded_;
   TalkingHead masked_;
   render::Camera front_;  // the clip camera
-  std::vector<MaskClass> classOfColour_;  // index: material
 };
 
 }  // namespace fala::compose

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include <glm/vec3.hpp>
 
 #include "fala/face/landmarks.h"
+#include "fala/face/lip_shape.h"
 #include "fala/face/mesh.h"
 #include "fala/visemes/viseme.h"
 
@@ -107,6 +109,12 @@ struct RigOptions {
   /// Lip aperture at rest of the viseme model driving the rig, mm
   /// (VisemeModel::restLipGap_mm): the aperture is restLipGap_mm + P1y − P3y.
   double restLipGap_mm = 0.0;
+  /// The lips' free edges shaped (lip_shape.h): they close laterally into a
+  /// small orifice as they round, and nowhere open wider than at the middle
+  /// (lips in contact at the middle touch all along). false: the paper's
+  /// eq. 5–8 lens only.
+  bool lipRounding = true;
+  LipShapeOptions lipShape;
 };
 
 /// A vertex of the head: part and index.
@@ -133,6 +141,16 @@ struct VertexWeights {
   double otherShare = 0;
   double otherR = 0;
   double otherD = 0;
+  /// Rounding (lip_shape.h): the share of the free edge's correction this
+  /// vertex takes (lipEdgeWeight of its rest height), and its rest lateral
+  /// position from the corners' midpoint along the corners' line, head units.
+  double edge = 0;
+  double axisX = 0;
+  /// Inner lip (behind the free edge, lip_shape.h): its share (0..1) and its
+  /// rest height over the edge, head units. Where the lips touch under
+  /// compression, the inner lips are pressed flat onto the contact plane.
+  double inner = 0;
+  double innerRise = 0;
 };
 
 class FaceRig {
@@ -171,6 +189,22 @@ class FaceRig {
   glm::dvec3 displacementModel(RigFiducial f, const visemes::Posture& posture) const;
   double jawWeightAt(const glm::dvec3& p, bool lowerSide) const;
   glm::dvec3 restPosition(VertexRef v) const;
+  void buildEdgeBins();
+  void buildTongueWeights();
+  double binValue(const std::vector<double>& values, double x) const;
+  /// Eq. 2–8 displacement of one skin vertex (model units), before rounding.
+  struct DeformState;
+  glm::dvec3 skinDisplacement(const DeformState& st, const glm::dvec3& rest, const VertexWeights& w) const;
+  /// Per edge bin, how far each free edge moves toward the other (head units):
+  /// rounding, and no lateral slit beyond the middle's aperture.
+  /// `contact` per bin: how flat the inner lips are pressed (1 where the edges
+  /// touch and the lips aim fullFlatteningCompression_mm beyond contact).
+  /// `tuckDown`, `tuckBack`: the labiodental tuck of the lower edge per bin (head units).
+  struct EdgeShape {
+    std::vector<double> closeBy, contact, tuckDown, tuckBack;
+  };
+  void edgeCorrections(const DeformState& st, const visemes::Posture& posture, double compression_mm,
+                       EdgeShape& out) const;
 
   HeadMesh rest_;
   RigOptions options_;
@@ -196,8 +230,21 @@ class FaceRig {
     std::vector<glm::vec3> restComputedNormals;  ///< recomputeNormals of the rest part
     std::vector<VertexWeights> weights;          ///< skin parts only
     std::vector<uint32_t> active;                ///< skin vertices with jaw > 0 or r > 0
+    /// The tongue (a jaw part named "tongue"): per vertex the share of the tip
+    /// and of the body controls (Posture::tongue). Empty for other parts.
+    std::vector<double> tongueTip, tongueBody;
   };
   std::vector<PartRig> parts_;
+  /// The lips' free edges, one pair of rest vertices per 1-mm lateral bin
+  /// (lowest upper-lip and highest lower-lip vertex), sorted by x.
+  struct EdgeBin {
+    double x = 0;  ///< bin centre, head units along the corners' line
+    VertexRef upper, lower;
+    double restY = 0, restZ = 0;  ///< the edges' rest height and depth (mouth frame)
+    double restGap_mm = 0;        ///< upper minus lower edge height at rest
+  };
+  std::vector<EdgeBin> edgeBins_;
+  std::optional<glm::dvec3> incisalEdge_;  ///< Landmarks::upperIncisalEdge, model coordinates
 };
 
 }  // namespace fala::face

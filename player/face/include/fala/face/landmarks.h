@@ -36,6 +36,9 @@ struct Landmarks {
   glm::vec3 neck{0.0f};     ///< a point on the lower bound of the mandible region (neck)
   std::vector<int> jawParts;    ///< parts that follow the mandible rigidly (lower teeth, tongue)
   std::vector<int> rigidParts;  ///< parts that never move (upper teeth, eyes)
+  /// Midpoint of the upper central incisors' edges (labial side), for the
+  /// labiodental tuck (lip_shape.h); unset for heads without modelled teeth.
+  std::optional<glm::vec3> upperIncisalEdge;
 
   /// Head units per millimetre, from the mouth width (|P2 − P2'|) against a
   /// reference adult mouth width (docs/face.md), so mm targets carry across heads.

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "fala/motion/articulation_limits.h"
+#include "fala/motion/tongue.h"
 #include "fala/visemes/viseme.h"
 
 namespace fala::motion {
@@ -49,6 +50,10 @@ struct TrajectoryOptions {
   /// Lip aperture at rest of the viseme model (VisemeModel::restLipGap_mm):
   /// the aperture is restLipGap_mm + P1y − P3y.
   double restLipGap_mm = 0.0;
+  /// Fill in the tongue (Posture::tongue, tongue.h); targets: null = the
+  /// bundled data/articulation/tongue.toml.
+  bool tongue = true;
+  const TongueTargets* tongueTargets = nullptr;
 };
 
 /// One articulatory target reached at t_s.
@@ -99,6 +104,7 @@ class FiducialTrajectory {
   std::vector<Knot> knots_;
   std::array<std::vector<PointKnot>, visemes::kFiducialCount> points_;
   std::array<std::vector<double>, visemes::kFiducialCount> times_;  ///< points_[p][i].t_s, for the search
+  std::vector<TongueKnot> tongue_;  ///< the tongue's track (Posture::tongue), empty: rest
   Timing timing_ = Timing::Paper;
 };
 

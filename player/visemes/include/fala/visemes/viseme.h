@@ -22,11 +22,20 @@ namespace fala::visemes {
 enum Fiducial : int { P1 = 0, P2 = 1, P3 = 2, P4 = 3 };
 inline constexpr int kFiducialCount = 4;
 
+/// Tongue parameters (after Baldi's: Cohen, Beskow & Massaro 1998): tip
+/// height and advancement, body (dorsum) height and advancement, mm, up and
+/// forward positive.
+enum TongueParameter : int { kTongueTipUp = 0, kTongueTipForward = 1, kTongueBodyUp = 2, kTongueBodyForward = 3 };
+
 /// A 12-D posture: P1 upper-lip middle, P2 left mouth corner, P3 lower-lip
 /// middle, P4 chin tip; each (x, y, z) in millimetres as a displacement from
 /// the rest posture, head frame: x lateral (speaker's left +), y up, z forward.
 struct Posture {
   std::array<glm::dvec3, kFiducialCount> p{};
+  /// The tongue (not part of the paper's 12-D posture; docs/face.md "Tongue"):
+  /// kTongue* displacements in mm from the rest tongue, in the mandible's frame
+  /// (they add to the jaw's motion). Zero unless a trajectory fills them in.
+  std::array<double, 4> tongue{};
 
   /// The 12 numbers P1x,P1y,P1z,…,P4z.
   std::array<double, 12> flat() const;
