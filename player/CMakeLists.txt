@@ -7,6 +7,7 @@ add_subdirectory(face)
 add_subdirectory(render)
 add_subdirectory(media)
 add_subdirectory(compose)
+add_subdirectory(derive)
 
 add_library(fala_player INTERFACE)
 target_link_libraries(fala_player INTERFACE fala_phonetics fala_visemes fala_motion fala_face fala_render fala_media fala_compose)
