@@ -48,7 +48,7 @@ std::vector<Point> seedCentres(const std::vector<Point>& items, int k, SplitMix6
 
 }  // namespace
 
-Clustering kMeans(const std::vector<Point>& items, int k, uint64_t seed) {
+Clustering kMeans(const std::vector<Point>& items, int k, uint64_t seed, double scatterFloor) {
   SplitMix64 rng(seed);
   Clustering c;
   c.k = k;
@@ -100,18 +100,18 @@ Clustering kMeans(const std::vector<Point>& items, int k, uint64_t seed) {
   }
   c.sse = 0;
   for (size_t i = 0; i < items.size(); ++i) c.sse += dist2(items[i], c.centroids[c.label[i]]);
-  c.daviesBouldin = k >= 2 ? daviesBouldin(items, c) : 0.0;
+  c.daviesBouldin = k >= 2 ? daviesBouldin(items, c, scatterFloor) : 0.0;
   return c;
 }
 
-double daviesBouldin(const std::vector<Point>& items, const Clustering& c) {
+double daviesBouldin(const std::vector<Point>& items, const Clustering& c, double scatterFloor) {
   std::vector<double> s(c.k, 0.0);
   std::vector<int> n(c.k, 0);
   for (size_t i = 0; i < items.size(); ++i) {
     s[c.label[i]] += std::sqrt(dist2(items[i], c.centroids[c.label[i]]));
     ++n[c.label[i]];
   }
-  for (int j = 0; j < c.k; ++j) s[j] = n[j] ? s[j] / n[j] : 0.0;
+  for (int j = 0; j < c.k; ++j) s[j] = std::max(scatterFloor, n[j] ? s[j] / n[j] : 0.0);
   double total = 0;
   for (int i = 0; i < c.k; ++i) {
     double worst = 0;
@@ -150,7 +150,7 @@ ClusterSearch searchClusters(const std::vector<Point>& items, int kMin, int kMax
     KResult kr{k, std::numeric_limits<double>::infinity(), 0};
     for (int r = 0; r < restarts; ++r) {
       const uint64_t s = SplitMix64(seed ^ (uint64_t(k) << 32) ^ uint64_t(r) * 0x9E3779B97F4A7C15ull).next();
-      Clustering c = kMeans(items, k, s);
+      Clustering c = kMeans(items, k, s, oneCluster_mm * std::sqrt(double(dim)));
       if (c.daviesBouldin < kr.bestDaviesBouldin) {
         kr.bestDaviesBouldin = c.daviesBouldin;
         kr.sse = c.sse;

@@ -11,6 +11,8 @@
 namespace fala::derive {
 namespace {
 
+constexpr double kAnticipation_s = 0.15;
+
 std::string lower(std::string s) {
   for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return s;
@@ -81,8 +83,11 @@ Recording readRecording(const std::filesystem::path& tracksFile, const std::file
     if (!tx.phones.front().isPause())
       throw InputError({tf, tx.phones.front().sourceLine, tx.phones.front().ipa},
                        "no leading pause to take the rest posture from; give --rest START,END (s)");
+    // The leading pause without its last kAnticipation_s: the articulators
+    // start towards the first target before its acoustic onset (§IV, Fig. 4).
     rec.rest0_s = tx.phones.front().start_s;
-    rec.rest1_s = tx.phones.front().end_s;
+    rec.rest1_s = std::max(rec.rest0_s + 0.5 * tx.phones.front().duration_s(),
+                           tx.phones.front().end_s - kAnticipation_s);
   }
   rec.rest0_s = std::max(rec.rest0_s, tr.t0_s);
   rec.rest1_s = std::min(rec.rest1_s, tr.end_s());

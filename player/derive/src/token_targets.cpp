@@ -18,6 +18,11 @@ namespace {
 
 constexpr double kSkipCost = 9.0;        // a token without a candidate instant (in normalised² units)
 constexpr double kSpeedWeight = 4.0;     // penalty on the 3-D speed left at a crossing
+constexpr double kTouchFraction = 0.1;
+constexpr double kNoiseFactor = 2.5;  // |u| above this many noise SDs is movement
+constexpr double kFitHalfWidth_s = 0.04;  // the stop fit's window, each side
+constexpr double kRefineRange_s = 0.015;  // how far the stop fit may move the coarse instant
+constexpr double kRefineStep_s = 0.001;   // a velocity minimum below this share of the peak is a stop
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Savitzky–Golay (1964) quadratic fits over ±h samples: smoothed value and
@@ -55,6 +60,7 @@ void savitzkyGolay(const std::vector<double>& x, int h, double rate, std::vector
 struct Candidate {
   double t_s;
   double cost;  // before the distance term
+  double first_s = 0, last_s = 0;  // the crossings merged into it
 };
 
 /// The dominant direction (unit principal component) of positions pos[a..b].
@@ -80,6 +86,92 @@ glm::dvec3 principalDirection(const std::array<std::vector<double>, 3>& pos, siz
   return d[big] < 0 ? -d : d;
 }
 
+/// Solves the small symmetric system m·x = b in place (Gaussian elimination with
+/// partial pivoting); false when singular.
+bool solve(std::vector<std::vector<double>>& m, std::vector<double>& b) {
+  const size_t n = b.size();
+  for (size_t c = 0; c < n; ++c) {
+    size_t piv = c;
+    for (size_t r = c + 1; r < n; ++r)
+      if (std::abs(m[r][c]) > std::abs(m[piv][c])) piv = r;
+    if (std::abs(m[piv][c]) < 1e-12) return false;
+    std::swap(m[c], m[piv]);
+    std::swap(b[c], b[piv]);
+    for (size_t r = c + 1; r < n; ++r) {
+      const double f = m[r][c] / m[c][c];
+      for (size_t k = c; k < n; ++k) m[r][k] -= f * m[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (size_t c = n; c-- > 0;) {
+    for (size_t k = c + 1; k < n; ++k) b[c] -= m[c][k] * b[k];
+    b[c] /= m[c][c];
+  }
+  return true;
+}
+
+/// Residual sum of squares of y(t) ≈ T + c± s³ + q± s⁴ (s = t − t0; separate
+/// c, q before and after t0) over the samples within ±kFitHalfWidth_s of t0.
+double stopFitResidual(const std::vector<double>& y, const Tracks& tr, double t0) {
+  const double a = std::ceil((t0 - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz);
+  const double b = std::floor((t0 + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz);
+  if (a < 0 || b >= double(y.size()) || b - a < 8) return kNaN;
+  std::vector<std::vector<double>> m(5, std::vector<double>(5, 0.0));
+  std::vector<double> rhs(5, 0.0);
+  double yy = 0;
+  for (size_t k = static_cast<size_t>(a); k <= static_cast<size_t>(b); ++k) {
+    const double s = (tr.time(k) - t0) / kFitHalfWidth_s;  // scaled for conditioning
+    const double s3 = s * s * s, s4 = s3 * s;
+    const double row[5] = {1.0, s < 0 ? s3 : 0.0, s < 0 ? s4 : 0.0, s >= 0 ? s3 : 0.0, s >= 0 ? s4 : 0.0};
+    if (std::isnan(y[k])) return kNaN;
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) m[i][j] += row[i] * row[j];
+      rhs[i] += row[i] * y[k];
+    }
+    yy += y[k] * y[k];
+  }
+  std::vector<double> x = rhs;
+  if (!solve(m, x)) return kNaN;
+  double fit = 0;  // residual = yᵀy − xᵀ(Aᵀy) for the least-squares x
+  for (int i = 0; i < 5; ++i) fit += x[i] * rhs[i];
+  return yy - fit;
+}
+
+/// The instant refined from the coarse zero crossing `t`: the stop point t0
+/// whose two-sided polynomial (no linear or quadratic term: zero velocity and
+/// acceleration at the target, as in point-to-point minimum-jerk movements,
+/// Hogan 1984) fits the raw projected track best, searched within
+/// ±kRefineRange_s. Smoothing the velocity shifts its zero towards the slower
+/// side of an asymmetric stop; this fit does not. NaN when it cannot be made.
+double refineInstant(const std::array<std::vector<double>, 3>& raw, const glm::dvec3& d, const Tracks& tr,
+                     double t) {
+  const double a = std::max(0.0, std::floor((t - kRefineRange_s - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) - 1);
+  const double b = std::min(double(raw[0].size() - 1),
+                            std::ceil((t + kRefineRange_s + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) + 1);
+  std::vector<double> y(raw[0].size(), kNaN);
+  for (size_t k = static_cast<size_t>(a); k <= static_cast<size_t>(b); ++k)
+    y[k] = d.x * raw[0][k] + d.y * raw[1][k] + d.z * raw[2][k];
+  const int steps = static_cast<int>(std::lround(kRefineRange_s / kRefineStep_s));
+  double best = std::numeric_limits<double>::infinity();
+  int arg = 0;
+  std::vector<double> r(2 * steps + 1, kNaN);
+  for (int i = -steps; i <= steps; ++i) {
+    r[i + steps] = stopFitResidual(y, tr, t + i * kRefineStep_s);
+    if (r[i + steps] < best) {
+      best = r[i + steps];
+      arg = i;
+    }
+  }
+  if (!std::isfinite(best)) return kNaN;
+  double off = 0;  // parabola through the minimum and its neighbours
+  if (arg > -steps && arg < steps) {
+    const double l = r[arg - 1 + steps], c = r[arg + steps], u = r[arg + 1 + steps];
+    const double den = l - 2 * c + u;
+    if (den > 0) off = std::clamp(0.5 * (l - u) / den, -0.5, 0.5);
+  }
+  return t + (arg + off) * kRefineStep_s;
+}
+
 }  // namespace
 
 void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel& base,
@@ -89,14 +181,30 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
   const size_t n = tr.size();
   const int h = std::max(2, static_cast<int>(std::lround(options.smoothing_s * tr.rate_hz)));
   // Smoothed displacement from rest and velocity, per point and axis.
-  std::array<std::array<std::vector<double>, 3>, 4> pos, vel;
+  std::array<std::array<std::vector<double>, 3>, 4> raw, pos, vel;
+  for (int p = 0; p < 4; ++p)
+    for (int a = 0; a < 3; ++a) {
+      raw[p][a].resize(n);
+      for (size_t k = 0; k < n; ++k) raw[p][a][k] = tr.points[k][p][a] - rec.restPosition[p][a];
+      savitzkyGolay(raw[p][a], h, tr.rate_hz, pos[p][a], vel[p][a]);
+    }
+  // Velocity noise per point: the rest interval's position scatter through the
+  // slope filter (σ_v = σ_x · rate / sqrt(Σk²)).
+  std::array<double, 4> velocityNoise{};
   {
-    std::vector<double> raw(n);
-    for (int p = 0; p < 4; ++p)
-      for (int a = 0; a < 3; ++a) {
-        for (size_t k = 0; k < n; ++k) raw[k] = tr.points[k][p][a] - rec.restPosition[p][a];
-        savitzkyGolay(raw, h, tr.rate_hz, pos[p][a], vel[p][a]);
+    double sumK2 = 0;
+    for (int k = -h; k <= h; ++k) sumK2 += double(k) * k;
+    for (int p = 0; p < 4; ++p) {
+      double s2 = 0;
+      int m = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const double t = tr.time(k);
+        if (t < rec.rest0_s || t > rec.rest1_s || std::isnan(raw[p][0][k])) continue;
+        for (int a = 0; a < 3; ++a) s2 += raw[p][a][k] * raw[p][a][k];
+        m += 3;
       }
+      velocityNoise[p] = m > 0 ? std::sqrt(s2 / m) * tr.rate_hz / std::sqrt(sumK2) : 0.0;
+    }
   }
   auto sampleAt = [&](double t) { return (t - tr.t0_s) * tr.rate_hz; };
   auto interp = [&](const std::vector<double>& v, double t) {
@@ -166,8 +274,22 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
       for (size_t k = w.a; k <= w.b; ++k)
         vmax = std::max(vmax, std::hypot(vel[p][0][k], vel[p][1][k], vel[p][2][k]));
       auto proj = [&](size_t k) { return d.x * vel[p][0][k] + d.y * vel[p][1][k] + d.z * vel[p][2][k]; };
+      double umax = 0;
+      for (size_t k = w.a; k <= w.b; ++k) umax = std::max(umax, std::abs(proj(k)));
       for (size_t k = w.a; k < w.b; ++k) {
         const double u0 = proj(k), u1 = proj(k + 1);
+        // A point that stops without turning back (the velocity touches 0):
+        // the minimum of |u|, by a parabola through three samples.
+        if (k > w.a && std::abs(u0) < kTouchFraction * umax && std::abs(u0) < std::abs(proj(k - 1)) &&
+            std::abs(u0) <= std::abs(u1) && (u0 > 0) == (proj(k - 1) > 0) && (u0 > 0) == (u1 > 0)) {
+          const double a = std::abs(proj(k - 1)), b = std::abs(u0), c = std::abs(u1);
+          const double den = a - 2 * b + c;
+          const double off = den > 0 ? std::clamp(0.5 * (a - c) / den, -0.5, 0.5) : 0.0;
+          const double sp = std::hypot(vel[p][0][k], vel[p][1][k], vel[p][2][k]);
+          const double ratio = vmax > 0 ? sp / vmax : 0;
+          w.cand[p].push_back({tr.time(k) + off / tr.rate_hz, kSpeedWeight * ratio * ratio});
+          continue;
+        }
         if (!(u0 > 0 && u1 <= 0) && !(u0 < 0 && u1 >= 0)) continue;
         const double f = u0 / (u0 - u1);
         const double t = tr.time(k) + f / tr.rate_hz;
@@ -177,6 +299,29 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
         const double ratio = vmax > 0 ? sp / vmax : 0;
         w.cand[p].push_back({t, kSpeedWeight * ratio * ratio});
       }
+      // Noise makes a slow stop cross zero several times: crossings with no
+      // real movement between them (|u| below the threshold) are one stop,
+      // placed at their middle; the stop fit below then finds its instant.
+      const double thr = kNoiseFactor * velocityNoise[p];
+      std::vector<Candidate> merged;
+      for (const Candidate& c : w.cand[p]) {
+        if (!merged.empty()) {
+          const size_t k0 = static_cast<size_t>(std::floor(sampleAt(merged.back().t_s)));
+          const size_t k1 = static_cast<size_t>(std::ceil(sampleAt(c.t_s)));
+          double between = 0;
+          for (size_t k = k0; k <= k1 && k < n; ++k) between = std::max(between, std::abs(proj(k)));
+          if (between < thr) {
+            Candidate& m = merged.back();
+            m.last_s = c.t_s;
+            m.cost = std::min(m.cost, c.cost);
+            continue;
+          }
+        }
+        merged.push_back(c);
+        merged.back().first_s = merged.back().last_s = c.t_s;
+      }
+      for (Candidate& m : merged) m.t_s = 0.5 * (m.first_s + m.last_s);
+      w.cand[p] = std::move(merged);
     }
     out.push_back(tok);
     work.push_back(std::move(w));
@@ -224,9 +369,11 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
     int ci = static_cast<int>(std::min_element(cost[m - 1].begin(), cost[m - 1].end()) - cost[m - 1].begin());
     for (size_t j = m; j-- > 0;) {
       TokenTarget& tok = out[work[j].token];
-      const double t = times[j][ci];
-      if (!std::isnan(t)) {
+      const double t0 = times[j][ci];
+      if (!std::isnan(t0)) {
         tok.found[p] = true;
+        const double tr0 = refineInstant(raw[p], tok.direction[p], tr, t0);
+        const double t = std::isnan(tr0) ? t0 : tr0;
         tok.instant_s[p] = t;
         tok.instantNorm[p] = (t - tok.start_s) / (tok.end_s - tok.start_s);
         for (int a = 0; a < 3; ++a) tok.target.p[p][a] = interp(pos[p][a], t);

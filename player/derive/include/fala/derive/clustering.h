@@ -22,12 +22,16 @@ struct Clustering {
 
 /// Lloyd's K-means from a k-means++ start (Arthur & Vassilvitskii 2007) drawn
 /// with SplitMix64(seed); iterates until no label changes (at most 200 passes).
-Clustering kMeans(const std::vector<Point>& items, int k, uint64_t seed);
+/// `scatterFloor` is passed to daviesBouldin().
+Clustering kMeans(const std::vector<Point>& items, int k, uint64_t seed, double scatterFloor = 0);
 
 /// Davies & Bouldin (1979): mean over clusters of max_j (S_i + S_j) / M_ij,
 /// S = mean Euclidean distance of a cluster's items to its centroid,
-/// M = distance between centroids. Requires k >= 2.
-double daviesBouldin(const std::vector<Point>& items, const Clustering& c);
+/// M = distance between centroids. Requires k >= 2. A scatter S below
+/// `scatterFloor` counts as scatterFloor: the index scores a cluster of one
+/// item (S = 0) as perfectly compact, so without a floor at the measurement's
+/// resolution it prefers splitting contexts that are equal within that resolution.
+double daviesBouldin(const std::vector<Point>& items, const Clustering& c, double scatterFloor = 0);
 
 /// One K of a search.
 struct KResult {
@@ -45,7 +49,8 @@ struct ClusterSearch {
 /// K from kMin..kMax (clipped to 2..n-1), `restarts` runs each with seeds
 /// derived from `seed`; the run with the smallest DB over all is chosen.
 /// K = 1 (one viseme) when kMin <= 1 and no item lies farther than
-/// oneCluster_mm RMS per coordinate from the mean, or when n < 3.
+/// oneCluster_mm RMS per coordinate from the mean, or when n < 3. The DB
+/// scatter floor is oneCluster_mm RMS per coordinate (× sqrt(dim)).
 ClusterSearch searchClusters(const std::vector<Point>& items, int kMin, int kMax, int restarts, uint64_t seed,
                              double oneCluster_mm);
 

@@ -28,7 +28,7 @@ struct DeriveOptions {
   std::optional<std::pair<double, double>> rest;  ///< rest interval, s; default the leading pause
   double oneCluster_mm = 0.5;  ///< a group is one viseme when its contexts stay this close (RMS/coord)
   TrackOptions tracks;
-  double smoothing_s = 0.02;  ///< half-width of the Savitzky–Golay fits of position and velocity
+  double smoothing_s = 0.02;  ///< half-width of the Savitzky–Golay fits that find the stops
 };
 
 /// The target of one phone token (§IV step 1).
