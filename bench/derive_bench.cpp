@@ -2,13 +2,14 @@
 // fiducial points (synthetic minimum-jerk logatomes, 0.2 mm noise) derived into a
 // viseme model, against reading the same CSV files measured in the same run
 // (the baseline). Goal: the hour in at most 10 s.
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
-#include <unistd.h>
-
 #include "fala/derive/derive.h"
+
 #include "synthetic_tracks.h"
 
 using namespace fala;
@@ -40,11 +41,12 @@ int main() {
 
   size_t used = 0;
   for (const auto& t : r.tokens) used += t.excluded.empty();
-  std::printf("derive: %.2f h of 100-Hz tracks (%zu files, %zu samples, %zu tokens, %zu used)\n", seconds / 3600,
-              csvs.size(), samples, r.tokens.size(), used);
+  std::printf("derive: %.2f h of 100-Hz tracks (%zu files, %zu samples, %zu tokens, %zu used)\n",
+              seconds / 3600, csvs.size(), samples, r.tokens.size(), used);
   std::printf("  baseline, reading the CSVs : %7.3f s\n", read_s);
-  std::printf("  fala derive (all of it)    : %7.3f s  = %.1f x the baseline; %.1f s per hour (goal <= 10 s)\n",
-              derive_s, derive_s / read_s, derive_s * 3600 / seconds);
+  std::printf(
+      "  fala derive (all of it)    : %7.3f s  = %.1f x the baseline; %.1f s per hour (goal <= 10 s)\n",
+      derive_s, derive_s / read_s, derive_s * 3600 / seconds);
   fs::remove_all(dir);
   return toml.empty() ? 1 : 0;
 }

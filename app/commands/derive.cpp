@@ -1,10 +1,12 @@
 // `fala derive <dir> -o model.toml`: visemes from measured motion (§IV, docs/derive.md).
+#include "fala/derive/derive.h"
+
 #include <cstdio>
 
-#include "commands/registry.h"
 #include "fala/core/error.h"
 #include "fala/core/files.h"
-#include "fala/derive/derive.h"
+
+#include "commands/registry.h"
 
 namespace fala::cli {
 namespace {
@@ -101,8 +103,10 @@ void setup(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the K-means starts")->capture_default_str();
   cmd->add_option("--base", o->base, "Model whose groups, contexts and rules are kept: cdv, civ or a file")
       ->capture_default_str();
-  cmd->add_option("--rest", o->rest, "Rest interval START,END in s (default: each recording's leading pause)");
-  cmd->add_option("--max-gap-ms", o->maxGap_ms, "Missing runs up to this long are interpolated, longer ones excluded")
+  cmd->add_option("--rest", o->rest,
+                  "Rest interval START,END in s (default: each recording's leading pause)");
+  cmd->add_option("--max-gap-ms", o->maxGap_ms,
+                  "Missing runs up to this long are interpolated, longer ones excluded")
       ->capture_default_str();
   cmd->add_option("--smoothing-ms", o->smoothing_ms,
                   "Half-width of the Savitzky-Golay fits of position and velocity")

@@ -7,17 +7,19 @@
 #include <numbers>
 
 #include "fala/core/error.h"
+#include "fala/core/random.h"
 #include "fala/derive/clustering.h"
 #include "fala/derive/tmj_fit.h"
 #include "fala/derive/tracks.h"
-#include "fala/core/random.h"
+
 #include "support/test_support.h"
 
 namespace fala::derive {
 namespace {
 
 glm::dvec3 rotate(const glm::dvec3& p, double yaw, double pitch) {
-  const glm::dvec3 a{std::cos(yaw) * p.x + std::sin(yaw) * p.z, p.y, -std::sin(yaw) * p.x + std::cos(yaw) * p.z};
+  const glm::dvec3 a{std::cos(yaw) * p.x + std::sin(yaw) * p.z, p.y,
+                     -std::sin(yaw) * p.x + std::cos(yaw) * p.z};
   return {a.x, std::cos(pitch) * a.y - std::sin(pitch) * a.z, std::sin(pitch) * a.y + std::cos(pitch) * a.z};
 }
 
@@ -44,7 +46,7 @@ TEST(GapFilling, InterpolatesShortRunsAndKeepsLongOnesMissing) {
   t.points.resize(40);
   for (size_t k = 0; k < t.points.size(); ++k)
     for (auto& p : t.points[k]) p = glm::dvec3(double(k));
-  for (size_t k = 5; k < 8; ++k) t.points[k][1] = glm::dvec3(kMissing);   // 30 ms
+  for (size_t k = 5; k < 8; ++k) t.points[k][1] = glm::dvec3(kMissing);    // 30 ms
   for (size_t k = 20; k < 30; ++k) t.points[k][2] = glm::dvec3(kMissing);  // 100 ms
   fillGaps(t, 0.05);
   EXPECT_NEAR(t.points[6][1].y, 6.0, 1e-12) << "linear between the neighbours";
@@ -74,7 +76,8 @@ std::vector<Point> blobs(int k, int perBlob, double spread, uint64_t seed) {
   SplitMix64Like rng{seed};
   std::vector<Point> items;
   for (int c = 0; c < k; ++c)
-    for (int i = 0; i < perBlob; ++i) items.push_back({10.0 * c + spread * rng.next(), 5.0 * (c % 2) + spread * rng.next()});
+    for (int i = 0; i < perBlob; ++i)
+      items.push_back({10.0 * c + spread * rng.next(), 5.0 * (c % 2) + spread * rng.next()});
   return items;
 }
 
@@ -125,7 +128,8 @@ TEST(TmjFit, RecoversTheCentreOfAnArcWithTranslation) {
   for (int i = 0; i < 400; ++i) {
     const double th = theta0 + 0.2 * std::abs(std::sin(i * 0.05));
     const double slide = 0.5 * std::abs(std::sin(i * 0.05));
-    q.push_back({0, c.y + r * std::cos(th) + 0.1 * rng.next(), c.z + r * std::sin(th) + slide + 0.1 * rng.next()});
+    q.push_back(
+        {0, c.y + r * std::cos(th) + 0.1 * rng.next(), c.z + r * std::sin(th) + slide + 0.1 * rng.next()});
   }
   const TmjFit f = fitTmj(q, 4);
   ASSERT_TRUE(f.ok);
@@ -176,8 +180,8 @@ TEST(OpenFaceReader, TakesTheMappedLandmarksAndRemovesThePose) {
   for (size_t f = 0; f < t.size(); ++f)
     for (int p = 0; p < 4; ++p) {
       const int i = kOpenFaceLandmark[p];
-      EXPECT_NEAR(t.points[f][p].x, i, 1e-4);        // x kept
-      EXPECT_NEAR(t.points[f][p].y, -2.0 * i, 1e-4);  // y down → up
+      EXPECT_NEAR(t.points[f][p].x, i, 1e-4);             // x kept
+      EXPECT_NEAR(t.points[f][p].y, -2.0 * i, 1e-4);      // y down → up
       EXPECT_NEAR(t.points[f][p].z, -(500.0 + i), 1e-4);  // away from the camera → backwards
     }
 }
@@ -185,7 +189,8 @@ TEST(OpenFaceReader, TakesTheMappedLandmarksAndRemovesThePose) {
 TEST(TrackReader, ReportsTheLineOfABadCell) {
   const auto dir = test::scratchDir("tracks-bad-cell");
   std::string csv = "t_s,P1_x,P1_y,P1_z,P2_x,P2_y,P2_z,P3_x,P3_y,P3_z,P4_x,P4_y,P4_z\n";
-  for (int k = 0; k < 5; ++k) csv += std::to_string(k * 0.01) + (k == 3 ? ",1,2,x" : ",1,2,3") + ",4,5,6,7,8,9,1,2,3\n";
+  for (int k = 0; k < 5; ++k)
+    csv += std::to_string(k * 0.01) + (k == 3 ? ",1,2,x" : ",1,2,3") + ",4,5,6,7,8,9,1,2,3\n";
   test::writeText(dir / "t.csv", csv);
   try {
     readTracks(dir / "t.csv");

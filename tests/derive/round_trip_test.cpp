@@ -18,6 +18,7 @@
 
 #include "fala/derive/derive.h"
 #include "fala/visemes/viseme.h"
+
 #include "support/test_support.h"
 #include "synthetic_tracks.h"
 
@@ -69,7 +70,8 @@ TEST(DeriveRoundTrip, HeadMotionWasRemovedFromEveryRecording) {
     EXPECT_EQ(rec.used, rec.tokens) << rec.tracksFile;
   }
   for (const auto& t : r.tokens) {
-    EXPECT_TRUE(t.excluded.empty()) << t.recording << " " << t.phone << " " << t.context << " at " << t.start_s << ": " << t.excluded;
+    EXPECT_TRUE(t.excluded.empty()) << t.recording << " " << t.phone << " " << t.context << " at "
+                                    << t.start_s << ": " << t.excluded;
   }
 }
 

@@ -23,18 +23,24 @@ constexpr bool kFreeAccelerations = false;
 // (H2 = (τ² − 3τ³ + 3τ⁴ − τ⁵)/2, H3 = (τ³ − 2τ⁴ + τ⁵)/2); the velocity terms are 0.
 double d3(int which, double u) {
   switch (which) {
-    case 0: return 60 - 360 * u + 360 * u * u;
-    case 1: return -9 + 36 * u - 30 * u * u;
-    default: return 3 - 24 * u + 30 * u * u;
+    case 0:
+      return 60 - 360 * u + 360 * u * u;
+    case 1:
+      return -9 + 36 * u - 30 * u * u;
+    default:
+      return 3 - 24 * u + 30 * u * u;
   }
 }
 
 double basis(int which, double u) {
   const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
   switch (which) {
-    case 0: return 10 * u3 - 15 * u4 + 6 * u5;
-    case 1: return 0.5 * (u2 - 3 * u3 + 3 * u4 - u5);
-    default: return 0.5 * (u3 - 2 * u4 + u5);
+    case 0:
+      return 10 * u3 - 15 * u4 + 6 * u5;
+    case 1:
+      return 0.5 * (u2 - 3 * u3 + 3 * u4 - u5);
+    default:
+      return 0.5 * (u3 - 2 * u4 + u5);
   }
 }
 
@@ -106,9 +112,17 @@ Pose headPose(double t, double ramp, const std::array<double, 12>& phase) {
                sc = std::sin(c);
   // R = Rz(c) · Ry(b) · Rx(a)
   Pose p;
-  p.r = {cc * cb, cc * sb * sa - sc * ca, cc * sb * ca + sc * sa, sc * cb, sc * sb * sa + cc * ca,
-         sc * sb * ca - cc * sa, -sb, cb * sa, cb * ca};
-  for (int i = 0; i < 3; ++i) p.t[i] = ramp * 5 * std::sin(2 * std::numbers::pi * (0.13 + 0.05 * i) * t + phase[3 + i]);
+  p.r = {cc * cb,
+         cc * sb * sa - sc * ca,
+         cc * sb * ca + sc * sa,
+         sc * cb,
+         sc * sb * sa + cc * ca,
+         sc * sb * ca - cc * sa,
+         -sb,
+         cb * sa,
+         cb * ca};
+  for (int i = 0; i < 3; ++i)
+    p.t[i] = ramp * 5 * std::sin(2 * std::numbers::pi * (0.13 + 0.05 * i) * t + phase[3 + i]);
   return p;
 }
 
@@ -127,14 +141,29 @@ KnownSet knownVisemes() {
   // each has a zero-velocity instant to find) and the clusters of a group lie
   // several mm apart. Instants differ per point.
   s.visemes = {
-      {"P_open", "p", {0, -1.0, 0.5, 1.0, -1.0, 0.0, 0, -1.0, 0.3, 0, -3.0, -1.0}, {-0.30, -0.25, -0.30, -0.20}},
-      {"P_round", "p", {0, -0.8, 3.5, -4.0, -0.6, 2.5, 0, -0.8, 2.5, 0, -2.5, -0.9}, {-0.30, -0.25, -0.30, -0.20}},
+      {"P_open",
+       "p",
+       {0, -1.0, 0.5, 1.0, -1.0, 0.0, 0, -1.0, 0.3, 0, -3.0, -1.0},
+       {-0.30, -0.25, -0.30, -0.20}},
+      {"P_round",
+       "p",
+       {0, -0.8, 3.5, -4.0, -0.6, 2.5, 0, -0.8, 2.5, 0, -2.5, -0.9},
+       {-0.30, -0.25, -0.30, -0.20}},
       {"T_front", "t", {0, 2.5, 1.5, 3.0, 1.0, 0.5, 0, -6.0, 0.5, 0, -2.0, 0.5}, {0.30, 0.35, 0.25, 0.30}},
-      {"T_open", "t", {0, 3.0, -1.0, -1.5, -3.5, -1.0, 0, -9.0, -2.5, 0, -7.0, -2.5}, {0.30, 0.35, 0.25, 0.30}},
+      {"T_open",
+       "t",
+       {0, 3.0, -1.0, -1.5, -3.5, -1.0, 0, -9.0, -2.5, 0, -7.0, -2.5},
+       {0.30, 0.35, 0.25, 0.30}},
       {"T_round", "t", {0, 2.5, 5.0, -6.0, 0.5, 4.0, 0, -5.0, 4.5, 0, -1.5, 0.5}, {0.30, 0.35, 0.25, 0.30}},
       {"S", "s", {0, 3.5, -2.0, 5.0, 2.0, -2.0, 0, -2.0, -2.0, 0, 0.5, 1.0}, {0.50, 0.45, 0.50, 0.55}},
-      {"K_front", "k", {0, -2.0, -1.5, 1.5, -4.0, -1.5, 0, -4.5, -3.0, 0, -5.5, -3.0}, {0.20, 0.25, 0.20, 0.30}},
-      {"K_round", "k", {0, -2.5, 2.0, -5.5, -4.5, 1.5, 0, -4.0, 1.5, 0, -5.0, -3.0}, {0.20, 0.25, 0.20, 0.30}},
+      {"K_front",
+       "k",
+       {0, -2.0, -1.5, 1.5, -4.0, -1.5, 0, -4.5, -3.0, 0, -5.5, -3.0},
+       {0.20, 0.25, 0.20, 0.30}},
+      {"K_round",
+       "k",
+       {0, -2.5, 2.0, -5.5, -4.5, 1.5, 0, -4.0, 1.5, 0, -5.0, -3.0},
+       {0.20, 0.25, 0.20, 0.30}},
       {"I", "i", {0, 1.5, -3.0, 7.0, 3.0, -3.0, 0, -3.0, -4.5, 0, -3.5, 2.0}, {0.50, 0.50, 0.50, 0.50}},
       {"A", "a", {0, 5.0, 1.0, 0.5, -7.0, 1.0, 0, -14.0, -1.0, 0, -12.0, -4.5}, {0.50, 0.45, 0.55, 0.50}},
       {"U", "u", {0, 0.0, 7.0, -9.0, 2.5, 6.5, 0, -2.0, 7.0, 0, -1.0, 3.0}, {0.50, 0.50, 0.45, 0.50}},
@@ -229,13 +258,14 @@ double writeSyntheticCorpus(const std::filesystem::path& dir, const KnownSet& se
     for (long k = 0; k <= n; ++k) {
       const double ts = k / o.rate_hz;
       const double ramp = std::clamp((ts - 0.5) / 1.0, 0.0, 1.0);
-      const Pose pose = o.headMotion ? headPose(ts, ramp * ramp * (3 - 2 * ramp), phase) : headPose(0, 0, phase);
+      const Pose pose =
+          o.headMotion ? headPose(ts, ramp * ramp * (3 - 2 * ramp), phase) : headPose(0, 0, phase);
       std::snprintf(buf, sizeof buf, "%.6f", ts);
       csv << buf;
       auto emit = [&](std::array<double, 3> h) {
         for (int i = 0; i < 3; ++i) {
-          const double v = pose.r[3 * i] * h[0] + pose.r[3 * i + 1] * h[1] + pose.r[3 * i + 2] * h[2] + pose.t[i] +
-                           o.noise_mm * gauss(rng);
+          const double v = pose.r[3 * i] * h[0] + pose.r[3 * i + 1] * h[1] + pose.r[3 * i + 2] * h[2] +
+                           pose.t[i] + o.noise_mm * gauss(rng);
           std::snprintf(buf, sizeof buf, ",%.4f", v);
           csv << buf;
         }
@@ -249,8 +279,8 @@ double writeSyntheticCorpus(const std::filesystem::path& dir, const KnownSet& se
         std::array<double, 3> h{};
         for (int c = 0; c < 3; ++c) {
           const double dx = R.x[3 * p + c] - L.x[3 * p + c];
-          h[c] = kRest[3 * p + c] + L.x[3 * p + c] + dx * basis(0, u) + acc[p][c][seg[p]] * d * d * basis(1, u) +
-                 acc[p][c][seg[p] + 1] * d * d * basis(2, u);
+          h[c] = kRest[3 * p + c] + L.x[3 * p + c] + dx * basis(0, u) +
+                 acc[p][c][seg[p]] * d * d * basis(1, u) + acc[p][c][seg[p] + 1] * d * d * basis(2, u);
         }
         emit(h);
       }

@@ -17,9 +17,9 @@ namespace fala::test {
 
 struct KnownViseme {
   std::string name;
-  std::string group;                   ///< homophene group of the base model (cdv)
-  std::array<double, 12> target{};     ///< mm from rest, head frame
-  std::array<double, 4> instants{};    ///< fraction of the segment, per point
+  std::string group;                 ///< homophene group of the base model (cdv)
+  std::array<double, 12> target{};   ///< mm from rest, head frame
+  std::array<double, 4> instants{};  ///< fraction of the segment, per point
 };
 
 struct KnownSet {
@@ -36,13 +36,14 @@ KnownSet knownVisemes();
 struct SynthOptions {
   double rate_hz = 120;  ///< not the 29.97/30 fps of video
   double noise_mm = 0.2;
-  bool headMotion = true;        ///< ±3°, ±5 mm rigid motion, measured by 4 markers
-  int repetitions = 6;           ///< recordings, each with every 'CV1CV2 logatome once
+  bool headMotion = true;  ///< ±3°, ±5 mm rigid motion, measured by 4 markers
+  int repetitions = 6;     ///< recordings, each with every 'CV1CV2 logatome once
   uint64_t seed = 7;
-  double minDuration_s = 0;      ///< when > 0, recordings are filled to at least this long
+  double minDuration_s = 0;  ///< when > 0, recordings are filled to at least this long
 };
 
 /// Writes <dir>/rec<N>.csv and rec<N>.lab; returns the total duration (s).
-double writeSyntheticCorpus(const std::filesystem::path& dir, const KnownSet& set, const SynthOptions& options);
+double writeSyntheticCorpus(const std::filesystem::path& dir, const KnownSet& set,
+                            const SynthOptions& options);
 
 }  // namespace fala::test

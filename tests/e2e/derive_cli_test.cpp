@@ -4,10 +4,12 @@
 
 #include <cmath>
 #include <cstdio>
+
 #include <nlohmann/json.hpp>
 
-#include "../derive/synthetic_tracks.h"
 #include "fala/core/files.h"
+
+#include "../derive/synthetic_tracks.h"
 #include "support/test_support.h"
 
 namespace fala {
@@ -132,12 +134,13 @@ TEST(DeriveCommand, WritesAModelThatModelLoadsAndTheReport) {
   o.rate_hz = 250;
   test::writeSyntheticCorpus(dir, test::knownVisemes(), o);
   const fs::path model = dir / "measured.toml", report = dir / "report";
-  const auto r = test::runFala({"derive", dir.string(), "-o", model.string(), "--report", report.string(),
-                                "--restarts", "10", "--k-range", "1:5", "--seed", "3", "--smoothing-ms", "8"});
+  const auto r =
+      test::runFala({"derive", dir.string(), "-o", model.string(), "--report", report.string(), "--restarts",
+                     "10", "--k-range", "1:5", "--seed", "3", "--smoothing-ms", "8"});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("wrote"), std::string::npos);
-  for (const char* f : {"derive.json", "davies-bouldin.png", "davies-bouldin.svg", "targets.png", "targets.svg",
-                        "tmj.png", "trajectories-rec1.png", "trajectories-rec1.svg"})
+  for (const char* f : {"derive.json", "davies-bouldin.png", "davies-bouldin.svg", "targets.png",
+                        "targets.svg", "tmj.png", "trajectories-rec1.png", "trajectories-rec1.svg"})
     EXPECT_TRUE(fs::exists(report / f)) << f;
   const auto j = nlohmann::json::parse(readFile(report / "derive.json"));
   EXPECT_EQ(j["options"]["restarts"], 10);

@@ -51,7 +51,8 @@ BaseModel readBaseModel(const std::filesystem::path& path) {
       ordered.emplace_back(static_cast<int>(v.source().begin.line), std::move(g));
     }
   }
-  std::stable_sort(ordered.begin(), ordered.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   for (auto& [line, g] : ordered) m.groups.push_back(std::move(g));
   if (const auto* rules = root.get_as<toml::table>("rules")) {
     m.neverStressed = strings(rules->get("never_stressed"));

@@ -17,10 +17,10 @@ struct BaseGroup {
   std::string name;
   std::string kind;
   std::vector<std::string> phones;
-  std::string viseme;                          ///< context-independent groups
+  std::string viseme;                           ///< context-independent groups
   std::map<std::string, std::string> contexts;  ///< Table I key → viseme
-  std::string contextClass;                    ///< vocalic groups
-  std::vector<BaseException> exceptions;       ///< vocalic groups
+  std::string contextClass;                     ///< vocalic groups
+  std::vector<BaseException> exceptions;        ///< vocalic groups
 };
 
 struct BaseModel {

@@ -173,8 +173,9 @@ ClusterSearch searchClusters(const std::vector<Point>& items, int kMin, int kMax
   } else if (out.perK.empty()) {
     one("no K in the range fits " + std::to_string(n) + " contexts: one viseme");
   } else {
-    std::snprintf(buf, sizeof buf, "K = %d: smallest Davies-Bouldin index %.3f over %d restarts per K in %d..%d",
-                  out.chosen.k, out.chosen.daviesBouldin, restarts, lo, hi);
+    std::snprintf(buf, sizeof buf,
+                  "K = %d: smallest Davies-Bouldin index %.3f over %d restarts per K in %d..%d", out.chosen.k,
+                  out.chosen.daviesBouldin, restarts, lo, hi);
     out.rule = buf;
   }
   return out;

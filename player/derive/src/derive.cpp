@@ -6,8 +6,9 @@
 #include <functional>
 #include <set>
 
-#include "base_model.h"
 #include "fala/core/error.h"
+
+#include "base_model.h"
 
 namespace fala::derive {
 namespace {
@@ -18,7 +19,8 @@ visemes::VisemeModel loadBase(const std::string& nameOrPath) {
   return visemes::VisemeModel::builtin(nameOrPath);
 }
 
-ContextMean meanOf(const std::string& group, const std::string& context, const std::vector<const TokenTarget*>& t) {
+ContextMean meanOf(const std::string& group, const std::string& context,
+                   const std::vector<const TokenTarget*>& t) {
   ContextMean c;
   c.group = group;
   c.context = context;
@@ -45,7 +47,8 @@ ContextMean meanOf(const std::string& group, const std::string& context, const s
   c.mean = visemes::Posture::fromFlat(mean);
   for (int p = 0; p < 4; ++p) {
     c.instant[p] = is[p] / n;
-    c.instantSpread[p] = n > 1 ? std::sqrt(std::max(0.0, (is2[p] - n * c.instant[p] * c.instant[p]) / (n - 1))) : 0.0;
+    c.instantSpread[p] =
+        n > 1 ? std::sqrt(std::max(0.0, (is2[p] - n * c.instant[p] * c.instant[p]) / (n - 1))) : 0.0;
   }
   return c;
 }
@@ -125,7 +128,8 @@ void buildGroup(GroupResult& gr, const BaseGroup& bg, const BaseModel& bm, const
         if (isConsonantGroup(bm, ctx.substr(0, bar)) && isConsonantGroup(bm, ctx.substr(bar + 1)))
           keep.push_back(ctx);
         else
-          gr.notes.push_back("context [" + ctx + "] clustered apart but a Table II exception needs consonant "
+          gr.notes.push_back("context [" + ctx +
+                             "] clustered apart but a Table II exception needs consonant "
                              "groups on both sides: kept in the group's viseme");
       }
       vis[j].contexts = keep;
@@ -142,14 +146,16 @@ void buildGroup(GroupResult& gr, const BaseGroup& bg, const BaseModel& bm, const
       size_t both = 0, inBase = 0;
       for (const auto& cm : gr.contexts) {
         const bool b = baseVisemeOf(bg, cm.context) == bn;
-        const bool v = std::find(vis[j].contexts.begin(), vis[j].contexts.end(), cm.context) != vis[j].contexts.end();
+        const bool v =
+            std::find(vis[j].contexts.begin(), vis[j].contexts.end(), cm.context) != vis[j].contexts.end();
         inBase += b;
         both += b && v;
       }
       const double uni = double(inBase + vis[j].contexts.size() - both);
       if (uni > 0) pairs.emplace_back(both / uni, j, bn);
     }
-  std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
+  std::sort(pairs.begin(), pairs.end(),
+            [](const auto& a, const auto& b) { return std::get<0>(a) > std::get<0>(b); });
   for (const auto& [score, j, bn] : pairs) {
     if (score < 0.5 || !vis[j].name.empty() || taken.count(bn)) continue;
     vis[j].name = bn;
@@ -190,8 +196,9 @@ void buildGroup(GroupResult& gr, const BaseGroup& bg, const BaseModel& bm, const
         vis[mainCluster].contexts.push_back(cm.context);
       }
     std::rotate(vis.begin(), vis.begin() + mainCluster, vis.begin() + mainCluster + 1);  // main first
-    vis.erase(std::remove_if(vis.begin() + 1, vis.end(), [](const DerivedViseme& v) { return v.contexts.empty(); }),
-              vis.end());
+    vis.erase(
+        std::remove_if(vis.begin() + 1, vis.end(), [](const DerivedViseme& v) { return v.contexts.empty(); }),
+        vis.end());
   }
   // Table I contexts without tokens: the cluster of the base viseme they had.
   if (bg.kind == "consonantal" && !bg.contexts.empty()) {

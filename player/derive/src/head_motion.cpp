@@ -9,19 +9,29 @@
 
 #include "fala/core/error.h"
 #include "fala/derive/tracks.h"
+
 #include "linear_algebra.h"
 
 namespace fala::derive {
 namespace {
 
-bool valid(const glm::dvec3& v) { return !std::isnan(v.x); }
+bool valid(const glm::dvec3& v) {
+  return !std::isnan(v.x);
+}
 
 // OpenFace's pose_R is an X-Y-Z Euler triple: R = Rx(a) · Ry(b) · Rz(c).
 std::array<double, 9> eulerXyz(double a, double b, double c) {
   const double s1 = std::sin(a), s2 = std::sin(b), s3 = std::sin(c);
   const double c1 = std::cos(a), c2 = std::cos(b), c3 = std::cos(c);
-  return {c2 * c3,           -c2 * s3,          s2,       c1 * s3 + c3 * s1 * s2, c1 * c3 - s1 * s2 * s3,
-          -c2 * s1,          s1 * s3 - c1 * c3 * s2, c3 * s1 + c1 * s2 * s3, c1 * c2};
+  return {c2 * c3,
+          -c2 * s3,
+          s2,
+          c1 * s3 + c3 * s1 * s2,
+          c1 * c3 - s1 * s2 * s3,
+          -c2 * s1,
+          s1 * s3 - c1 * c3 * s2,
+          c3 * s1 + c1 * s2 * s3,
+          c1 * c2};
 }
 
 void kabsch(Tracks& tr, double rest0_s, double rest1_s) {
@@ -142,9 +152,15 @@ RigidTransform fitRigid(const std::vector<glm::dvec3>& from, const std::vector<g
     if (values[i] > values[best]) best = i;
   const double q0 = vectors[best][0], qx = vectors[best][1], qy = vectors[best][2], qz = vectors[best][3];
   RigidTransform x;
-  x.r = {q0 * q0 + qx * qx - qy * qy - qz * qz, 2 * (qx * qy - q0 * qz), 2 * (qx * qz + q0 * qy),
-         2 * (qy * qx + q0 * qz), q0 * q0 - qx * qx + qy * qy - qz * qz, 2 * (qy * qz - q0 * qx),
-         2 * (qz * qx - q0 * qy), 2 * (qz * qy + q0 * qx), q0 * q0 - qx * qx - qy * qy + qz * qz};
+  x.r = {q0 * q0 + qx * qx - qy * qy - qz * qz,
+         2 * (qx * qy - q0 * qz),
+         2 * (qx * qz + q0 * qy),
+         2 * (qy * qx + q0 * qz),
+         q0 * q0 - qx * qx + qy * qy - qz * qz,
+         2 * (qy * qz - q0 * qx),
+         2 * (qz * qx - q0 * qy),
+         2 * (qz * qy + q0 * qx),
+         q0 * q0 - qx * qx - qy * qy + qz * qz};
   x.t = ct - x.apply(cf);  // apply() adds t = 0 here
   return x;
 }

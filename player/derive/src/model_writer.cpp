@@ -8,9 +8,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "base_model.h"
 #include "fala/core/version.h"
 #include "fala/derive/derive.h"
+
+#include "base_model.h"
 
 namespace fala::derive {
 namespace {
@@ -55,12 +56,13 @@ std::string instantsArray(const std::array<double, 4>& v) {
   return s + "]";
 }
 
-void writeViseme(std::ostream& o, const std::string& name, const std::string& kind, const visemes::Posture& target,
-                 double instant, const std::array<double, 4>& instants, visemes::Viseme::Contact contact,
-                 bool provisional, const std::string& note) {
+void writeViseme(std::ostream& o, const std::string& name, const std::string& kind,
+                 const visemes::Posture& target, double instant, const std::array<double, 4>& instants,
+                 visemes::Viseme::Contact contact, bool provisional, const std::string& note) {
   o << "\n[[visemes]]\nname = " << q(name) << "\nkind = " << q(kind) << "\ntarget = " << targetArray(target)
     << "\ninstant = " << num(instant, 4) << "\ninstants = " << instantsArray(instants) << "\n";
-  if (contact != visemes::Viseme::Contact::None) o << "contact = " << q(std::string(visemes::contactName(contact))) << "\n";
+  if (contact != visemes::Viseme::Contact::None)
+    o << "contact = " << q(std::string(visemes::contactName(contact))) << "\n";
   o << "provisional = " << (provisional ? "true" : "false") << "\nnote = " << q(note) << "\n";
 }
 
@@ -82,7 +84,8 @@ std::string spreadNote(const GroupResult& g, const DerivedViseme& v) {
   std::ostringstream o;
   o << "measured (fala derive, §IV): " << v.tokens << " tokens in " << v.contexts.size()
     << " context(s); token spread " << num(n ? std::sqrt(s2 / n) : 0.0, 2) << " mm RMS per coordinate";
-  if (!v.matchedPaperViseme.empty()) o << "; matches the contexts of the base viseme " << v.matchedPaperViseme;
+  if (!v.matchedPaperViseme.empty())
+    o << "; matches the contexts of the base viseme " << v.matchedPaperViseme;
   return o.str();
 }
 
@@ -95,37 +98,45 @@ std::string modelToml(const DeriveResult& r, const std::string& modelName) {
   size_t used = 0;
   for (const auto& t : r.tokens) used += t.excluded.empty();
   o << "# fala viseme model \"" << modelName << "\": visemes derived from measured fiducial tracks by\n"
-    << "# `fala derive` (fala " << versionString() << "; method: docs/derive.md, after §IV of De Martino & Violaro).\n"
+    << "# `fala derive` (fala " << versionString()
+    << "; method: docs/derive.md, after §IV of De Martino & Violaro).\n"
     << "# Targets: P1 upper-lip middle, P2 LEFT mouth corner, P3 lower-lip middle, P4 chin tip;\n"
     << "# 12 numbers P1x..P4z in mm from the rest posture, head frame x lateral (speaker's left +),\n"
     << "# y up, z forward. instants: each point's target time as a fraction of the segment.\n"
     << "# Groups, contexts and rules are those of the base model '" << r.baseModelName << "'; measured\n"
     << "# visemes have provisional = false, visemes of groups without tokens are copied from the base.\n\n"
-    << "format = \"fala-visemes\"\nformat_version = 1\nname = " << q(modelName)
-    << "\ntitle = " << q("Visemes derived from measured motion (fala derive, " + std::to_string(r.recordings.size()) +
-                         " recordings, " + std::to_string(used) + " tokens)")
+    << "format = \"fala-visemes\"\nformat_version = 1\nname = " << q(modelName) << "\ntitle = "
+    << q("Visemes derived from measured motion (fala derive, " + std::to_string(r.recordings.size()) +
+         " recordings, " + std::to_string(used) + " tokens)")
     << "\nrest_lip_gap_mm = " << num(bm.restLipGap_mm) << "\n\n[sources]\n"
-    << "paper = " << q("De Martino, J. M., Violaro, F. The Development of a Brazilian Talking Head (§IV: targets, instants, K-means clusters with the Davies-Bouldin index)")
-    << "\ndavies_bouldin1979 = " << q("Davies, D. L., Bouldin, D. W. (1979). A cluster separation measure. IEEE TPAMI 1(2), 224-227")
-    << "\nbase_model = " << q(r.baseModelName + " (" + r.baseModelPath.filename().string() + "): groups, contexts and rules")
+    << "paper = "
+    << q("De Martino, J. M., Violaro, F. The Development of a Brazilian Talking Head (§IV: targets, "
+         "instants, K-means clusters with the Davies-Bouldin index)")
+    << "\ndavies_bouldin1979 = "
+    << q("Davies, D. L., Bouldin, D. W. (1979). A cluster separation measure. IEEE TPAMI 1(2), 224-227")
+    << "\nbase_model = "
+    << q(r.baseModelName + " (" + r.baseModelPath.filename().string() + "): groups, contexts and rules")
     << "\n\n# Provenance: what was measured and how the clusters were chosen.\n[sources.derived]\n"
     << "tool = " << q("fala derive " + versionString()) << "\nrecordings = [";
   for (size_t i = 0; i < r.recordings.size(); ++i)
     o << (i ? ", " : "") << q(r.recordings[i].tracksFile.filename().string());
-  o << "]\ntokens = " << r.tokens.size() << "\ntokens_used = " << used << "\nrestarts = " << r.options.restarts
+  o << "]\ntokens = " << r.tokens.size() << "\ntokens_used = " << used
+    << "\nrestarts = " << r.options.restarts
     << "\nk_range = " << q(std::to_string(r.options.kMin) + ":" + std::to_string(r.options.kMax))
     << "\nseed = " << r.options.seed << "\n";
-  o << "# Per group: [K, smallest Davies-Bouldin index over the restarts] for every K tried, and the K chosen.\n"
+  o << "# Per group: [K, smallest Davies-Bouldin index over the restarts] for every K tried, and the K "
+       "chosen.\n"
     << "[sources.derived.davies_bouldin]\n";
   for (const auto& g : r.groups) {
     if (g.visemes.empty()) continue;
     o << q(g.group) << " = { chosen_k = " << g.search.chosen.k << ", per_k = [";
     for (size_t i = 0; i < g.search.perK.size(); ++i)
-      o << (i ? ", " : "") << "[" << g.search.perK[i].k << ", " << num(g.search.perK[i].bestDaviesBouldin, 4) << "]";
+      o << (i ? ", " : "") << "[" << g.search.perK[i].k << ", " << num(g.search.perK[i].bestDaviesBouldin, 4)
+        << "]";
     o << "] }\n";
   }
-  o << "\n[rules]\nnever_stressed = " << list(bm.neverStressed) << "\nisolated_context = " << q(bm.isolatedContext)
-    << "\n";
+  o << "\n[rules]\nnever_stressed = " << list(bm.neverStressed)
+    << "\nisolated_context = " << q(bm.isolatedContext) << "\n";
   if (!bm.fixedRightContext.empty()) {
     o << "[rules.fixed_right_context]\n";
     for (const auto& [p, c] : bm.fixedRightContext) o << q(p) << " = " << q(c) << "\n";
@@ -148,15 +159,17 @@ std::string modelToml(const DeriveResult& r, const std::string& modelName) {
       if (!bg.contexts.empty()) {
         o << "[groups." << q(bg.name) << ".contexts]\n";
         for (const auto& [k, v] : bg.contexts) {
-          o << q(k) << " = { viseme = " << q(v) << ", reading = \"reconstructed\", note = "
-            << q("not measured: the base model's viseme") << " }\n";
+          o << q(k) << " = { viseme = " << q(v)
+            << ", reading = \"reconstructed\", note = " << q("not measured: the base model's viseme")
+            << " }\n";
           needed.insert(v);
         }
       }
       if (!bg.exceptions.empty()) {
         o << "exceptions = [\n";
         for (const auto& x : bg.exceptions) {
-          o << "  { viseme = " << q(x.viseme) << ", left = " << q(x.left) << ", right = " << q(x.right) << " },\n";
+          o << "  { viseme = " << q(x.viseme) << ", left = " << q(x.left) << ", right = " << q(x.right)
+            << " },\n";
           needed.insert(x.viseme);
         }
         o << "]\n";
@@ -184,8 +197,9 @@ std::string modelToml(const DeriveResult& r, const std::string& modelName) {
         for (const auto& c : g->contexts)
           if (c.context == ctx) count = c.count;
         if (f == g->filled.end())
-          o << q(ctx) << " = { viseme = " << q(v) << ", reading = \"read\", note = "
-            << q("measured: " + std::to_string(count) + " tokens") << " }\n";
+          o << q(ctx) << " = { viseme = " << q(v)
+            << ", reading = \"read\", note = " << q("measured: " + std::to_string(count) + " tokens")
+            << " }\n";
         else
           o << q(ctx) << " = { viseme = " << q(v) << ", reading = \"reconstructed\", note = " << q(f->second)
             << " }\n";
@@ -216,7 +230,8 @@ std::string tmjJson(const DeriveResult& r) {
   j["radius_mm"] = r.tmj.radius_mm;
   j["residual_rms_mm"] = r.tmj.residualRms_mm;
   j["frames"] = r.tmj.frames;
-  j["frame"] = "head frame at rest, mm: x speaker's left, y up, z forward; relative to the chin tip P4 at rest";
+  j["frame"] =
+      "head frame at rest, mm: x speaker's left, y up, z forward; relative to the chin tip P4 at rest";
   j["head_sidecar"] =
       "a head's landmarks take it as tmj_centre = p4 + tmj_centre_from_p4_mm * units_per_mm (docs/derive.md)";
   return j.dump(2) + "\n";

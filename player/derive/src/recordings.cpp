@@ -38,18 +38,21 @@ std::vector<std::pair<std::filesystem::path, std::filesystem::path>> findRecordi
   }
   std::sort(csvs.begin(), csvs.end());
   if (csvs.empty())
-    throw InputError({dir.string(), 0, ""}, "no tracks: expected <name>.csv files with <name>.TextGrid beside them");
+    throw InputError({dir.string(), 0, ""},
+                     "no tracks: expected <name>.csv files with <name>.TextGrid beside them");
   std::vector<std::pair<fs::path, fs::path>> out;
   for (const auto& csv : csvs) {
     std::vector<fs::path> match;
     for (const auto& o : others) {
       const std::string ext = lower(o.extension().string());
-      if (o.stem() == csv.stem() && (ext == ".textgrid" || ext == ".lab" || ext == ".txt")) match.push_back(o);
+      if (o.stem() == csv.stem() && (ext == ".textgrid" || ext == ".lab" || ext == ".txt"))
+        match.push_back(o);
     }
     std::sort(match.begin(), match.end());
     if (match.empty())
       throw InputError({csv.string(), 0, ""}, "no transcription for these tracks: expected " +
-                                                  csv.stem().string() + ".TextGrid (or .lab, .txt) beside it");
+                                                  csv.stem().string() +
+                                                  ".TextGrid (or .lab, .txt) beside it");
     out.emplace_back(csv, match.front());
   }
   return out;
@@ -92,15 +95,16 @@ Recording readRecording(const std::filesystem::path& tracksFile, const std::file
   rec.rest0_s = std::max(rec.rest0_s, tr.t0_s);
   rec.rest1_s = std::min(rec.rest1_s, tr.end_s());
   if (rec.rest1_s - rec.rest0_s < 2.0 / tr.rate_hz)
-    throw InputError({tracksFile.string(), 0, "rest"},
-                     "the rest interval " + fmt(rec.rest0_s) + "-" + fmt(rec.rest1_s) +
-                         " s holds fewer than 2 samples");
+    throw InputError(
+        {tracksFile.string(), 0, "rest"},
+        "the rest interval " + fmt(rec.rest0_s) + "-" + fmt(rec.rest1_s) + " s holds fewer than 2 samples");
   removeHeadMotion(rec.tracks, rec.rest0_s, rec.rest1_s, options.tracks);
   for (const Gap& g : rec.tracks.gaps) {
     if (g.interpolated) continue;
     if (g.start_s <= rec.rest1_s && g.start_s + g.duration_s >= rec.rest0_s)
       throw InputError({tracksFile.string(), 0, g.what},
-                       "a run of " + std::to_string(static_cast<long>(std::lround(g.duration_s * tr.rate_hz))) +
+                       "a run of " +
+                           std::to_string(static_cast<long>(std::lround(g.duration_s * tr.rate_hz))) +
                            " missing samples (" + fmt(g.duration_s) + " s from " + fmt(g.start_s) + " s, " +
                            "longer than the " + fmt(options.tracks.maxInterpolatedGap_s) +
                            " s that are interpolated) inside the rest interval " + fmt(rec.rest0_s) + "-" +

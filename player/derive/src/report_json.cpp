@@ -9,7 +9,9 @@
 namespace fala::derive {
 namespace {
 
-nlohmann::json vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+nlohmann::json vec(const glm::dvec3& v) {
+  return {v.x, v.y, v.z};
+}
 
 nlohmann::json flat(const visemes::Posture& p) {
   const auto f = p.flat();

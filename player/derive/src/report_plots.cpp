@@ -68,8 +68,9 @@ void trajectories(const DeriveResult& r, size_t ri, const std::filesystem::path&
       lo -= pad;
       hi += 2 * pad;
       frame(t.front(), t.back(), lo, hi, p == 3 ? "time (s)" : "", "P" + std::to_string(p + 1) + " (mm)",
-            p == 0 ? rec.tracksFile.filename().string() + ": displacement from rest, phones and detected targets"
-                   : "");
+            p == 0
+                ? rec.tracksFile.filename().string() + ": displacement from rest, phones and detected targets"
+                : "");
       for (const auto& ph : rec.transcription.phones) {
         pllsty(2);
         plcol0(7);
@@ -108,7 +109,8 @@ void daviesBouldinPlot(const DeriveResult& r, const std::filesystem::path& base)
   double dbmax = 0.5;
   for (const auto& g : r.groups)
     for (const auto& k : g.search.perK)
-      if (std::isfinite(k.bestDaviesBouldin)) kmax = std::max(kmax, k.k), dbmax = std::max(dbmax, k.bestDaviesBouldin);
+      if (std::isfinite(k.bestDaviesBouldin))
+        kmax = std::max(kmax, k.k), dbmax = std::max(dbmax, k.bestDaviesBouldin);
   figure(base, 1, [&] {
     frame(1.5, kmax + 0.5, 0, dbmax * 1.1, "K (clusters)", "Davies-Bouldin index",
           "Davies-Bouldin index against K per homophene group (smallest over the restarts)");
@@ -156,8 +158,8 @@ void targetScatter(const DeriveResult& r, const std::filesystem::path& base) {
       double x0 = -1, x1 = 1, y0 = -1, y1 = 1;
       for (const auto& t : r.tokens)
         if (t.excluded.empty())
-          x0 = std::min(x0, v.x(t.target)), x1 = std::max(x1, v.x(t.target)), y0 = std::min(y0, v.y(t.target)),
-          y1 = std::max(y1, v.y(t.target));
+          x0 = std::min(x0, v.x(t.target)), x1 = std::max(x1, v.x(t.target)),
+          y0 = std::min(y0, v.y(t.target)), y1 = std::max(y1, v.y(t.target));
       frame(x0 - 0.5, x1 + 0.5, y0 - 0.5, y1 + 0.5, v.xl, v.yl,
             vi == 0 ? "Per-token targets by viseme (dots) and viseme targets (names)" : "");
       for (const auto& t : r.tokens) {

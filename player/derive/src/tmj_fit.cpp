@@ -28,7 +28,8 @@ TmjFit fitTmj(const std::vector<glm::dvec3>& q, double restWeight) {
   add(0, 0, restWeight);
   // 3×3 solve by Cramer's rule.
   auto det3 = [](double m[3][3]) {
-    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+    return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+           m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
            m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
   };
   const double det = det3(a);

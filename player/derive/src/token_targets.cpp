@@ -11,18 +11,20 @@
 #include <limits>
 
 #include "fala/derive/derive.h"
+
 #include "linear_algebra.h"
 
 namespace fala::derive {
 namespace {
 
-constexpr double kSkipCost = 9.0;        // a token without a candidate instant (in normalised² units)
-constexpr double kSpeedWeight = 4.0;     // penalty on the 3-D speed left at a crossing
-constexpr double kTouchFraction = 0.1;
-constexpr double kNoiseFactor = 2.5;  // |u| above this many noise SDs is movement
+constexpr double kSkipCost = 9.0;         // a token without a candidate instant (in normalised² units)
+constexpr double kSpeedWeight = 4.0;      // penalty on the 3-D speed left at a crossing
+constexpr double kTouchFraction = 0.1;    // a velocity minimum below this share of the peak is a stop
+constexpr double kNoiseFactor = 2.5;      // |u| above this many noise SDs is movement
 constexpr double kFitHalfWidth_s = 0.04;  // the stop fit's window, each side
 constexpr double kRefineRange_s = 0.015;  // how far the stop fit may move the coarse instant
-constexpr double kRefineStep_s = 0.001;   // a velocity minimum below this share of the peak is a stop
+constexpr double kRefineStep_s = 0.001;
+constexpr double kMinSeparation_s = 0.02;  // two targets of one point are at least this far apart
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Savitzky–Golay (1964) quadratic fits over ±h samples: smoothed value and
@@ -59,7 +61,7 @@ void savitzkyGolay(const std::vector<double>& x, int h, double rate, std::vector
 
 struct Candidate {
   double t_s;
-  double cost;  // before the distance term
+  double cost;                     // before the distance term
   double first_s = 0, last_s = 0;  // the crossings merged into it
 };
 
@@ -145,7 +147,8 @@ double stopFitResidual(const std::vector<double>& y, const Tracks& tr, double t0
 /// side of an asymmetric stop; this fit does not. NaN when it cannot be made.
 double refineInstant(const std::array<std::vector<double>, 3>& raw, const glm::dvec3& d, const Tracks& tr,
                      double t) {
-  const double a = std::max(0.0, std::floor((t - kRefineRange_s - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) - 1);
+  const double a =
+      std::max(0.0, std::floor((t - kRefineRange_s - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) - 1);
   const double b = std::min(double(raw[0].size() - 1),
                             std::ceil((t + kRefineRange_s + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) + 1);
   std::vector<double> y(raw[0].size(), kNaN);
@@ -251,9 +254,12 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
     const double dur = ph.duration_s();
     const double dPrev = i > 0 ? std::min(phones[i - 1].duration_s(), 2 * dur) : 0.0;
     const double dNext = i + 1 < phones.size() ? std::min(phones[i + 1].duration_s(), 2 * dur) : 0.0;
-    const double w0 = std::max(tr.t0_s, ph.start_s - 0.5 * dPrev), w1 = std::min(tr.end_s(), ph.end_s + 0.5 * dNext);
-    Work w{out.size(), static_cast<size_t>(std::max(0.0, std::ceil(sampleAt(w0)))),
-           static_cast<size_t>(std::min(double(n - 1), std::floor(sampleAt(w1)))), {}};
+    const double w0 = std::max(tr.t0_s, ph.start_s - 0.5 * dPrev),
+                 w1 = std::min(tr.end_s(), ph.end_s + 0.5 * dNext);
+    Work w{out.size(),
+           static_cast<size_t>(std::max(0.0, std::ceil(sampleAt(w0)))),
+           static_cast<size_t>(std::min(double(n - 1), std::floor(sampleAt(w1)))),
+           {}};
     if (w.b < w.a + 4) {
       tok.excluded = "shorter than 4 samples with its neighbourhood";
       out.push_back(tok);
@@ -354,7 +360,7 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
           best = std::numeric_limits<double>::infinity();
           for (size_t pi = 0; pi < cost[j - 1].size(); ++pi) {
             const double tp = times[j - 1][pi];
-            if (ci < c.size() && !std::isnan(tp) && tp >= c[ci].t_s) continue;
+            if (ci < c.size() && !std::isnan(tp) && tp > c[ci].t_s - kMinSeparation_s) continue;
             if (cost[j - 1][pi] < best) {
               best = cost[j - 1][pi];
               arg = static_cast<int>(pi);

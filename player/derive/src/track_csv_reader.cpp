@@ -105,9 +105,9 @@ double checkRate(const Table& t, int timeCol, const std::string& file, const Tra
     const double d = ts[k] - ts[k - 1];
     if (std::abs(d - step) > o.rateTolerance * step)
       throw InputError({file, t.lines[k], t.header[timeCol]},
-                       "unequal sampling: interval " + std::to_string(d * 1000) + " ms where the file's mean is " +
-                           std::to_string(step * 1000) + " ms (" + std::to_string(1 / step) +
-                           " Hz); expected a constant rate (resample first)");
+                       "unequal sampling: interval " + std::to_string(d * 1000) +
+                           " ms where the file's mean is " + std::to_string(step * 1000) + " ms (" +
+                           std::to_string(1 / step) + " Hz); expected a constant rate (resample first)");
   }
   return 1.0 / step;
 }
@@ -131,8 +131,9 @@ Tracks readFalaCsv(const Table& t, const std::filesystem::path& file, const Trac
   if (!missing.empty()) {
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
-    throw InputError({where, 1, missing.front()},
-                     "missing column(s) " + list + "; expected t_s, P1_x … P4_z (mm), optionally R1_x … Rn_z");
+    throw InputError(
+        {where, 1, missing.front()},
+        "missing column(s) " + list + "; expected t_s, P1_x … P4_z (mm), optionally R1_x … Rn_z");
   }
   // Reference markers R1..Rn, complete triples, numbered from 1 without holes.
   std::vector<std::array<int, 3>> rcol;
@@ -222,7 +223,8 @@ Tracks readOpenFaceCsv(const Table& t, const std::filesystem::path& file, const 
     std::string list;
     for (const auto& m : missing) list += (list.empty() ? "" : ", ") + m;
     throw InputError({where, 1, missing.front()},
-                     "missing column(s) " + list + " of an OpenFace 2.x landmark CSV (run FeatureExtraction with -3Dfp -pose)");
+                     "missing column(s) " + list +
+                         " of an OpenFace 2.x landmark CSV (run FeatureExtraction with -3Dfp -pose)");
   }
   const int success = columnIndex(t, "success");
   tr.rate_hz = checkRate(t, timeCol, where, o);

@@ -14,10 +14,10 @@ using Point = std::vector<double>;
 
 struct Clustering {
   int k = 0;
-  std::vector<int> label;          ///< cluster of each item, 0..k-1
+  std::vector<int> label;  ///< cluster of each item, 0..k-1
   std::vector<Point> centroids;
-  double sse = 0;                  ///< within-cluster sum of squares
-  double daviesBouldin = 0;        ///< DB index (Davies & Bouldin 1979); 0 for k = 1
+  double sse = 0;            ///< within-cluster sum of squares
+  double daviesBouldin = 0;  ///< DB index (Davies & Bouldin 1979); 0 for k = 1
 };
 
 /// Lloyd's K-means from a k-means++ start (Arthur & Vassilvitskii 2007) drawn

@@ -24,7 +24,7 @@ struct DeriveOptions {
   int kMin = 1;
   int kMax = 6;
   uint64_t seed = 1;
-  std::string baseModel = "cdv";  ///< groups, contexts and rules come from it (name or file)
+  std::string baseModel = "cdv";                  ///< groups, contexts and rules come from it (name or file)
   std::optional<std::pair<double, double>> rest;  ///< rest interval, s; default the leading pause
   double oneCluster_mm = 0.5;  ///< a group is one viseme when its contexts stay this close (RMS/coord)
   TrackOptions tracks;
@@ -39,12 +39,12 @@ struct TokenTarget {
   std::string group;
   std::string context;  ///< Table I key ("a_ɐ"), "L|R" group names around a vowel, or ""
   double start_s = 0, end_s = 0;
-  std::array<bool, 4> found{};              ///< per point: a zero-velocity instant was found
-  std::array<double, 4> instant_s{};        ///< per point
-  std::array<double, 4> instantNorm{};      ///< (instant − start) / duration
-  std::array<glm::dvec3, 4> direction{};    ///< dominant direction (unit, head frame)
-  visemes::Posture target;                  ///< mm from rest, head frame
-  std::string excluded;                     ///< why it is not used (empty: used)
+  std::array<bool, 4> found{};            ///< per point: a zero-velocity instant was found
+  std::array<double, 4> instant_s{};      ///< per point
+  std::array<double, 4> instantNorm{};    ///< (instant − start) / duration
+  std::array<glm::dvec3, 4> direction{};  ///< dominant direction (unit, head frame)
+  visemes::Posture target;                ///< mm from rest, head frame
+  std::string excluded;                   ///< why it is not used (empty: used)
 };
 
 /// The mean over the tokens of one context (§IV step 2).

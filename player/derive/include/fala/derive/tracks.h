@@ -24,9 +24,9 @@ inline constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();
 
 /// A run of missing samples of one point (or of the head pose).
 struct Gap {
-  std::string what;       ///< "P1".."P4", or "head" (fewer than 3 markers / no pose)
-  double start_s = 0;     ///< first missing sample's time
-  double duration_s = 0;  ///< number of missing samples / rate
+  std::string what;           ///< "P1".."P4", or "head" (fewer than 3 markers / no pose)
+  double start_s = 0;         ///< first missing sample's time
+  double duration_s = 0;      ///< number of missing samples / rate
   bool interpolated = false;  ///< short gap filled; otherwise its samples stay missing
 };
 
@@ -46,7 +46,7 @@ struct Tracks {
   int referenceMarkers = 0;  ///< n of R1..Rn
   std::vector<Gap> gaps;
   bool headMotionRemoved = false;
-  std::string headMotionMethod;  ///< "kabsch R1..Rn", "openface pose", or "none"
+  std::string headMotionMethod;    ///< "kabsch R1..Rn", "openface pose", or "none"
   double maxHeadRotation_deg = 0;  ///< the largest head rotation removed
   double maxHeadTranslation_mm = 0;
 
