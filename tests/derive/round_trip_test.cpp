@@ -8,8 +8,7 @@
 // NOT YET MET: the round trip adds 0.2 mm of noise per sample. With it
 // the stops of the point-to-point minimum-jerk path (flat: zero velocity and
 // acceleration) are found up to ~100 ms off and some contexts split off
-// (docs/derive.md "Limits"), so this test runs without noise, and the noisy
-// case is measured by NoisyTracksAreNotYetRecovered below.
+// (docs/derive.md "Proof, figures and limits"), so this test runs without noise.
 #include <gtest/gtest.h>
 
 #include <cmath>
