@@ -12,80 +12,21 @@
 namespace fala::test {
 namespace {
 
-// With the accelerations at the knots left free, the optimum rings between
-// close knots (overshoots of several mm); the point-to-point minimum-jerk
-// movement (Hogan 1984: zero velocity and acceleration at both ends of every
-// segment) is the path used.
-constexpr bool kFreeAccelerations = false;
-
-// Third derivatives (in τ) of the quintic Hermite basis functions for the end
-// position (H5 = 10τ³ − 15τ⁴ + 6τ⁵) and the start/end accelerations
-// (H2 = (τ² − 3τ³ + 3τ⁴ − τ⁵)/2, H3 = (τ³ − 2τ⁴ + τ⁵)/2); the velocity terms are 0.
-double d3(int which, double u) {
-  switch (which) {
-    case 0:
-      return 60 - 360 * u + 360 * u * u;
-    case 1:
-      return -9 + 36 * u - 30 * u * u;
-    default:
-      return 3 - 24 * u + 30 * u * u;
-  }
-}
-
-double basis(int which, double u) {
-  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-  switch (which) {
-    case 0:
-      return 10 * u3 - 15 * u4 + 6 * u5;
-    case 1:
-      return 0.5 * (u2 - 3 * u3 + 3 * u4 - u5);
-    default:
-      return 0.5 * (u3 - 2 * u4 + u5);
-  }
-}
-
-/// Gram matrix of the third derivatives on [0, 1] (3-point Gauss–Legendre, exact for degree 4).
-std::array<std::array<double, 3>, 3> gram() {
-  const double x[3] = {0.5 - 0.5 * std::sqrt(0.6), 0.5, 0.5 + 0.5 * std::sqrt(0.6)};
-  const double w[3] = {5.0 / 18, 8.0 / 18, 5.0 / 18};
-  std::array<std::array<double, 3>, 3> g{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j)
-      for (int q = 0; q < 3; ++q) g[i][j] += w[q] * d3(i, x[q]) * d3(j, x[q]);
-  return g;
+// The point-to-point minimum-jerk movement between two targets (Hogan 1984;
+// Flash & Hogan 1985): x = L + (R − L)·(10τ³ − 15τ⁴ + 6τ⁵), zero velocity and
+// acceleration at both ends. (Leaving the accelerations at the targets free for
+// the jerk optimum over the whole path makes it ring between close targets,
+// overshooting by several mm, so every segment is one such movement.)
+double minimumJerk(double u) {
+  const double u3 = u * u * u;
+  return u3 * (10 - 15 * u + 6 * u * u);
 }
 
 struct Knot {
   double t;
   std::array<double, 12> x;
-  bool rest;  // acceleration fixed at 0
+  bool rest;  // a rest knot (in a pause)
 };
-
-/// Minimum-jerk accelerations at the knots, one coordinate: the tridiagonal
-/// normal equations of the quadratic jerk cost (Thomas algorithm).
-std::vector<double> accelerations(const std::vector<Knot>& k, int c) {
-  static const auto g = gram();
-  const size_t n = k.size();
-  std::vector<double> lo(n, 0), di(n, 1), up(n, 0), rhs(n, 0);
-  for (size_t i = 0; i < n; ++i) {
-    if (k[i].rest || i == 0 || i + 1 == n || !kFreeAccelerations) continue;  // a = 0
-    const double dp = k[i].t - k[i - 1].t, dn = k[i + 1].t - k[i].t;
-    const double delp = k[i].x[c] - k[i - 1].x[c], deln = k[i + 1].x[c] - k[i].x[c];
-    lo[i] = g[2][1] / dp;
-    di[i] = g[1][1] / dn + g[2][2] / dp;
-    up[i] = g[1][2] / dn;
-    rhs[i] = -(g[1][0] * deln / (dn * dn * dn) + g[2][0] * delp / (dp * dp * dp));
-  }
-  for (size_t i = 1; i < n; ++i) {
-    const double m = lo[i] / di[i - 1];
-    di[i] -= m * up[i - 1];
-    rhs[i] -= m * rhs[i - 1];
-  }
-  std::vector<double> a(n);
-  a[n - 1] = rhs[n - 1] / di[n - 1];
-  for (size_t i = n - 1; i-- > 0;) a[i] = (rhs[i] - up[i] * a[i + 1]) / di[i];
-  return a;
-}
 
 double gauss(SplitMix64& r) {  // Box–Muller
   const double u = r.openUniform(), v = r.uniform();
@@ -240,9 +181,6 @@ double writeSyntheticCorpus(const std::filesystem::path& dir, const KnownSet& se
       }
       knots[p].push_back({t, {}, true});
     }
-    std::array<std::array<std::vector<double>, 3>, 4> acc;
-    for (int p = 0; p < 4; ++p)
-      for (int c = 0; c < 3; ++c) acc[p][c] = accelerations(knots[p], 3 * p + c);
     std::array<double, 12> phase{};
     for (double& ph : phase) ph = 2 * std::numbers::pi * rng.uniform();
     const std::string base = "rec" + std::to_string(rep + 1);
@@ -279,8 +217,7 @@ double writeSyntheticCorpus(const std::filesystem::path& dir, const KnownSet& se
         std::array<double, 3> h{};
         for (int c = 0; c < 3; ++c) {
           const double dx = R.x[3 * p + c] - L.x[3 * p + c];
-          h[c] = kRest[3 * p + c] + L.x[3 * p + c] + dx * basis(0, u) +
-                 acc[p][c][seg[p]] * d * d * basis(1, u) + acc[p][c][seg[p] + 1] * d * d * basis(2, u);
+          h[c] = kRest[3 * p + c] + L.x[3 * p + c] + dx * minimumJerk(u);
         }
         emit(h);
       }

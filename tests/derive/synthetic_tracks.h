@@ -1,9 +1,8 @@
 // Synthetic fiducial tracks from a known viseme set, for the round trip of
 // `fala derive` and its benchmark. The path is NOT fala's Hermite
-// interpolation (eq. 1): per coordinate, the minimum-jerk path (Flash & Hogan
-// 1985) through the targets with zero velocity at each target, i.e. the piecewise
-// quintic that minimises the integral of squared jerk given the positions and
-// zero velocities at the knots (accelerations chosen by the optimum; zero at rest knots).
+// interpolation (eq. 1): per coordinate, point-to-point minimum-jerk movements
+// (Hogan 1984; Flash & Hogan 1985) from each target to the next, each target
+// reached at its own instant with zero velocity and acceleration.
 #pragma once
 
 #include <array>
