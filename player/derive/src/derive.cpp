@@ -19,8 +19,18 @@ visemes::VisemeModel loadBase(const std::string& nameOrPath) {
   return visemes::VisemeModel::builtin(nameOrPath);
 }
 
-ContextMean meanOf(const std::string& group, const std::string& context,
-                   const std::vector<const TokenTarget*>& t) {
+/// The mean of the middle half of the values (a quarter, rounded down, left
+/// out at each end).
+double interquartileMean(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t cut = v.size() / 4;
+  double s = 0;
+  for (size_t i = cut; i < v.size() - cut; ++i) s += v[i];
+  return s / double(v.size() - 2 * cut);
+}
+
+ContextMean contextStatistics(const std::string& group, const std::string& context,
+                              const std::vector<const TokenTarget*>& t) {
   ContextMean c;
   c.group = group;
   c.context = context;
@@ -44,11 +54,22 @@ ContextMean meanOf(const std::string& group, const std::string& context,
     mean[i] = sum[i] / n;
     c.spread_mm[i] = n > 1 ? std::sqrt(std::max(0.0, (sum2[i] - n * mean[i] * mean[i]) / (n - 1))) : 0.0;
   }
+  // The context's target and instants are interquartile means (the mean of the
+  // middle half), not the paper's plain means: a token whose stop was taken
+  // from a neighbour (noise, a point that hardly moves) would pull a mean by
+  // millimetres; the middle half leaves it out.
+  for (int i = 0; i < 12; ++i) {
+    std::vector<double> v;
+    for (const TokenTarget* x : t) v.push_back(x->target.flat()[i]);
+    mean[i] = interquartileMean(v);
+  }
   c.mean = visemes::Posture::fromFlat(mean);
   for (int p = 0; p < 4; ++p) {
-    c.instant[p] = is[p] / n;
-    c.instantSpread[p] =
-        n > 1 ? std::sqrt(std::max(0.0, (is2[p] - n * c.instant[p] * c.instant[p]) / (n - 1))) : 0.0;
+    const double m = is[p] / n;
+    c.instantSpread[p] = n > 1 ? std::sqrt(std::max(0.0, (is2[p] - n * m * m) / (n - 1))) : 0.0;
+    std::vector<double> v;
+    for (const TokenTarget* x : t) v.push_back(x->instantNorm[p]);
+    c.instant[p] = interquartileMean(v);
   }
   return c;
 }
@@ -80,7 +101,7 @@ void buildGroup(GroupResult& gr, const BaseGroup& bg, const BaseModel& bm, const
   for (const TokenTarget* t : tokens) byContext[t->context].push_back(t);
   std::vector<Point> items;
   for (const auto& [ctx, ts] : byContext) {
-    gr.contexts.push_back(meanOf(bg.name, ctx, ts));
+    gr.contexts.push_back(contextStatistics(bg.name, ctx, ts));
     const auto f = gr.contexts.back().mean.flat();
     items.emplace_back(f.begin(), f.end());
   }

@@ -47,14 +47,16 @@ struct TokenTarget {
   std::string excluded;                   ///< why it is not used (empty: used)
 };
 
-/// The mean over the tokens of one context (§IV step 2).
+/// The tokens of one context together (§IV step 2): interquartile means
+/// (robust to a token whose stop was taken from a neighbour) where the paper
+/// takes plain means.
 struct ContextMean {
   std::string group;
   std::string context;
   int count = 0;
-  visemes::Posture mean;
+  visemes::Posture mean;               ///< interquartile mean target per coordinate
   std::array<double, 12> spread_mm{};  ///< standard deviation per coordinate (0 for one token)
-  std::array<double, 4> instant{};     ///< mean normalised instant per point
+  std::array<double, 4> instant{};     ///< interquartile mean normalised instant per point
   std::array<double, 4> instantSpread{};
 };
 
