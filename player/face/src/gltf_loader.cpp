@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <functional>
+#include <map>
 #include <set>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -317,6 +318,7 @@ class Builder {
         part.positions.push_back(glm::vec3(world * v));
       }
       readNormals(prim, key, n, normalMatrix, part, missingNormals);
+      readTargets(mesh, prim, key, base, n, glm::dmat3(world), normalMatrix, part);
       anyUv |= readUvs(prim, key, n, base, part);
       anyColor |= readColors(prim, key, n, base, part);
       Primitive out;
@@ -327,6 +329,10 @@ class Builder {
         for (size_t t = 0; t + 2 < out.indices.size(); t += 3)
           std::swap(out.indices[t + 1], out.indices[t + 2]);
       part.primitives.push_back(std::move(out));
+    }
+    for (MorphTarget& t : part.morphTargets) {  // primitives after the last with targets
+      t.positionDeltas.resize(part.positions.size(), glm::vec3(0.0f));
+      if (!t.normalDeltas.empty()) t.normalDeltas.resize(part.positions.size(), glm::vec3(0.0f));
     }
     if (!anyUv) part.uvs.clear();
     if (!anyColor) part.colors.clear();
@@ -355,6 +361,60 @@ class Builder {
       const double len = glm::length(v);
       part.normals.push_back(len > 0 ? glm::vec3(v / len) : glm::vec3(0, 0, 1));
     }
+  }
+
+  // Morph targets (glTF 2.0 §3.7.2.2): POSITION and NORMAL offsets, turned by
+  // the node's linear transform like positions and normals (not renormalised).
+  // Names from the mesh's extras.targetNames (the convention of three.js and
+  // Blender's exporter). A part's targets are its primitives' targets by index.
+  void readTargets(const tinygltf::Mesh& mesh, const tinygltf::Primitive& prim, const std::string& key,
+                   size_t base, size_t n, const glm::dmat3& linear, const glm::dmat3& normalMatrix,
+                   MeshPart& part) const {
+    if (prim.targets.empty()) return;
+    if (part.morphTargets.empty()) {
+      const std::vector<std::string> names = targetNames(mesh);
+      part.morphTargets.resize(prim.targets.size());
+      for (size_t t = 0; t < prim.targets.size(); ++t)
+        part.morphTargets[t].name = t < names.size() ? names[t] : "target" + std::to_string(t);
+    }
+    if (prim.targets.size() != part.morphTargets.size())
+      fail(file_, key + ".targets",
+           "has " + std::to_string(prim.targets.size()) + " morph targets where the mesh's first primitive has " +
+               std::to_string(part.morphTargets.size()) + " (glTF requires the same number)");
+    for (size_t t = 0; t < prim.targets.size(); ++t) {
+      MorphTarget& target = part.morphTargets[t];
+      const std::string tk = key + ".targets[" + std::to_string(t) + "]";
+      target.positionDeltas.resize(base, glm::vec3(0.0f));
+      if (!target.normalDeltas.empty() || prim.targets[t].count("NORMAL"))
+        target.normalDeltas.resize(base, glm::vec3(0.0f));
+      readDeltas(prim.targets[t], "POSITION", tk, n, linear, target.positionDeltas);
+      if (!target.normalDeltas.empty()) readDeltas(prim.targets[t], "NORMAL", tk, n, normalMatrix, target.normalDeltas);
+    }
+  }
+
+  void readDeltas(const std::map<std::string, int>& attributes, const std::string& name, const std::string& key,
+                  size_t n, const glm::dmat3& m, std::vector<glm::vec3>& out) const {
+    const auto it = attributes.find(name);
+    if (it == attributes.end()) {
+      out.resize(out.size() + n, glm::vec3(0.0f));
+      return;
+    }
+    const AccessorData d = reader_.read(
+        it->second, key + "." + name, {TINYGLTF_TYPE_VEC3},
+        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT}, true);
+    if (d.count != n) fail(file_, key + "." + name, "count differs from POSITION's " + std::to_string(n));
+    for (size_t i = 0; i < n; ++i)
+      out.push_back(glm::vec3(m * glm::dvec3(d.values[3 * i], d.values[3 * i + 1], d.values[3 * i + 2])));
+  }
+
+  static std::vector<std::string> targetNames(const tinygltf::Mesh& mesh) {
+    std::vector<std::string> names;
+    if (mesh.extras_json_string.empty()) return names;
+    const Json extras = Json::parse(mesh.extras_json_string, nullptr, false);
+    if (!extras.is_object() || !extras.contains("targetNames") || !extras["targetNames"].is_array())
+      return names;
+    for (const Json& v : extras["targetNames"]) names.push_back(v.is_string() ? v.get<std::string>() : "");
+    return names;
   }
 
   bool readUvs(const tinygltf::Primitive& prim, const std::string& key, size_t n, size_t base,

@@ -5,8 +5,9 @@
 // baked into positions and normals. A part's vertices are its primitives'
 // vertices concatenated in primitive order, each primitive contributing all
 // `count` vertices of its POSITION accessor, so vertex i of a one-primitive
-// mesh is glTF vertex i. Morph targets, skins, animations and cameras are
-// ignored (docs/face.md).
+// mesh is glTF vertex i. Morph targets (POSITION and NORMAL offsets, names
+// from the mesh's extras.targetNames) are read into MeshPart::morphTargets;
+// skins, animations and cameras are ignored (docs/face.md).
 #pragma once
 
 #include <filesystem>

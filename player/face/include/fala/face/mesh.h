@@ -43,6 +43,14 @@ struct Primitive {
   int material = 0;
 };
 
+/// A glTF morph target (blendshape) of a part: per-vertex offsets from the
+/// rest mesh, in the part's (baked) model frame and units. docs/face.md.
+struct MorphTarget {
+  std::string name;                       ///< from the mesh's extras.targetNames, else "target<i>"
+  std::vector<glm::vec3> positionDeltas;  ///< same size as the part's positions
+  std::vector<glm::vec3> normalDeltas;    ///< empty or same size as positions
+};
+
 /// One mesh of the head with its own vertex arrays.
 struct MeshPart {
   std::string name;
@@ -52,6 +60,7 @@ struct MeshPart {
   std::vector<glm::vec2> uvs;       ///< empty or same size as positions
   std::vector<glm::vec4> colors;    ///< empty or same size as positions (vertex colour)
   std::vector<Primitive> primitives;
+  std::vector<MorphTarget> morphTargets;  ///< empty unless the glTF mesh has targets
 };
 
 struct HeadMesh {
