@@ -13,6 +13,10 @@
 #include "fala/face/blendshape_solver.h"
 #include "fala/face/gltf_loader.h"
 #include "fala/face/landmarks_io.h"
+#include "fala/core/files.h"
+#include "fala/motion/trajectory.h"
+#include "fala/phonetics/transcription_io.h"
+#include "fala/visemes/viseme.h"
 
 #include "gltf_builder.h"
 #include "support/test_support.h"
@@ -251,23 +255,37 @@ std::optional<std::filesystem::path> facecap() {
   return *shared / "heads" / "facecap.glb";
 }
 
-TEST(Facecap, CarriesTheArkitShapesAndReachesSpeechPostures) {
+TEST(Facecap, ReproducesTheDemoTrajectoriesWithinAMillimetre) {
   const auto file = facecap();
   if (!file) GTEST_SKIP() << "../shared/heads/facecap.glb absent";
   const LoadedHead head = loadHead(*file, test::fixture("heads/facecap.landmarks.json"));
-  const ArkitBinding binding = findArkitShapes(head.mesh);
-  ASSERT_TRUE(binding.complete());
-  const ArkitRig rig(head.mesh, head.landmarks);
-  // An [a]-like opening and a [u]-like protrusion (mm, head frame).
-  visemes::Posture a, u;
-  a.p = {glm::dvec3{0, 1.0, 0.5}, {-1.0, -4.0, -1.0}, {0, -10.0, -1.5}, {0, -12.0, -3.0}};
-  u.p = {glm::dvec3{0, -1.0, 6.0}, {-8.0, -1.0, 3.0}, {0, 1.5, 5.0}, {0, -3.0, 0.5}};
-  for (const auto* p : {&a, &u}) {
-    const ArkitSolve s = rig.solve(*p);
-    EXPECT_LT(s.rms_mm, 1.0);
+  ASSERT_TRUE(findArkitShapes(head.mesh).complete());
+  const auto t = phonetics::readTranscription(findDataFile("demo/eu-falo-papa.TextGrid"));
+  for (const char* name : {"cdv", "civ"}) {
+    const auto model = visemes::VisemeModel::builtin(name);
+    motion::TrajectoryOptions to;
+    to.restLipGap_mm = model.restLipGap_mm();
+    const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(t, model), to);
+    ArkitRigOptions o;
+    o.rig.restLipGap_mm = model.restLipGap_mm();
+    const ArkitRig rig(head.mesh, head.landmarks, o);
+    ArkitWeights previous{};
+    double worst = 0, sum2 = 0, jawAtA = 0;
+    int frames = 0;
+    for (int k = 0; k / 30.0 <= t.end_s(); ++k, ++frames) {
+      const ArkitSolve s = rig.solve(trajectory.at(k / 30.0), k ? &previous : nullptr);
+      previous = s.weights;
+      worst = std::max(worst, s.rms_mm);
+      sum2 += s.rms_mm * s.rms_mm;
+      jawAtA = std::max(jawAtA, s.weights[17]);
+    }
+    // Measured 2026-12-16: 0.76 (cdv) and 0.75 (civ) mm RMS over the clip,
+    // worst frame 1.57 and 1.51 mm (facecap's shapes cannot lower the chin
+    // without pulling it back as far as the paper's [a] does).
+    EXPECT_LE(std::sqrt(sum2 / frames), 1.0) << name;
+    EXPECT_LT(worst, 2.0) << name;
+    EXPECT_GT(jawAtA, 0.2) << name << ": jawOpen drives the openings";
   }
-  const ArkitSolve s = rig.solve(a);
-  EXPECT_GT(s.weights[17], 0.1) << "jawOpen drives the [a] opening";
 }
 
 }  // namespace
