@@ -51,6 +51,38 @@ void addHeadOptions(CLI::App& cmd, HeadOptions& o) {
   addTimingOption(cmd, o.timing);
 }
 
+void addLifeOptions(CLI::App& cmd, LifeOptions& o) {
+  cmd.add_option("--face-life", o.faceLife,
+                 "Blinks, gaze shifts, head micro-motion: off, on, or a list such as blinks,gaze\n"
+                 "(seeded, deterministic; docs/face-life.md)")
+      ->capture_default_str();
+  cmd.add_option("--life-seed", o.lifeSeed, "Seed of the face-life schedule")->capture_default_str();
+  cmd.add_option("--camera", o.camera, "Camera preset: full, lower or three-quarter (docs/render.md)")
+      ->capture_default_str();
+}
+
+motion::FaceLifeOptions parseFaceLife(const std::string& text, uint64_t seed, const std::string& key) {
+  motion::FaceLifeOptions o;
+  o.seed = seed;
+  if (text == "off" || text.empty()) return o;
+  if (text == "on") {
+    o.blinks = o.gaze = o.headMotion = true;
+    return o;
+  }
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    if (item == "blinks") o.blinks = true;
+    else if (item == "gaze") o.gaze = true;
+    else if (item == "head") o.headMotion = true;
+    else
+      throw InputError({"", 0, key}, "expected off, on, or a comma list of blinks, gaze, head; got '" + text + "'");
+    start = comma + 1;
+  }
+  return o;
+}
+
 motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model) {
   motion::TrajectoryOptions t;
   t.timing = motion::parseTiming(timing, "--timing");

@@ -12,6 +12,8 @@
 #include <optional>
 
 #include "fala/compose/talking_head.h"
+#include "fala/face/head_animator.h"
+#include "fala/motion/face_life.h"
 #include "fala/media/audio.h"
 #include "fala/media/audio_player.h"
 #include "fala/motion/trajectory.h"
@@ -26,7 +28,7 @@ namespace fala::cli {
 namespace {
 namespace fs = std::filesystem;
 
-struct Options : HeadOptions {
+struct Options : HeadOptions, LifeOptions {
   std::string audio, phones, size = "640x480";
   bool exitAfterPlayback = false;
   std::string screenshot;  ///< PNG of the last drawn frame (also FALA_SCREENSHOT)
@@ -45,8 +47,9 @@ bool spacePressed(GLFWwindow* w, bool& wasDown) {
   return pressed;
 }
 
-Stats playLoop(render::Window& window, const face::FaceRig& rig, const motion::FiducialTrajectory& trajectory,
-               media::AudioPlayer& player, const Options& o, std::vector<uint8_t>* lastFrame) {
+Stats playLoop(render::Window& window, face::HeadAnimator& animator, const motion::FiducialTrajectory& trajectory,
+               const motion::FaceLifeSchedule& life, media::AudioPlayer& player, const Options& o,
+               std::vector<uint8_t>* lastFrame) {
   Stats stats;
   face::HeadMesh deformed;
   bool spaceDown = false;
@@ -54,9 +57,10 @@ Stats playLoop(render::Window& window, const face::FaceRig& rig, const motion::F
   while (!window.shouldClose()) {
     window.pollEvents();
     if (glfwGetKey(window.handle(), GLFW_KEY_ESCAPE) == GLFW_PRESS) window.requestClose();
-    if (spacePressed(window.handle(), spaceDown)) player.start();
+    if (spacePressed(window.handle(), spaceDown)) player.start(), animator.reset();
     const double t_s = player.clock_s();  // the audio being heard now
-    rig.deform(trajectory.at(t_s), deformed);
+    const motion::FaceLifeFrame lifeFrame = life.at(t_s);
+    animator.pose(trajectory.at(t_s), life.options().any() ? &lifeFrame : nullptr, deformed);
     window.renderer().update(deformed);
     window.drawFrame();
     ++stats.drawn;
@@ -84,7 +88,9 @@ void run(const Options& o) {
   compose::checkAudioCoversTranscription(audio, o.audio, phones, compose::ClipOptions{});
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(phones, model),
                                                             trajectoryOptions(o.timing, model));
-  const face::FaceRig rig(head.mesh, head.landmarks, face::RigOptions{.sourceName = head.name});
+  face::HeadAnimator animator(head.mesh, head.landmarks, face::RigOptions{.sourceName = head.name});
+  const auto life = motion::FaceLifeSchedule::build(parseFaceLife(o.faceLife, o.lifeSeed), audio.duration_s() + 60.0);
+  const render::CameraPreset camera = render::parseCameraPreset(o.camera, "--camera");
   const compose::FrameSize size = compose::parseSize(o.size);
 
   render::WindowOptions wo;
@@ -96,14 +102,14 @@ void run(const Options& o) {
   window.renderer().upload(head.mesh);
   const float aspect =
       static_cast<float>(window.framebufferWidth()) / static_cast<float>(window.framebufferHeight());
-  window.camera() = render::frameFace(head.landmarks, aspect);
+  window.camera() = render::framePreset(head.landmarks, aspect, camera);
 
   media::AudioPlayer player(audio);
   std::string shot = o.screenshot;
   if (const char* env = std::getenv("FALA_SCREENSHOT"); shot.empty() && env && *env) shot = env;
   std::vector<uint8_t> last;
   const auto start = std::chrono::steady_clock::now();
-  const Stats stats = playLoop(window, rig, trajectory, player, o, shot.empty() ? nullptr : &last);
+  const Stats stats = playLoop(window, animator, trajectory, life, player, o, shot.empty() ? nullptr : &last);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!shot.empty() && !last.empty()) {
     render::writePng(shot, last, window.framebufferWidth(), window.framebufferHeight());
@@ -126,6 +132,7 @@ void setup(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   addHeadOptions(*cmd, *o);
+  addLifeOptions(*cmd, *o);
   cmd->add_option("--size", o->size, "Window size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--exit-after-playback", o->exitAfterPlayback,
                 "Quit when the audio has played once (for tests)");

@@ -12,7 +12,7 @@
 namespace fala::cli {
 namespace {
 
-struct Options : HeadOptions {
+struct Options : HeadOptions, LifeOptions {
   std::string audio, phones, fps = "30", size = "640x480", out, frames;
 };
 
@@ -32,11 +32,20 @@ void run(const Options& o) {
   clip.trajectory = trajectoryOptions(o.timing, model);
   compose::checkAudioCoversTranscription(audio, o.audio, phones, clip);  // fail before the slow set-up
   if (!o.frames.empty()) clip.framesDir = o.frames;
+  clip.faceLife = parseFaceLife(o.faceLife, o.lifeSeed);
+  const render::CameraPreset camera = render::parseCameraPreset(o.camera, "--camera");
   ProgressBar bar("render");
   clip.progress = [&](int64_t done, int64_t total) { bar.update(done, total); };
   compose::TalkingHead head(std::move(loaded), size);
+  head.setCameraPreset(camera);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
+  if (head.animator().isArkit()) {
+    const face::FiducialErrorStats& e = head.animator().fiducialErrors();
+    std::printf("ARKit head (%zu blendshapes solved): fiducial error %.3f mm RMS over %lld frames, worst frame %.3f mm\n",
+                head.animator().arkit()->solvedShapes().size(), e.rms_mm(), static_cast<long long>(e.frames),
+                e.worstFrame_mm);
+  }
   std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s, %s timing\n", o.out.c_str(),
               audio.duration_s(), size.width, size.height, fps.num, fps.den, model.name().c_str(),
               o.timing.c_str());
@@ -55,6 +64,7 @@ void setup(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   addHeadOptions(*cmd, *o);
+  addLifeOptions(*cmd, *o);
   cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("-o,--out", o->out, "Output clip (.mkv)")->required();

@@ -67,9 +67,9 @@ void checkAudioCoversTranscription(const media::AudioBuffer& audio, const std::s
 
 TalkingHead::TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions)
     : head_(std::move(head)),
-      rig_([&] {
+      animator_([&] {
         if (rigOptions.sourceName.empty()) rigOptions.sourceName = head_.name;
-        return face::FaceRig(head_.mesh, head_.landmarks, rigOptions);
+        return face::HeadAnimator(head_.mesh, head_.landmarks, rigOptions);
       }()),
       renderer_(render::OffscreenOptions{size.width, size.height}) {
   renderer_.setMesh(head_.mesh);
@@ -77,8 +77,12 @@ TalkingHead::TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions)
   camera_ = render::frameFace(head_.landmarks, renderer_.aspect());
 }
 
-render::Image TalkingHead::renderPosture(const visemes::Posture& posture) {
-  rig_.deform(posture, deformed_);
+void TalkingHead::setCameraPreset(render::CameraPreset preset) {
+  camera_ = render::framePreset(head_.landmarks, renderer_.aspect(), preset);
+}
+
+render::Image TalkingHead::renderPosture(const visemes::Posture& posture, const motion::FaceLifeFrame* life) {
+  animator_.pose(posture, life, deformed_);
   renderer_.updateMesh(deformed_);
   render::Image out;
   renderer_.render(camera_, out);
@@ -86,10 +90,12 @@ render::Image TalkingHead::renderPosture(const visemes::Posture& posture) {
 }
 
 void TalkingHead::renderFrames(const PostureAt& postureAt, int64_t count,
-                               const FramePipeline::Consumer& consumer) {
+                               const FramePipeline::Consumer& consumer, const LifeAt& lifeAt) {
   FramePipeline pipeline(consumer);
+  animator_.reset();
   for (int64_t k = 0; k < count; ++k) {
-    rig_.deform(postureAt(k), deformed_);
+    const motion::FaceLifeFrame life = lifeAt ? lifeAt(k) : motion::FaceLifeFrame{};
+    animator_.pose(postureAt(k), lifeAt ? &life : nullptr, deformed_);
     renderer_.updateMesh(deformed_);
     renderer_.render(camera_, image_);
     pipeline.push(image_);
@@ -121,7 +127,10 @@ void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string&
     }
     if (o.progress) o.progress(k + 1, frames);
   };
-  renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, consume);
+  const auto life = motion::FaceLifeSchedule::build(o.faceLife, o.fps.frameTime_s(frames));
+  TalkingHead::LifeAt lifeAt;
+  if (o.faceLife.any()) lifeAt = [&](int64_t k) { return life.at(o.fps.frameTime_s(k)); };
+  renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, consume, lifeAt);
   writer.finish();
 }
 

@@ -87,6 +87,47 @@ Camera frameFace(const face::Landmarks& landmarks, float aspect, float fovY_deg)
   return frameFace(centre, 3.0f * lowerThird, aspect, fovY_deg);
 }
 
+CameraPreset parseCameraPreset(const std::string& text, const std::string& key) {
+  if (text == "full") return CameraPreset::FullFace;
+  if (text == "lower") return CameraPreset::LowerFace;
+  if (text == "three-quarter") return CameraPreset::ThreeQuarter;
+  throw InputError({"", 0, key}, "expected a camera preset: full, lower or three-quarter; got '" + text + "'");
+}
+
+const char* cameraPresetName(CameraPreset preset) {
+  switch (preset) {
+    case CameraPreset::LowerFace:
+      return "lower";
+    case CameraPreset::ThreeQuarter:
+      return "three-quarter";
+    default:
+      return "full";
+  }
+}
+
+Camera framePreset(const face::Landmarks& landmarks, float aspect, CameraPreset preset, float fovY_deg) {
+  Camera camera = frameFace(landmarks, aspect, fovY_deg);
+  if (preset == CameraPreset::LowerFace) {
+    const float lowerThird = landmarks.f1.y - landmarks.p4.position.y;
+    const glm::vec3 centre = 0.5f * (landmarks.f1 + landmarks.p4.position);
+    camera = frameFace(centre, kLowerFaceExtentOfLowerThird * lowerThird * kFaceFillOfImage, aspect, fovY_deg);
+  } else if (preset == CameraPreset::ThreeQuarter) {
+    camera.yaw_rad = glm::radians(kThreeQuarterYawDeg);
+  }
+  return camera;
+}
+
+double mouthWidthPixels(const Camera& camera, const face::Landmarks& landmarks, int widthPx, int heightPx) {
+  const float aspect = static_cast<float>(widthPx) / static_cast<float>(heightPx);
+  const glm::mat4 m = camera.projection(aspect) * camera.view();
+  auto pixel = [&](const glm::vec3& p) {
+    const glm::vec4 c = m * glm::vec4(p, 1.0f);
+    return glm::dvec2((c.x / c.w * 0.5 + 0.5) * widthPx, (c.y / c.w * 0.5 + 0.5) * heightPx);
+  };
+  const glm::dvec2 d = pixel(landmarks.p2.position) - pixel(landmarks.p2Mirror.position);
+  return std::sqrt(d.x * d.x + d.y * d.y);
+}
+
 Camera frameBox(const Bounds& box, float aspect, float fill, float fovY_deg) {
   const glm::vec3 size = box.size();
   const float tanY = halfTan(fovY_deg);

@@ -10,9 +10,11 @@
 
 #include "fala/compose/frame_pipeline.h"
 #include "fala/face/face_rig.h"
+#include "fala/face/head_animator.h"
 #include "fala/face/mesh.h"
 #include "fala/media/audio.h"
 #include "fala/media/clip.h"
+#include "fala/motion/face_life.h"
 #include "fala/motion/trajectory.h"
 #include "fala/phonetics/phone.h"
 #include "fala/render/camera.h"
@@ -58,11 +60,14 @@ struct ClipOptions {
   Progress progress;
   /// How the trajectories are timed (motion::Timing); the model's rest lip gap is filled in.
   motion::TrajectoryOptions trajectory;
+  /// Blinks, gaze shifts and head micro-motion (docs/face-life.md); all off by default.
+  motion::FaceLifeOptions faceLife;
 };
 
 class TalkingHead {
  public:
-  /// Rigs the head and creates the offscreen renderer (EGL). Throws
+  /// Rigs the head (an ArkitRig when it carries the 52 ARKit blendshapes,
+  /// docs/arkit.md; the FaceRig otherwise) and creates the offscreen renderer (EGL). Throws
   /// InputError for a head the rig cannot use, SystemError without GL.
   TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions = {});
 
@@ -73,16 +78,23 @@ class TalkingHead {
   /// have mixed winding.
   void setCullBackFaces(bool cull) { renderer_.renderer().setCullBackFaces(cull); }
 
+  /// Frames the head by a preset (render::framePreset); full face by default.
+  void setCameraPreset(render::CameraPreset preset);
+
   /// One frame of the head in a posture (mm from rest).
-  render::Image renderPosture(const visemes::Posture& posture);
+  /// `life` (may be null): eyelids, gaze and head motion of that instant.
+  render::Image renderPosture(const visemes::Posture& posture, const motion::FaceLifeFrame* life = nullptr);
 
   /// The posture of frame k (mm from rest).
   using PostureAt = std::function<visemes::Posture(int64_t k)>;
+  /// The face-life state of frame k.
+  using LifeAt = std::function<motion::FaceLifeFrame(int64_t k)>;
 
   /// Renders frames 0 … count − 1 in the postures `postureAt` gives and hands
   /// each to `consumer` on a second thread (FramePipeline), in order, while the
   /// next one renders. Rethrows the consumer's exceptions here.
-  void renderFrames(const PostureAt& postureAt, int64_t count, const FramePipeline::Consumer& consumer);
+  void renderFrames(const PostureAt& postureAt, int64_t count, const FramePipeline::Consumer& consumer,
+                    const LifeAt& lifeAt = {});
 
   /// Renders and encodes a clip: frame k at k / fps shows the trajectory's
   /// posture at that instant of the audio clock; the audio is copied
@@ -93,13 +105,16 @@ class TalkingHead {
                   const std::filesystem::path& out, const ClipOptions& options = {});
 
   const Head& head() const { return head_; }
-  const face::FaceRig& rig() const { return rig_; }
+  /// The FaceRig (of the ArkitRig too: its fiducial targets and TMJ).
+  const face::FaceRig& rig() const { return animator_.faceRig(); }
+  face::HeadAnimator& animator() { return animator_; }
+  const face::HeadAnimator& animator() const { return animator_; }
   const render::Camera& camera() const { return camera_; }
   render::OffscreenRenderer& renderer() { return renderer_; }
 
  private:
   Head head_;
-  face::FaceRig rig_;
+  face::HeadAnimator animator_;
   render::OffscreenRenderer renderer_;
   render::Camera camera_;
   face::HeadMesh deformed_;

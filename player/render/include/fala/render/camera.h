@@ -6,6 +6,8 @@
 // looking down -z at the face: the frontal view of the paper's Fig. 13.
 #pragma once
 
+#include <string>
+
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
@@ -62,6 +64,25 @@ inline constexpr float kFaceFillOfImage = 0.66f;
 /// times the nose-base-to-chin (F1-P4) height, by the classical facial thirds.
 /// The whole face from forehead to chin shows, with some neck below.
 Camera frameFace(const face::Landmarks& landmarks, float aspect, float fovY_deg = kDefaultFovYDeg);
+
+/// Camera presets of the protocol's [face] camera key and --camera (docs/render.md
+/// "Camera presets", which states the mouth's width in pixels for each).
+enum class CameraPreset {
+  FullFace,      ///< frameFace(landmarks): forehead to chin, frontal (the paper's Fig. 13)
+  LowerFace,     ///< nose base to below the chin, frontal: the mouth about twice as large
+  ThreeQuarter,  ///< the full-face framing seen from 45° toward the speaker's left
+};
+/// "full", "lower", "three-quarter" → preset; InputError naming `key` otherwise.
+CameraPreset parseCameraPreset(const std::string& text, const std::string& key = "camera");
+const char* cameraPresetName(CameraPreset preset);
+inline constexpr float kThreeQuarterYawDeg = 45.0f;
+/// Lower face: centred midway between F1 and P4, showing 2.2 × the F1–P4 height.
+inline constexpr float kLowerFaceExtentOfLowerThird = 2.2f;
+Camera framePreset(const face::Landmarks& landmarks, float aspect, CameraPreset preset,
+                   float fovY_deg = kDefaultFovYDeg);
+/// Distance in pixels between the projected mouth corners (P2', P2 at rest)
+/// in a widthPx × heightPx image through `camera`.
+double mouthWidthPixels(const Camera& camera, const face::Landmarks& landmarks, int widthPx, int heightPx);
 
 /// Frontal camera on a box with no landmarks: the box's front face (z = max.z)
 /// fills `fill` of the image height or width, whichever limits, centred.
