@@ -21,6 +21,21 @@ std::string fixed(double v, int digits) {
   return buf;
 }
 
+// The face-life schedule of a talking-head file (docs/face-life.md): what is
+// on, the seed, and the blink onsets on the file's clock.
+json faceLifeJson(const Protocol& p, const ManifestFile& f) {
+  const motion::FaceLifeOptions o = faceLifeOptions(p, f.item);
+  json j = {{"features", motion::describe(o)}, {"seed", std::to_string(o.seed)}};
+  if (o.blinks) {
+    j["blink_rate_per_min"] = o.blinkRate_per_min;
+    json onsets = json::array();
+    for (const motion::Blink& b : motion::FaceLifeSchedule::build(o, f.record.duration_s()).blinks())
+      onsets.push_back(std::round(b.start_s * 1e4) / 1e4);
+    j["blink_onsets_s"] = onsets;
+  }
+  return j;
+}
+
 json rowJson(const Protocol& p, const ManifestFile& f) {
   const Condition& cond = p.conditions[f.condition];
   const MixRecord& m = f.record;
@@ -35,6 +50,8 @@ json rowJson(const Protocol& p, const ManifestFile& f) {
           {"head", th ? json(cond.head) : json(nullptr)},
           {"timing", th ? json(cond.timing) : json(nullptr)},
           {"video_frames", f.videoFrames},
+          {"face_life", th ? json(faceLifeJson(p, f)) : json(nullptr)},
+          {"camera", th ? json(p.face.camera) : json(nullptr)},
           {"target_snr_db", m.targetSnr_db},
           {"measured_snr_db", m.masterSnr_db},
           {"carrier_snr_db", num(m.carrierSnr_db)},

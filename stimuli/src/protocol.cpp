@@ -13,6 +13,7 @@
 #include "fala/core/text.h"
 #include "fala/core/toml_precheck.h"
 #include "fala/phonetics/inventory.h"
+#include "fala/stimuli/noise.h"
 #include "fala/stimuli/tts.h"
 
 #include "toml_reader.h"
@@ -348,6 +349,20 @@ void requireDistinctFileNames(const Protocol& p, const SourceLocation& where) {
       }
 }
 
+FaceSettings readFace(TableReader& root) {
+  FaceSettings f;
+  const toml::table* table = root.optionalTable("face");
+  if (!table) return f;
+  TableReader t(*table, root.where("face").file, "face");
+  f.blinks = t.optionalBool("blinks", f.blinks);
+  f.gaze = t.optionalBool("gaze", f.gaze);
+  f.headMotion = t.optionalBool("head_motion", f.headMotion);
+  f.blinkRate_per_min = t.optionalNumber("blink_rate_per_min", f.blinkRate_per_min, 1, 60);
+  f.camera = t.optionalChoice("camera", {"full", "lower", "three-quarter"}, f.camera);
+  t.rejectUnknownKeys();
+  return f;
+}
+
 OutputSettings readOutput(TableReader& root) {
   OutputSettings o;
   const toml::table* table = root.optionalTable("output");
@@ -391,6 +406,7 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.levels = readLevels(root);
   p.conditions = readConditions(root, baseDir);
   p.session = readSession(root, p.items);
+  p.face = readFace(root);
   p.output = readOutput(root);
   root.rejectUnknownKeys();
   SourceLocation naming = root.where("output");
@@ -404,6 +420,16 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
 Protocol loadProtocol(const std::filesystem::path& path) {
   const std::string bytes = readFile(path);
   return parseProtocol(bytes, path.string(), path.parent_path());
+}
+
+motion::FaceLifeOptions faceLifeOptions(const Protocol& p, size_t itemIndex) {
+  motion::FaceLifeOptions o;
+  o.blinks = p.face.blinks;
+  o.gaze = p.face.gaze;
+  o.headMotion = p.face.headMotion;
+  o.blinkRate_per_min = p.face.blinkRate_per_min;
+  o.seed = splitMix64(splitMix64(p.study.seed) ^ 0x66616365ull ^ (itemIndex + 1));
+  return o;
 }
 
 const Item* Protocol::findItem(std::string_view id) const {

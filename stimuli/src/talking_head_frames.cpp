@@ -1,5 +1,6 @@
 #include "fala/stimuli/talking_head_frames.h"
 
+#include <algorithm>
 #include <array>
 #include <optional>
 
@@ -25,15 +26,26 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
                                            const visemes::VisemeModel& model,
                                            const media::VideoFormat& format, int64_t count,
                                            const motion::TrajectoryOptions& trajectoryOptions,
-                                           StageTimes* times) {
+                                           StageTimes* times, const motion::FaceLifeSchedule* life) {
   motion::TrajectoryOptions to = trajectoryOptions;
   to.restLipGap_mm = model.restLipGap_mm();
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), to);
   media::VideoEncoder encoder(format);
-  std::optional<std::array<double, 12>> previous;  // posture of frame k − 1, exactly
+  using State = std::array<double, 22>;  // posture and face-life frame, exactly
+  std::optional<State> previous;          // of frame k − 1
+  const bool living = life && life->options().any();
+  head.animator().reset();
   for (int64_t k = 0; k < count; ++k) {
-    const visemes::Posture posture = trajectory.at(format.fps.frameTime_s(k));
-    const std::array<double, 12> flat = posture.flat();
+    const double t_s = format.fps.frameTime_s(k);
+    const visemes::Posture posture = trajectory.at(t_s);
+    const motion::FaceLifeFrame lf = living ? life->at(t_s) : motion::FaceLifeFrame{};
+    State flat{};
+    const std::array<double, 12> pf = posture.flat();
+    std::copy(pf.begin(), pf.end(), flat.begin());
+    const double lv[10] = {lf.eyelidClosure,       lf.gazeYaw_rad,          lf.gazePitch_rad,
+                           lf.headRotation_rad.x,  lf.headRotation_rad.y,   lf.headRotation_rad.z,
+                           lf.headTranslation_mm.x, lf.headTranslation_mm.y, lf.headTranslation_mm.z, 0.0};
+    std::copy(std::begin(lv), std::end(lv), flat.begin() + 12);
     if (previous == flat) {
       encoder.repeatFrame();
       tally(times, Tally::FramesReused);
@@ -42,7 +54,7 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
     render::Image image;
     {
       StageTimer timer(times, Stage::Rendering);
-      image = head.renderPosture(posture);
+      image = head.renderPosture(posture, living ? &lf : nullptr);
     }
     StageTimer timer(times, Stage::Encoding);
     encoder.writeFrame(image.rgba);

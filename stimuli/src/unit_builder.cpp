@@ -115,6 +115,13 @@ std::vector<ManifestFile> buildAudioUnit(const BuildContext& x, size_t i, StageT
   return rows;
 }
 
+namespace {
+compose::TalkingHead& framed(compose::TalkingHead& head, const std::string& camera) {
+  head.setCameraPreset(render::parseCameraPreset(camera, "face.camera"));
+  return head;
+}
+}  // namespace
+
 std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size_t c, HeadCache& heads,
                                            StageTimes* times) {
   const Protocol& p = x.protocol;
@@ -130,12 +137,14 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
     if (!sha) {
       if (!video || video->frames() != count) {
         const double lead_s = static_cast<double>(a.record.speechOffset) / a.record.sampleRate;
+        // The same schedule for every condition and SNR of the item, on the mix clock.
+        const auto life = motion::FaceLifeSchedule::build(faceLifeOptions(p, i), a.record.duration_s());
         video =
             cond.kind == ConditionKind::Video
                 ? recordedVideo(p, i, cond, lead_s, format, count, times)
-                : renderTalkingHeadVideo(heads.get(cond, times),
+                : renderTalkingHeadVideo(framed(heads.get(cond, times), p.face.camera),
                                          shiftedTranscription(x.set.speech()[i].transcription, lead_s),
-                                         modelOf(p, cond), format, count, trajectoryOptionsOf(cond), times);
+                                         modelOf(p, cond), format, count, trajectoryOptionsOf(cond), times, &life);
       }
       writeClip(x.dir / name, *video, a.master, times);
       sha = record(x, name, i, times);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fala/core/error.h"
+#include "fala/motion/face_life.h"
 #include "fala/phonetics/phone.h"
 
 namespace fala::stimuli {
@@ -148,6 +149,16 @@ struct SessionSettings {
   ScheduleSettings schedule;
 };
 
+/// [face]: eyes that live and the camera of the talking-head conditions
+/// (docs/face-life.md, protocols/README.md). Off unless the protocol says so.
+struct FaceSettings {
+  bool blinks = false;
+  bool gaze = false;
+  bool headMotion = false;
+  double blinkRate_per_min = 26.0;  ///< conversation, Bentivoglio et al. (1997)
+  std::string camera = "full";      ///< full | lower | three-quarter
+};
+
 struct OutputSettings {
   std::string container = "mkv";
   std::string naming = "{item}_{snr}_{condition}.mkv";
@@ -164,6 +175,7 @@ struct Protocol {
   LevelSettings levels;
   std::vector<Condition> conditions;
   SessionSettings session;
+  FaceSettings face;
   OutputSettings output;
 
   const Item* findItem(std::string_view id) const;
@@ -176,6 +188,12 @@ Protocol loadProtocol(const std::filesystem::path& path);
 /// Validates protocol text already in memory; `name` is used in messages and
 /// relative folders resolve against `baseDir`.
 Protocol parseProtocol(std::string_view bytes, const std::string& name, const std::filesystem::path& baseDir);
+
+/// The face-life schedule options of item `itemIndex` (0-based): [face] with
+/// seed = splitMix64(splitMix64(study seed) ^ 0x66616365 ^ (itemIndex + 1)).
+/// It depends on the item only, so every condition and every SNR of an item
+/// shows the same blinks, gaze and head motion (docs/face-life.md).
+motion::FaceLifeOptions faceLifeOptions(const Protocol& protocol, size_t itemIndex);
 
 /// How an SNR is written in file names: the value in dB, "m" for the minus
 /// sign, no plus sign, shortest decimal form: −12 → "m12", 0 → "0", 6 → "6", −4.5 → "m4.5".

@@ -23,12 +23,14 @@ phonetics::Transcription shiftedTranscription(const phonetics::Transcription& t,
 /// whose posture equals the previous frame's (the rest before the speech and
 /// after it, held targets) is neither rendered nor encoded again: it reuses
 /// the previous frame's packet, the renderer being a function of the posture
+/// (and of the face-life frame of `life`, which must then be equal too)
 /// (test TalkingHeadVideo.DecodesToTheFramesRenderedOneByOne).
 media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
                                            const phonetics::Transcription& transcription,
                                            const visemes::VisemeModel& model,
                                            const media::VideoFormat& format, int64_t count,
                                            const motion::TrajectoryOptions& trajectory = {},
-                                           StageTimes* times = nullptr);
+                                           StageTimes* times = nullptr,
+                                           const motion::FaceLifeSchedule* life = nullptr);
 
 }  // namespace fala::stimuli
