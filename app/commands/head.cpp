@@ -9,6 +9,7 @@
 #include "fala/face/default_head.h"
 #include "fala/face/gltf_export.h"
 #include "fala/face/landmarks_io.h"
+#include "fala/render/camera.h"
 
 #include "commands/registry.h"
 
@@ -41,6 +42,19 @@ void runInfo(const InfoOptions& o) {
   if (!o.landmarks.empty()) landmarks = o.landmarks;
   const std::string text = face::describeHead(o.file, landmarks);
   std::fwrite(text.data(), 1, text.size(), stdout);
+  // The mouth's size through each camera preset (docs/render.md "Camera presets").
+  try {
+    const face::LoadedHead head = face::loadHead(o.file, landmarks);
+    std::printf("mouth width at 640x480 (px):");
+    for (auto preset : {render::CameraPreset::FullFace, render::CameraPreset::LowerFace,
+                        render::CameraPreset::ThreeQuarter})
+      std::printf(" %s %.0f", render::cameraPresetName(preset),
+                  render::mouthWidthPixels(render::framePreset(head.landmarks, 640.0f / 480.0f, preset),
+                                           head.landmarks, 640, 480));
+    std::printf("\n");
+  } catch (const InputError&) {
+    // describeHead already said why the landmarks are not usable
+  }
 }
 
 void setup(CLI::App& app) {

@@ -96,6 +96,7 @@ void run(const Options& o) {
   render::WindowOptions wo;
   wo.title = "fala preview - " + fs::path(o.audio).filename().string() +
              " (drag: orbit, scroll: zoom, space: replay, Esc: quit)";
+  if (const std::string credit = face::headCredit(o.head); !credit.empty()) wo.title += " - " + credit;
   wo.width = size.width;
   wo.height = size.height;
   render::Window window(wo);

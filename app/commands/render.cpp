@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "fala/compose/talking_head.h"
+#include "fala/face/arkit_rig.h"
 #include "fala/media/audio.h"
 #include "fala/phonetics/transcription_io.h"
 
@@ -40,6 +41,7 @@ void run(const Options& o) {
   head.setCameraPreset(camera);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
+  if (const std::string credit = face::headCredit(o.head); !credit.empty()) std::printf("head: %s\n", credit.c_str());
   if (head.animator().isArkit()) {
     const face::FiducialErrorStats& e = head.animator().fiducialErrors();
     std::printf("ARKit head (%zu blendshapes solved): fiducial error %.3f mm RMS over %lld frames, worst frame %.3f mm\n",

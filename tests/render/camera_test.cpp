@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include <glm/trigonometric.hpp>
 
@@ -114,6 +115,32 @@ TEST(Camera, MeshBoundsOfAnEmptyMeshIsAnInputError) {
   const Bounds b = meshBounds(test::sphereMesh(glm::vec3(1.0f, 2.0f, 3.0f), 0.5f));
   EXPECT_NEAR(b.min.x, 0.5f, 1e-5f);
   EXPECT_NEAR(b.max.y, 2.5f, 1e-5f);
+}
+
+// Camera presets (docs/render.md "Camera presets"): the mouth's width in
+// pixels at 640x480 for a face with a 50 mm mouth and a 60 mm lower third.
+TEST(Camera, PresetsFrameTheMouthAtTheDocumentedSizes) {
+  face::Landmarks lm;
+  lm.f1 = {0.0f, 10.0f, 95.0f};
+  lm.p1.position = {0.0f, -2.0f, 96.0f};
+  lm.p2.position = {25.0f, -5.0f, 88.0f};
+  lm.p2Mirror.position = {-25.0f, -5.0f, 88.0f};
+  lm.p4.position = {0.0f, -50.0f, 90.0f};
+  const float aspect = 640.0f / 480.0f;
+  const double full = mouthWidthPixels(framePreset(lm, aspect, CameraPreset::FullFace), lm, 640, 480);
+  const double lower = mouthWidthPixels(framePreset(lm, aspect, CameraPreset::LowerFace), lm, 640, 480);
+  const double three = mouthWidthPixels(framePreset(lm, aspect, CameraPreset::ThreeQuarter), lm, 640, 480);
+  std::printf("mouth width px at 640x480: full %.1f, lower %.1f, three-quarter %.1f\n", full, lower, three);
+  // Full face: 480 px show 180 / 0.66 = 273 mm, so 50 mm is about 88 px
+  // (perspective makes the nearer mouth a little larger).
+  EXPECT_NEAR(full, 480.0 * 50.0 / (180.0 / kFaceFillOfImage), 6.0);
+  // Lower face: 2.2 x 60 mm = 132 mm in 480 px: about 182 px.
+  EXPECT_NEAR(lower, 480.0 * 50.0 / (kLowerFaceExtentOfLowerThird * 60.0), 12.0);
+  // Three-quarter: the corners' line foreshortened by about cos 45°.
+  EXPECT_NEAR(three / full, std::cos(glm::radians(kThreeQuarterYawDeg)), 0.08);
+  EXPECT_EQ(parseCameraPreset("three-quarter"), CameraPreset::ThreeQuarter);
+  EXPECT_STREQ(cameraPresetName(CameraPreset::LowerFace), "lower");
+  EXPECT_THROW(parseCameraPreset("profile", "face.camera"), InputError);
 }
 
 }  // namespace

@@ -101,6 +101,12 @@ ArkitBinding findArkitShapes(const HeadMesh& mesh) {
   return best;
 }
 
+std::string headCredit(const std::filesystem::path& headFile) {
+  std::string stem = headFile.stem().string();
+  for (char& c : stem) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return stem == "facecap" ? "model by Face Cap" : "";
+}
+
 bool hasArkitShapes(const HeadMesh& mesh) { return findArkitShapes(mesh).complete(); }
 
 namespace {

@@ -6,6 +6,7 @@
 #include <glm/common.hpp>
 
 #include "fala/core/error.h"
+#include "fala/face/arkit_rig.h"
 #include "fala/face/face_rig.h"
 #include "fala/face/landmarks_io.h"
 
@@ -45,6 +46,12 @@ std::string describeHead(const std::filesystem::path& file,
         << (part.colors.empty() ? "" : ", colour") << "\n";
   }
   out << "materials: " << mesh.materials.size() << ", textures: " << mesh.textures.size() << "\n";
+  const ArkitBinding arkit = findArkitShapes(mesh);
+  if (arkit.part >= 0)
+    out << "ARKit blendshapes: " << (kArkitShapeCount - static_cast<int>(arkit.missing.size())) << " of "
+        << kArkitShapeCount << " on part '" << mesh.parts[static_cast<size_t>(arkit.part)].name << "'"
+        << (arkit.complete() ? " (driven by the ARKit rig, docs/arkit.md)" : "") << "\n";
+  if (const std::string credit = headCredit(file); !credit.empty()) out << "credit: " << credit << "\n";
   for (const auto& w : gltf.warnings) out << "warning: " << w << "\n";
   try {
     const LoadedHead head = loadHead(file, landmarksFile);

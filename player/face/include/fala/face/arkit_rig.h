@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -53,6 +54,10 @@ struct ArkitBinding {
 ArkitBinding findArkitShapes(const HeadMesh& mesh);
 /// True when a part of the head carries all 52 ARKit blendshapes.
 bool hasArkitShapes(const HeadMesh& mesh);
+
+/// The credit a third-party head asks for wherever it is shown, by file name:
+/// "model by Face Cap" for facecap.glb (../shared/heads/PROVENANCE.md); "" otherwise.
+std::string headCredit(const std::filesystem::path& headFile);
 
 using ArkitWeights = std::array<double, kArkitShapeCount>;
 
