@@ -176,7 +176,8 @@ void run(const Options& o) {
   // The head first: a missing or bad head or landmarks file is reported before any other work.
   std::optional<compose::Head> head;
   if (arkit)
-    head = compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt : std::optional<fs::path>(o.landmarks));
+    head =
+        compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt : std::optional<fs::path>(o.landmarks));
   const media::FrameRate fps = media::FrameRate::fromDouble(parseFps(o.fps));
   phonetics::ReadOptions read;
   read.phoneTier = o.phoneTier;
@@ -218,12 +219,14 @@ void setup(CLI::App& app) {
   cmd->add_option("--format", o->format, "arkit-csv, json, rhubarb-tsv or rhubarb-json")->required();
   cmd->add_option("-o,--out", o->out, "Output file ('-' for standard output)")->capture_default_str();
   cmd->add_option("--head", o->head, "ARKit-rigged glTF head (arkit-csv, json)");
-  cmd->add_option("--landmarks", o->landmarks, "Landmarks JSON for the head (default: sidecar or glTF extras)");
+  cmd->add_option("--landmarks", o->landmarks,
+                  "Landmarks JSON for the head (default: sidecar or glTF extras)");
   cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
   cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
   cmd->add_option("--phone-tier", o->phoneTier, "TextGrid tier with the phones");
   addTimingOption(*cmd, o->timing);
-  cmd->add_option("--face-life", o->faceLife, "Blinks and gaze into the eye weights: off, on, or blinks,gaze,head")
+  cmd->add_option("--face-life", o->faceLife,
+                  "Blinks and gaze into the eye weights: off, on, or blinks,gaze,head")
       ->capture_default_str();
   cmd->add_option("--life-seed", o->lifeSeed, "Seed of the face-life schedule")->capture_default_str();
   cmd->callback([o] { run(*o); });

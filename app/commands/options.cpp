@@ -73,11 +73,15 @@ motion::FaceLifeOptions parseFaceLife(const std::string& text, uint64_t seed, co
   while (start <= text.size()) {
     const size_t comma = std::min(text.find(',', start), text.size());
     const std::string item = text.substr(start, comma - start);
-    if (item == "blinks") o.blinks = true;
-    else if (item == "gaze") o.gaze = true;
-    else if (item == "head") o.headMotion = true;
+    if (item == "blinks")
+      o.blinks = true;
+    else if (item == "gaze")
+      o.gaze = true;
+    else if (item == "head")
+      o.headMotion = true;
     else
-      throw InputError({"", 0, key}, "expected off, on, or a comma list of blinks, gaze, head; got '" + text + "'");
+      throw InputError({"", 0, key},
+                       "expected off, on, or a comma list of blinks, gaze, head; got '" + text + "'");
     start = comma + 1;
   }
   return o;

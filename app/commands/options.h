@@ -32,11 +32,12 @@ struct HeadOptions {
 struct LifeOptions {
   std::string faceLife = "off";  ///< off, on, or a comma list of blinks, gaze, head
   uint64_t lifeSeed = 1;
-  std::string camera = "full";   ///< full, lower, three-quarter
+  std::string camera = "full";  ///< full, lower, three-quarter
 };
 void addLifeOptions(CLI::App& cmd, LifeOptions& o);
 /// "off" | "on" | "blinks,gaze,head" (any subset) → options; InputError naming `key` otherwise.
-motion::FaceLifeOptions parseFaceLife(const std::string& text, uint64_t seed, const std::string& key = "--face-life");
+motion::FaceLifeOptions parseFaceLife(const std::string& text, uint64_t seed,
+                                      const std::string& key = "--face-life");
 
 /// --timing: "physiological" (default) or "paper"; InputError otherwise.
 motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model);

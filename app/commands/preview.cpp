@@ -13,9 +13,9 @@
 
 #include "fala/compose/talking_head.h"
 #include "fala/face/head_animator.h"
-#include "fala/motion/face_life.h"
 #include "fala/media/audio.h"
 #include "fala/media/audio_player.h"
+#include "fala/motion/face_life.h"
 #include "fala/motion/trajectory.h"
 #include "fala/phonetics/transcription_io.h"
 #include "fala/render/image.h"
@@ -47,9 +47,9 @@ bool spacePressed(GLFWwindow* w, bool& wasDown) {
   return pressed;
 }
 
-Stats playLoop(render::Window& window, face::HeadAnimator& animator, const motion::FiducialTrajectory& trajectory,
-               const motion::FaceLifeSchedule& life, media::AudioPlayer& player, const Options& o,
-               std::vector<uint8_t>* lastFrame) {
+Stats playLoop(render::Window& window, face::HeadAnimator& animator,
+               const motion::FiducialTrajectory& trajectory, const motion::FaceLifeSchedule& life,
+               media::AudioPlayer& player, const Options& o, std::vector<uint8_t>* lastFrame) {
   Stats stats;
   face::HeadMesh deformed;
   bool spaceDown = false;
@@ -89,7 +89,8 @@ void run(const Options& o) {
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(phones, model),
                                                             trajectoryOptions(o.timing, model));
   face::HeadAnimator animator(head.mesh, head.landmarks, face::RigOptions{.sourceName = head.name});
-  const auto life = motion::FaceLifeSchedule::build(parseFaceLife(o.faceLife, o.lifeSeed), audio.duration_s() + 60.0);
+  const auto life =
+      motion::FaceLifeSchedule::build(parseFaceLife(o.faceLife, o.lifeSeed), audio.duration_s() + 60.0);
   const render::CameraPreset camera = render::parseCameraPreset(o.camera, "--camera");
   const compose::FrameSize size = compose::parseSize(o.size);
 

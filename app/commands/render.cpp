@@ -41,12 +41,15 @@ void run(const Options& o) {
   head.setCameraPreset(camera);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
-  if (const std::string credit = face::headCredit(o.head); !credit.empty()) std::printf("head: %s\n", credit.c_str());
+  if (const std::string credit = face::headCredit(o.head); !credit.empty())
+    std::printf("head: %s\n", credit.c_str());
   if (head.animator().isArkit()) {
     const face::FiducialErrorStats& e = head.animator().fiducialErrors();
-    std::printf("ARKit head (%zu blendshapes solved): fiducial error %.3f mm RMS over %lld frames, worst frame %.3f mm\n",
-                head.animator().arkit()->solvedShapes().size(), e.rms_mm(), static_cast<long long>(e.frames),
-                e.worstFrame_mm);
+    std::printf(
+        "ARKit head (%zu blendshapes solved): fiducial error %.3f mm RMS over %lld frames, worst frame %.3f "
+        "mm\n",
+        head.animator().arkit()->solvedShapes().size(), e.rms_mm(), static_cast<long long>(e.frames),
+        e.worstFrame_mm);
   }
   std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s, %s timing\n", o.out.c_str(),
               audio.duration_s(), size.width, size.height, fps.num, fps.den, model.name().c_str(),

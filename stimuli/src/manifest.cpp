@@ -29,8 +29,8 @@ json faceLifeJson(const Protocol& p, const ManifestFile& f) {
   if (o.blinks) {
     j["blink_rate_per_min"] = o.blinkRate_per_min;
     json onsets = json::array();
-    for (const motion::Blink& b : motion::FaceLifeSchedule::build(o, f.record.duration_s()).blinks())
-      onsets.push_back(std::round(b.start_s * 1e4) / 1e4);
+    const motion::FaceLifeSchedule schedule = motion::FaceLifeSchedule::build(o, f.record.duration_s());
+    for (const motion::Blink& b : schedule.blinks()) onsets.push_back(std::round(b.start_s * 1e4) / 1e4);
     j["blink_onsets_s"] = onsets;
   }
   return j;

@@ -32,7 +32,7 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
   const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), to);
   media::VideoEncoder encoder(format);
   using State = std::array<double, 22>;  // posture and face-life frame, exactly
-  std::optional<State> previous;          // of frame k − 1
+  std::optional<State> previous;         // of frame k − 1
   const bool living = life && life->options().any();
   head.animator().reset();
   for (int64_t k = 0; k < count; ++k) {
@@ -42,9 +42,11 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
     State flat{};
     const std::array<double, 12> pf = posture.flat();
     std::copy(pf.begin(), pf.end(), flat.begin());
-    const double lv[10] = {lf.eyelidClosure,       lf.gazeYaw_rad,          lf.gazePitch_rad,
-                           lf.headRotation_rad.x,  lf.headRotation_rad.y,   lf.headRotation_rad.z,
-                           lf.headTranslation_mm.x, lf.headTranslation_mm.y, lf.headTranslation_mm.z, 0.0};
+    const double lv[10] = {lf.eyelidClosure,        lf.gazeYaw_rad,
+                           lf.gazePitch_rad,        lf.headRotation_rad.x,
+                           lf.headRotation_rad.y,   lf.headRotation_rad.z,
+                           lf.headTranslation_mm.x, lf.headTranslation_mm.y,
+                           lf.headTranslation_mm.z, 0.0};
     std::copy(std::begin(lv), std::end(lv), flat.begin() + 12);
     if (previous == flat) {
       encoder.repeatFrame();

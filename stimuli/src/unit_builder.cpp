@@ -139,12 +139,12 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
         const double lead_s = static_cast<double>(a.record.speechOffset) / a.record.sampleRate;
         // The same schedule for every condition and SNR of the item, on the mix clock.
         const auto life = motion::FaceLifeSchedule::build(faceLifeOptions(p, i), a.record.duration_s());
-        video =
-            cond.kind == ConditionKind::Video
-                ? recordedVideo(p, i, cond, lead_s, format, count, times)
-                : renderTalkingHeadVideo(framed(heads.get(cond, times), p.face.camera),
-                                         shiftedTranscription(x.set.speech()[i].transcription, lead_s),
-                                         modelOf(p, cond), format, count, trajectoryOptionsOf(cond), times, &life);
+        video = cond.kind == ConditionKind::Video
+                    ? recordedVideo(p, i, cond, lead_s, format, count, times)
+                    : renderTalkingHeadVideo(framed(heads.get(cond, times), p.face.camera),
+                                             shiftedTranscription(x.set.speech()[i].transcription, lead_s),
+                                             modelOf(p, cond), format, count, trajectoryOptionsOf(cond),
+                                             times, &life);
       }
       writeClip(x.dir / name, *video, a.master, times);
       sha = record(x, name, i, times);

@@ -46,7 +46,8 @@ std::vector<std::pair<double, std::string>> expectedCues() {
 
 TEST(Animate, RhubarbTsvListsTheVisemeTrack) {
   const fs::path out = scratchDir("animate_tsv") / "cues.tsv";
-  const RunResult r = runFala({"animate", demoTextGrid().string(), "--format", "rhubarb-tsv", "-o", out.string()});
+  const RunResult r =
+      runFala({"animate", demoTextGrid().string(), "--format", "rhubarb-tsv", "-o", out.string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   std::istringstream in(slurp(out));
   std::vector<std::pair<double, std::string>> cues;
@@ -66,7 +67,8 @@ TEST(Animate, RhubarbTsvListsTheVisemeTrack) {
 
 TEST(Animate, RhubarbJsonCuesAreContiguousAndCoverTheUtterance) {
   const fs::path out = scratchDir("animate_rjson") / "cues.json";
-  const RunResult r = runFala({"animate", demoTextGrid().string(), "--format", "rhubarb-json", "-o", out.string()});
+  const RunResult r =
+      runFala({"animate", demoTextGrid().string(), "--format", "rhubarb-json", "-o", out.string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(out));
   const auto& cues = j.at("mouthCues");
@@ -76,7 +78,8 @@ TEST(Animate, RhubarbJsonCuesAreContiguousAndCoverTheUtterance) {
   for (size_t i = 0; i < cues.size(); ++i) {
     EXPECT_EQ(cues[i].at("value").get<std::string>(), expected[i].second);
     EXPECT_LT(cues[i].at("start").get<double>(), cues[i].at("end").get<double>());
-    if (i + 1 < cues.size()) EXPECT_DOUBLE_EQ(cues[i].at("end").get<double>(), cues[i + 1].at("start").get<double>());
+    if (i + 1 < cues.size())
+      EXPECT_DOUBLE_EQ(cues[i].at("end").get<double>(), cues[i + 1].at("start").get<double>());
   }
   EXPECT_NEAR(cues.back().at("end").get<double>(), j.at("metadata").at("duration").get<double>(), 1e-9);
 }
@@ -94,7 +97,8 @@ class AnimateFacecap : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto shared = sharedDir();
-    if (!shared || !fs::exists(*shared / "heads/facecap.glb")) GTEST_SKIP() << "../shared/heads/facecap.glb absent";
+    if (!shared || !fs::exists(*shared / "heads/facecap.glb"))
+      GTEST_SKIP() << "../shared/heads/facecap.glb absent";
     glb_ = *shared / "heads/facecap.glb";
     // The library's solve of the same frames, for comparison.
     const face::LoadedHead head = face::loadHead(glb_, fixture("heads/facecap.landmarks.json"));
@@ -102,7 +106,8 @@ class AnimateFacecap : public ::testing::Test {
     const auto model = visemes::VisemeModel::builtin("cdv");
     motion::TrajectoryOptions to;
     to.restLipGap_mm = model.restLipGap_mm();
-    const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(demoTranscription(), model), to);
+    const auto trajectory =
+        motion::FiducialTrajectory::build(visemes::assignVisemes(demoTranscription(), model), to);
     face::ArkitWeights previous{};
     for (int64_t k = 0; k < motion::framesCovering(demoTranscription().end_s(), 30.0); ++k) {
       previous = rig.solve(trajectory.at(k / 30.0), k ? &previous : nullptr).weights;
@@ -110,8 +115,8 @@ class AnimateFacecap : public ::testing::Test {
     }
   }
   RunResult run(const std::string& format, const fs::path& out) {
-    return runFala({"animate", demoTextGrid().string(), "--format", format, "--head", glb_.string(), "--landmarks",
-                    fixture("heads/facecap.landmarks.json").string(), "-o", out.string()});
+    return runFala({"animate", demoTextGrid().string(), "--format", format, "--head", glb_.string(),
+                    "--landmarks", fixture("heads/facecap.landmarks.json").string(), "-o", out.string()});
   }
   fs::path glb_;
   std::vector<face::ArkitWeights> expected_;

@@ -41,7 +41,8 @@ int gapRows(const render::Image& img, const render::PixelRect& r, const render::
 
 TEST(ArkitHead, FacecapOpensItsJawAtAAndClosesItsLipsAtP) {
   const auto shared = sharedDir();
-  if (!shared || !fs::exists(*shared / "heads/facecap.glb")) GTEST_SKIP() << "../shared/heads/facecap.glb absent";
+  if (!shared || !fs::exists(*shared / "heads/facecap.glb"))
+    GTEST_SKIP() << "../shared/heads/facecap.glb absent";
   compose::TalkingHead head(
       compose::loadHead((*shared / "heads/facecap.glb").string(), fixture("heads/facecap.landmarks.json")),
       compose::FrameSize{640, 480});

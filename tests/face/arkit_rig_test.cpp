@@ -1,6 +1,8 @@
 // ARKit-rigged heads (docs/arkit.md): the bounded least-squares solver, the
 // shape names, morph targets through the glTF loader, the solve on a
 // synthetic ARKit rig, and facecap (../shared/heads, skipped when absent).
+#include "fala/face/arkit_rig.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,11 +11,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "fala/face/arkit_rig.h"
+#include "fala/core/files.h"
 #include "fala/face/blendshape_solver.h"
 #include "fala/face/gltf_loader.h"
 #include "fala/face/landmarks_io.h"
-#include "fala/core/files.h"
 #include "fala/motion/trajectory.h"
 #include "fala/phonetics/transcription_io.h"
 #include "fala/visemes/viseme.h"
@@ -156,7 +157,9 @@ test::SyntheticHead arkitSyntheticHead(uint64_t seed) {
   return h;
 }
 
-glm::dvec3 at(const HeadMesh& m, VertexRef v) { return glm::dvec3(m.parts[v.part].positions[v.vertex]); }
+glm::dvec3 at(const HeadMesh& m, VertexRef v) {
+  return glm::dvec3(m.parts[v.part].positions[v.vertex]);
+}
 
 TEST(ArkitRig, ReproducesReachableFiducialsOnASyntheticRig) {
   const test::SyntheticHead h = arkitSyntheticHead(5);
@@ -186,8 +189,9 @@ TEST(ArkitRig, ReproducesReachableFiducialsOnASyntheticRig) {
     rig.apply(s.weights, p, out);
     for (int f = 0; f < kRigFiducialCount; ++f) {
       const auto fid = static_cast<RigFiducial>(f);
-      EXPECT_LT(glm::length(at(out, rig.faceRig().fiducialVertex(fid)) - rig.faceRig().fiducialTarget(fid, p)),
-                1e-4)
+      EXPECT_LT(
+          glm::length(at(out, rig.faceRig().fiducialVertex(fid)) - rig.faceRig().fiducialTarget(fid, p)),
+          1e-4)
           << "fiducial " << f;
     }
     for (double w : s.weights) {
@@ -229,10 +233,11 @@ TEST(GltfMorphTargets, ReadWithNamesAndTheNodeTransform) {
   const std::vector<float> pos = {0, 0, 0, 1, 0, 0, 0, 1, 0};
   const std::vector<float> d0 = {0, 0, 1, 0, 0, 0, 0, 0, 0}, d1 = {1, 0, 0, 0, 2, 0, 0, 0, 0};
   const std::vector<uint16_t> idx = {0, 1, 2};
-  nlohmann::json prim = {{"attributes", {{"POSITION", b.positions(pos)}}},
-                         {"indices", b.accessor(idx, 5123, "SCALAR", 3)},
-                         {"targets", nlohmann::json::array({{{"POSITION", b.accessor(d0, 5126, "VEC3", 3)}},
-                                                            {{"POSITION", b.accessor(d1, 5126, "VEC3", 3)}}})}};
+  nlohmann::json prim = {
+      {"attributes", {{"POSITION", b.positions(pos)}}},
+      {"indices", b.accessor(idx, 5123, "SCALAR", 3)},
+      {"targets", nlohmann::json::array({{{"POSITION", b.accessor(d0, 5126, "VEC3", 3)}},
+                                         {{"POSITION", b.accessor(d1, 5126, "VEC3", 3)}}})}};
   const int m = b.mesh("face", nlohmann::json::array({prim}));
   b.doc["meshes"][m]["extras"] = {{"targetNames", {"jawOpen", "mouthSmile_L"}}};
   b.scene({b.node({{"mesh", m}, {"scale", {2, 2, 2}}})});

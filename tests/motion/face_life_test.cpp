@@ -69,7 +69,8 @@ TEST(FaceLife, ABlinkClosesTheLidsWithinAHundredAndFiftyMilliseconds) {
   // At 30 fps some frame of every blink shows the lids more than half closed.
   for (const Blink& b : s.blinks()) {
     double best = 0;
-    for (int k = static_cast<int>(b.start_s * 30); k <= static_cast<int>((b.start_s + b.duration_s) * 30) + 1; ++k)
+    for (int k = static_cast<int>(b.start_s * 30); k <= static_cast<int>((b.start_s + b.duration_s) * 30) + 1;
+         ++k)
       best = std::max(best, s.at(k / 30.0).eyelidClosure);
     EXPECT_GT(best, 0.5) << "blink at " << b.start_s;
   }

@@ -24,7 +24,8 @@ TEST(FaceSettings, KeysAreReadAndDefaultToOff) {
   const Protocol none = loadProtocol(test::fixture("protocols/minimal.toml"));
   EXPECT_FALSE(none.face.blinks || none.face.gaze || none.face.headMotion);
   EXPECT_EQ(none.face.camera, "full");
-  const Protocol p = withFace("blinks = true\nhead_motion = true\nblink_rate_per_min = 17\ncamera = \"lower\"");
+  const Protocol p =
+      withFace("blinks = true\nhead_motion = true\nblink_rate_per_min = 17\ncamera = \"lower\"");
   EXPECT_TRUE(p.face.blinks);
   EXPECT_FALSE(p.face.gaze);
   EXPECT_TRUE(p.face.headMotion);

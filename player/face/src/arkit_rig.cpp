@@ -16,34 +16,81 @@ namespace {
 
 // Apple's BlendShapeLocation raw values in Live Link Face's index order.
 constexpr std::array<std::string_view, kArkitShapeCount> kNames = {
-    "eyeBlink_L",      "eyeLookDown_L",    "eyeLookIn_L",    "eyeLookOut_L",    "eyeLookUp_L",
-    "eyeSquint_L",     "eyeWide_L",        "eyeBlink_R",     "eyeLookDown_R",   "eyeLookIn_R",
-    "eyeLookOut_R",    "eyeLookUp_R",      "eyeSquint_R",    "eyeWide_R",       "jawForward",
-    "jawLeft",         "jawRight",         "jawOpen",        "mouthClose",      "mouthFunnel",
-    "mouthPucker",     "mouthLeft",        "mouthRight",     "mouthSmile_L",    "mouthSmile_R",
-    "mouthFrown_L",    "mouthFrown_R",     "mouthDimple_L",  "mouthDimple_R",   "mouthStretch_L",
-    "mouthStretch_R",  "mouthRollLower",   "mouthRollUpper", "mouthShrugLower", "mouthShrugUpper",
-    "mouthPress_L",    "mouthPress_R",     "mouthLowerDown_L", "mouthLowerDown_R", "mouthUpperUp_L",
-    "mouthUpperUp_R",  "browDown_L",       "browDown_R",     "browInnerUp",     "browOuterUp_L",
-    "browOuterUp_R",   "cheekPuff",        "cheekSquint_L",  "cheekSquint_R",   "noseSneer_L",
-    "noseSneer_R",     "tongueOut"};
+    "eyeBlink_L",     "eyeLookDown_L",  "eyeLookIn_L",      "eyeLookOut_L",     "eyeLookUp_L",
+    "eyeSquint_L",    "eyeWide_L",      "eyeBlink_R",       "eyeLookDown_R",    "eyeLookIn_R",
+    "eyeLookOut_R",   "eyeLookUp_R",    "eyeSquint_R",      "eyeWide_R",        "jawForward",
+    "jawLeft",        "jawRight",       "jawOpen",          "mouthClose",       "mouthFunnel",
+    "mouthPucker",    "mouthLeft",      "mouthRight",       "mouthSmile_L",     "mouthSmile_R",
+    "mouthFrown_L",   "mouthFrown_R",   "mouthDimple_L",    "mouthDimple_R",    "mouthStretch_L",
+    "mouthStretch_R", "mouthRollLower", "mouthRollUpper",   "mouthShrugLower",  "mouthShrugUpper",
+    "mouthPress_L",   "mouthPress_R",   "mouthLowerDown_L", "mouthLowerDown_R", "mouthUpperUp_L",
+    "mouthUpperUp_R", "browDown_L",     "browDown_R",       "browInnerUp",      "browOuterUp_L",
+    "browOuterUp_R",  "cheekPuff",      "cheekSquint_L",    "cheekSquint_R",    "noseSneer_L",
+    "noseSneer_R",    "tongueOut"};
 
 // Live Link Face's CSV columns after Timecode and BlendShapeCount. Its order
 // differs from the index order at JawRight/JawLeft and MouthRight/MouthLeft.
-constexpr std::array<std::string_view, 61> kCsvColumns = {
-    "EyeBlinkLeft",      "EyeLookDownLeft",    "EyeLookInLeft",     "EyeLookOutLeft",   "EyeLookUpLeft",
-    "EyeSquintLeft",     "EyeWideLeft",        "EyeBlinkRight",     "EyeLookDownRight", "EyeLookInRight",
-    "EyeLookOutRight",   "EyeLookUpRight",     "EyeSquintRight",    "EyeWideRight",     "JawForward",
-    "JawRight",          "JawLeft",            "JawOpen",           "MouthClose",       "MouthFunnel",
-    "MouthPucker",       "MouthRight",         "MouthLeft",         "MouthSmileLeft",   "MouthSmileRight",
-    "MouthFrownLeft",    "MouthFrownRight",    "MouthDimpleLeft",   "MouthDimpleRight", "MouthStretchLeft",
-    "MouthStretchRight", "MouthRollLower",     "MouthRollUpper",    "MouthShrugLower",  "MouthShrugUpper",
-    "MouthPressLeft",    "MouthPressRight",    "MouthLowerDownLeft", "MouthLowerDownRight",
-    "MouthUpperUpLeft",  "MouthUpperUpRight",  "BrowDownLeft",      "BrowDownRight",    "BrowInnerUp",
-    "BrowOuterUpLeft",   "BrowOuterUpRight",   "CheekPuff",         "CheekSquintLeft",  "CheekSquintRight",
-    "NoseSneerLeft",     "NoseSneerRight",     "TongueOut",         "HeadYaw",          "HeadPitch",
-    "HeadRoll",          "LeftEyeYaw",         "LeftEyePitch",      "LeftEyeRoll",      "RightEyeYaw",
-    "RightEyePitch",     "RightEyeRoll"};
+constexpr std::array<std::string_view, 61> kCsvColumns = {"EyeBlinkLeft",
+                                                          "EyeLookDownLeft",
+                                                          "EyeLookInLeft",
+                                                          "EyeLookOutLeft",
+                                                          "EyeLookUpLeft",
+                                                          "EyeSquintLeft",
+                                                          "EyeWideLeft",
+                                                          "EyeBlinkRight",
+                                                          "EyeLookDownRight",
+                                                          "EyeLookInRight",
+                                                          "EyeLookOutRight",
+                                                          "EyeLookUpRight",
+                                                          "EyeSquintRight",
+                                                          "EyeWideRight",
+                                                          "JawForward",
+                                                          "JawRight",
+                                                          "JawLeft",
+                                                          "JawOpen",
+                                                          "MouthClose",
+                                                          "MouthFunnel",
+                                                          "MouthPucker",
+                                                          "MouthRight",
+                                                          "MouthLeft",
+                                                          "MouthSmileLeft",
+                                                          "MouthSmileRight",
+                                                          "MouthFrownLeft",
+                                                          "MouthFrownRight",
+                                                          "MouthDimpleLeft",
+                                                          "MouthDimpleRight",
+                                                          "MouthStretchLeft",
+                                                          "MouthStretchRight",
+                                                          "MouthRollLower",
+                                                          "MouthRollUpper",
+                                                          "MouthShrugLower",
+                                                          "MouthShrugUpper",
+                                                          "MouthPressLeft",
+                                                          "MouthPressRight",
+                                                          "MouthLowerDownLeft",
+                                                          "MouthLowerDownRight",
+                                                          "MouthUpperUpLeft",
+                                                          "MouthUpperUpRight",
+                                                          "BrowDownLeft",
+                                                          "BrowDownRight",
+                                                          "BrowInnerUp",
+                                                          "BrowOuterUpLeft",
+                                                          "BrowOuterUpRight",
+                                                          "CheekPuff",
+                                                          "CheekSquintLeft",
+                                                          "CheekSquintRight",
+                                                          "NoseSneerLeft",
+                                                          "NoseSneerRight",
+                                                          "TongueOut",
+                                                          "HeadYaw",
+                                                          "HeadPitch",
+                                                          "HeadRoll",
+                                                          "LeftEyeYaw",
+                                                          "LeftEyePitch",
+                                                          "LeftEyeRoll",
+                                                          "RightEyeYaw",
+                                                          "RightEyePitch",
+                                                          "RightEyeRoll"};
 
 // One spelling for all: lower case, no '_', a trailing "left"/"right" as "l"/"r".
 std::string normalise(std::string_view name) {
@@ -53,18 +100,26 @@ std::string normalise(std::string_view name) {
   auto endsWith = [&](std::string_view suffix) {
     return s.size() > suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
   };
-  if (endsWith("left")) s.replace(s.size() - 4, 4, "l");
-  else if (endsWith("right")) s.replace(s.size() - 5, 5, "r");
+  if (endsWith("left"))
+    s.replace(s.size() - 4, 4, "l");
+  else if (endsWith("right"))
+    s.replace(s.size() - 5, 5, "r");
   return s;
 }
 
 // Jaw and mouth shapes: the ones that move the lips and chin (indices 14..40).
-bool isSpeechShape(int i) { return i >= 14 && i <= 40; }
+bool isSpeechShape(int i) {
+  return i >= 14 && i <= 40;
+}
 
 }  // namespace
 
-const std::array<std::string_view, kArkitShapeCount>& arkitShapeNames() { return kNames; }
-const std::array<std::string_view, 61>& liveLinkCsvColumns() { return kCsvColumns; }
+const std::array<std::string_view, kArkitShapeCount>& arkitShapeNames() {
+  return kNames;
+}
+const std::array<std::string_view, 61>& liveLinkCsvColumns() {
+  return kCsvColumns;
+}
 
 std::string liveLinkShapeName(int shape) {
   std::string s(kNames.at(static_cast<size_t>(shape)));
@@ -92,7 +147,8 @@ ArkitBinding findArkitShapes(const HeadMesh& mesh) {
     const auto& targets = mesh.parts[p].morphTargets;
     for (size_t t = 0; t < targets.size(); ++t) {
       const int i = arkitShapeIndex(targets[t].name);
-      if (i >= 0 && target[static_cast<size_t>(i)] < 0) target[static_cast<size_t>(i)] = static_cast<int>(t), ++count;
+      if (i >= 0 && target[static_cast<size_t>(i)] < 0)
+        target[static_cast<size_t>(i)] = static_cast<int>(t), ++count;
     }
     if (count > bestCount) bestCount = count, best.part = static_cast<int>(p), best.target = target;
   }
@@ -107,7 +163,9 @@ std::string headCredit(const std::filesystem::path& headFile) {
   return stem == "facecap" ? "model by Face Cap" : "";
 }
 
-bool hasArkitShapes(const HeadMesh& mesh) { return findArkitShapes(mesh).complete(); }
+bool hasArkitShapes(const HeadMesh& mesh) {
+  return findArkitShapes(mesh).complete();
+}
 
 namespace {
 
@@ -119,7 +177,8 @@ FaceRig makeFaceRig(const HeadMesh& rest, const Landmarks& lm, const ArkitRigOpt
     if (b.missing.size() > 8) missing += ", …";
     throw InputError({o.rig.sourceName, 0, "morph targets"},
                      "not an ARKit-rigged head: no part carries all 52 ARKit blendshapes as morph targets "
-                     "(missing " + std::to_string(b.missing.size()) + ": " + missing + ")");
+                     "(missing " +
+                         std::to_string(b.missing.size()) + ": " + missing + ")");
   }
   return FaceRig(rest, lm, o.rig);
 }
@@ -144,7 +203,9 @@ ArkitRig::ArkitRig(const HeadMesh& rest, const Landmarks& lm, ArkitRigOptions op
     std::array<double, 15> col{};
     double largest = 0;
     for (int f = 0; f < kRigFiducialCount; ++f) {
-      const glm::dvec3 d = glm::dvec3(t.positionDeltas[static_cast<size_t>(rig_.fiducialVertex(static_cast<RigFiducial>(f)).vertex)]) / upm;
+      const glm::dvec3 d = glm::dvec3(t.positionDeltas[static_cast<size_t>(
+                               rig_.fiducialVertex(static_cast<RigFiducial>(f)).vertex)]) /
+                           upm;
       for (int c = 0; c < 3; ++c) col[static_cast<size_t>(3 * f + c)] = d[c];
       largest = std::max(largest, glm::length(d));
     }
@@ -174,7 +235,10 @@ ArkitSolve ArkitRig::solve(const visemes::Posture& posture, const ArkitWeights* 
     const VertexRef v = rig_.fiducialVertex(fid);
     target[static_cast<size_t>(f)] = rig_.fiducialTarget(fid, posture);
     const glm::dvec3 d =
-        (target[static_cast<size_t>(f)] - glm::dvec3(rig_.rest().parts[static_cast<size_t>(v.part)].positions[static_cast<size_t>(v.vertex)])) / upm;
+        (target[static_cast<size_t>(f)] -
+         glm::dvec3(
+             rig_.rest().parts[static_cast<size_t>(v.part)].positions[static_cast<size_t>(v.vertex)])) /
+        upm;
     for (int c = 0; c < 3; ++c) pr.b[static_cast<size_t>(3 * f + c)] = d[c];
   }
   pr.smoothness = previous ? options_.smoothness : 0.0;

@@ -379,7 +379,8 @@ class Builder {
     }
     if (prim.targets.size() != part.morphTargets.size())
       fail(file_, key + ".targets",
-           "has " + std::to_string(prim.targets.size()) + " morph targets where the mesh's first primitive has " +
+           "has " + std::to_string(prim.targets.size()) +
+               " morph targets where the mesh's first primitive has " +
                std::to_string(part.morphTargets.size()) + " (glTF requires the same number)");
     for (size_t t = 0; t < prim.targets.size(); ++t) {
       MorphTarget& target = part.morphTargets[t];
@@ -388,12 +389,13 @@ class Builder {
       if (!target.normalDeltas.empty() || prim.targets[t].count("NORMAL"))
         target.normalDeltas.resize(base, glm::vec3(0.0f));
       readDeltas(prim.targets[t], "POSITION", tk, n, linear, target.positionDeltas);
-      if (!target.normalDeltas.empty()) readDeltas(prim.targets[t], "NORMAL", tk, n, normalMatrix, target.normalDeltas);
+      if (!target.normalDeltas.empty())
+        readDeltas(prim.targets[t], "NORMAL", tk, n, normalMatrix, target.normalDeltas);
     }
   }
 
-  void readDeltas(const std::map<std::string, int>& attributes, const std::string& name, const std::string& key,
-                  size_t n, const glm::dmat3& m, std::vector<glm::vec3>& out) const {
+  void readDeltas(const std::map<std::string, int>& attributes, const std::string& name,
+                  const std::string& key, size_t n, const glm::dmat3& m, std::vector<glm::vec3>& out) const {
     const auto it = attributes.find(name);
     if (it == attributes.end()) {
       out.resize(out.size() + n, glm::vec3(0.0f));

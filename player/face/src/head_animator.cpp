@@ -23,13 +23,17 @@ bool nameHasEye(const std::string& name) {
   return s.find("eye") != std::string::npos;
 }
 
-int shape(const char* name) { return arkitShapeIndex(name); }
+int shape(const char* name) {
+  return arkitShapeIndex(name);
+}
 
 }  // namespace
 
 void setArkitEyeWeights(const motion::FaceLifeFrame& life, ArkitWeights& w) {
   const double full = kArkitFullGaze_deg * std::acos(-1.0) / 180.0;
-  auto set = [&](const char* name, double v) { w[static_cast<size_t>(shape(name))] = std::clamp(v, 0.0, 1.0); };
+  auto set = [&](const char* name, double v) {
+    w[static_cast<size_t>(shape(name))] = std::clamp(v, 0.0, 1.0);
+  };
   set("eyeBlink_L", life.eyelidClosure);
   set("eyeBlink_R", life.eyelidClosure);
   const double yaw = life.gazeYaw_rad / full, pitch = life.gazePitch_rad / full;
@@ -74,8 +78,8 @@ void LifePoser::apply(const motion::FaceLifeFrame& life, HeadMesh& mesh) const {
         const glm::dvec3 d = glm::dvec3(part.positions[v]) - e.centre;
         const glm::dvec3 r = rotate(rotate(d, ex_, -life.gazePitch_rad), ey_, life.gazeYaw_rad);
         part.positions[v] = glm::vec3(e.centre + r);
-        part.normals[v] =
-            glm::vec3(rotate(rotate(glm::dvec3(part.normals[v]), ex_, -life.gazePitch_rad), ey_, life.gazeYaw_rad));
+        part.normals[v] = glm::vec3(
+            rotate(rotate(glm::dvec3(part.normals[v]), ex_, -life.gazePitch_rad), ey_, life.gazeYaw_rad));
       }
     }
   const glm::dvec3& r = life.headRotation_rad;
@@ -92,7 +96,9 @@ void LifePoser::apply(const motion::FaceLifeFrame& life, HeadMesh& mesh) const {
   }
 }
 
-double FiducialErrorStats::rms_mm() const { return frames ? std::sqrt(sumSquares_mm2 / frames) : 0.0; }
+double FiducialErrorStats::rms_mm() const {
+  return frames ? std::sqrt(sumSquares_mm2 / frames) : 0.0;
+}
 
 namespace {
 std::optional<FaceRig> plainRig(const HeadMesh& rest, const Landmarks& lm, const RigOptions& o, bool arkit) {

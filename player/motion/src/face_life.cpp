@@ -69,7 +69,8 @@ FaceLifeFrame FaceLifeSchedule::at(double t_s) const {
   for (const Blink& b : blinks_) {  // few per clip
     const double u = (t_s - b.start_s) / b.duration_s;
     if (u <= 0 || u >= 1) continue;
-    f.eyelidClosure = std::max(f.eyelidClosure, u < 0.4 ? smoothstep(u / 0.4) : 1.0 - smoothstep((u - 0.4) / 0.6));
+    f.eyelidClosure =
+        std::max(f.eyelidClosure, u < 0.4 ? smoothstep(u / 0.4) : 1.0 - smoothstep((u - 0.4) / 0.6));
   }
   double yaw0 = 0, pitch0 = 0;
   for (const GazeShift& g : gaze_) {
@@ -85,8 +86,10 @@ FaceLifeFrame FaceLifeSchedule::at(double t_s) const {
       double v = 0;
       for (int h = 0; h < 3; ++h)
         v += kHeadWeights[h] * std::sin(2.0 * kPi * kHeadFrequencies_hz[h] * t_s + headPhase_[3 * c + h]);
-      if (c < 3) f.headRotation_rad[c] = rot * v;
-      else f.headTranslation_mm[c - 3] = tr * v;
+      if (c < 3)
+        f.headRotation_rad[c] = rot * v;
+      else
+        f.headTranslation_mm[c - 3] = tr * v;
     }
   }
   return f;

@@ -91,7 +91,8 @@ CameraPreset parseCameraPreset(const std::string& text, const std::string& key) 
   if (text == "full") return CameraPreset::FullFace;
   if (text == "lower") return CameraPreset::LowerFace;
   if (text == "three-quarter") return CameraPreset::ThreeQuarter;
-  throw InputError({"", 0, key}, "expected a camera preset: full, lower or three-quarter; got '" + text + "'");
+  throw InputError({"", 0, key},
+                   "expected a camera preset: full, lower or three-quarter; got '" + text + "'");
 }
 
 const char* cameraPresetName(CameraPreset preset) {
@@ -110,7 +111,8 @@ Camera framePreset(const face::Landmarks& landmarks, float aspect, CameraPreset 
   if (preset == CameraPreset::LowerFace) {
     const float lowerThird = landmarks.f1.y - landmarks.p4.position.y;
     const glm::vec3 centre = 0.5f * (landmarks.f1 + landmarks.p4.position);
-    camera = frameFace(centre, kLowerFaceExtentOfLowerThird * lowerThird * kFaceFillOfImage, aspect, fovY_deg);
+    camera =
+        frameFace(centre, kLowerFaceExtentOfLowerThird * lowerThird * kFaceFillOfImage, aspect, fovY_deg);
   } else if (preset == CameraPreset::ThreeQuarter) {
     camera.yaw_rad = glm::radians(kThreeQuarterYawDeg);
   }

@@ -71,9 +71,9 @@ struct ArkitRigOptions {
 
 /// One frame's solution and how well it reproduces the fiducials.
 struct ArkitSolve {
-  ArkitWeights weights{};                           ///< solved shapes; others 0
+  ArkitWeights weights{};                            ///< solved shapes; others 0
   std::array<double, kRigFiducialCount> error_mm{};  ///< |achieved − target| per fiducial
-  double rms_mm = 0;                                ///< over the 5 fiducials
+  double rms_mm = 0;                                 ///< over the 5 fiducials
   double max_mm = 0;
 };
 

@@ -27,7 +27,7 @@ struct Material {
   glm::vec4 baseColor{1.0f};  ///< linear RGBA multiplier
   int texture = -1;           ///< index into HeadMesh::textures, -1 = none
   float roughness = 0.6f;
-  float specular = 0.25f;     ///< strength of the highlight (skin low, teeth/eyes higher)
+  float specular = 0.25f;  ///< strength of the highlight (skin low, teeth/eyes higher)
 };
 
 /// How a part moves with the jaw.
@@ -56,9 +56,9 @@ struct MeshPart {
   std::string name;
   JawRole role = JawRole::Skin;
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;   ///< same size as positions (may be recomputed)
-  std::vector<glm::vec2> uvs;       ///< empty or same size as positions
-  std::vector<glm::vec4> colors;    ///< empty or same size as positions (vertex colour)
+  std::vector<glm::vec3> normals;  ///< same size as positions (may be recomputed)
+  std::vector<glm::vec2> uvs;      ///< empty or same size as positions
+  std::vector<glm::vec4> colors;   ///< empty or same size as positions (vertex colour)
   std::vector<Primitive> primitives;
   std::vector<MorphTarget> morphTargets;  ///< empty unless the glTF mesh has targets
 };

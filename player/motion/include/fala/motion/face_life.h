@@ -30,8 +30,8 @@ struct FaceLifeOptions {
   bool headMotion = false;
   uint64_t seed = 1;
   double blinkRate_per_min = kBlinkRateConversation_per_min;
-  double blinkDuration_s = 0.15;  ///< lid away from open: closing 40 %, opening 60 %
-  double gazeInterval_s = 1.8;    ///< mean time between gaze shifts
+  double blinkDuration_s = 0.15;   ///< lid away from open: closing 40 %, opening 60 %
+  double gazeInterval_s = 1.8;     ///< mean time between gaze shifts
   double gazeAmplitude_deg = 2.5;  ///< largest yaw; pitch takes 60 % of it
   double headRotation_deg = 1.0;   ///< amplitude of each rotation component
   double headTranslation_mm = 1.0;
