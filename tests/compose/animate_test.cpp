@@ -78,8 +78,9 @@ TEST(Animate, RhubarbJsonCuesAreContiguousAndCoverTheUtterance) {
   for (size_t i = 0; i < cues.size(); ++i) {
     EXPECT_EQ(cues[i].at("value").get<std::string>(), expected[i].second);
     EXPECT_LT(cues[i].at("start").get<double>(), cues[i].at("end").get<double>());
-    if (i + 1 < cues.size())
+    if (i + 1 < cues.size()) {
       EXPECT_DOUBLE_EQ(cues[i].at("end").get<double>(), cues[i + 1].at("start").get<double>());
+    }
   }
   EXPECT_NEAR(cues.back().at("end").get<double>(), j.at("metadata").at("duration").get<double>(), 1e-9);
 }
