@@ -128,6 +128,8 @@ fala_fuzzer(trials_csv SOURCES ${_core} ${CMAKE_SOURCE_DIR}/analysis/src/trials_
             LIBS -lsqlite3 -lcrypto)
 fala_fuzzer(manifest SOURCES ${_protocol} ${CMAKE_SOURCE_DIR}/experiment/src/study_loader.cpp
                              ${CMAKE_SOURCE_DIR}/stimuli/src/set_check.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/manifest.cpp
+                             ${CMAKE_SOURCE_DIR}/stimuli/src/face_settings.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/noise.cpp
+                             ${CMAKE_SOURCE_DIR}/player/motion/src/face_life.cpp
             LIBS ${_protocol_libs})
 fala_fuzzer(wav SOURCES ${_core} ${CMAKE_SOURCE_DIR}/player/media/src/audio.cpp LIBS -lsndfile -lcrypto)
 

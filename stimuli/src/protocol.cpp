@@ -13,7 +13,6 @@
 #include "fala/core/text.h"
 #include "fala/core/toml_precheck.h"
 #include "fala/phonetics/inventory.h"
-#include "fala/stimuli/noise.h"
 #include "fala/stimuli/tts.h"
 
 #include "toml_reader.h"
@@ -420,16 +419,6 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
 Protocol loadProtocol(const std::filesystem::path& path) {
   const std::string bytes = readFile(path);
   return parseProtocol(bytes, path.string(), path.parent_path());
-}
-
-motion::FaceLifeOptions faceLifeOptions(const Protocol& p, size_t itemIndex) {
-  motion::FaceLifeOptions o;
-  o.blinks = p.face.blinks;
-  o.gaze = p.face.gaze;
-  o.headMotion = p.face.headMotion;
-  o.blinkRate_per_min = p.face.blinkRate_per_min;
-  o.seed = splitMix64(splitMix64(p.study.seed) ^ 0x66616365ull ^ (itemIndex + 1));
-  return o;
 }
 
 const Item* Protocol::findItem(std::string_view id) const {
