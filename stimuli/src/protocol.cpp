@@ -348,6 +348,20 @@ void requireDistinctFileNames(const Protocol& p, const SourceLocation& where) {
       }
 }
 
+FaceSettings readFace(TableReader& root) {
+  FaceSettings f;
+  const toml::table* table = root.optionalTable("face");
+  if (!table) return f;
+  TableReader t(*table, root.where("face").file, "face");
+  f.blinks = t.optionalBool("blinks", f.blinks);
+  f.gaze = t.optionalBool("gaze", f.gaze);
+  f.headMotion = t.optionalBool("head_motion", f.headMotion);
+  f.blinkRate_per_min = t.optionalNumber("blink_rate_per_min", f.blinkRate_per_min, 1, 60);
+  f.camera = t.optionalChoice("camera", {"full", "lower", "three-quarter"}, f.camera);
+  t.rejectUnknownKeys();
+  return f;
+}
+
 OutputSettings readOutput(TableReader& root) {
   OutputSettings o;
   const toml::table* table = root.optionalTable("output");
@@ -391,6 +405,7 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.levels = readLevels(root);
   p.conditions = readConditions(root, baseDir);
   p.session = readSession(root, p.items);
+  p.face = readFace(root);
   p.output = readOutput(root);
   root.rejectUnknownKeys();
   SourceLocation naming = root.where("output");

@@ -27,7 +27,7 @@ struct Material {
   glm::vec4 baseColor{1.0f};  ///< linear RGBA multiplier
   int texture = -1;           ///< index into HeadMesh::textures, -1 = none
   float roughness = 0.6f;
-  float specular = 0.25f;     ///< strength of the highlight (skin low, teeth/eyes higher)
+  float specular = 0.25f;  ///< strength of the highlight (skin low, teeth/eyes higher)
 };
 
 /// How a part moves with the jaw.
@@ -43,15 +43,24 @@ struct Primitive {
   int material = 0;
 };
 
+/// A glTF morph target (blendshape) of a part: per-vertex offsets from the
+/// rest mesh, in the part's (baked) model frame and units. docs/face.md.
+struct MorphTarget {
+  std::string name;                       ///< from the mesh's extras.targetNames, else "target<i>"
+  std::vector<glm::vec3> positionDeltas;  ///< same size as the part's positions
+  std::vector<glm::vec3> normalDeltas;    ///< empty or same size as positions
+};
+
 /// One mesh of the head with its own vertex arrays.
 struct MeshPart {
   std::string name;
   JawRole role = JawRole::Skin;
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;   ///< same size as positions (may be recomputed)
-  std::vector<glm::vec2> uvs;       ///< empty or same size as positions
-  std::vector<glm::vec4> colors;    ///< empty or same size as positions (vertex colour)
+  std::vector<glm::vec3> normals;  ///< same size as positions (may be recomputed)
+  std::vector<glm::vec2> uvs;      ///< empty or same size as positions
+  std::vector<glm::vec4> colors;   ///< empty or same size as positions (vertex colour)
   std::vector<Primitive> primitives;
+  std::vector<MorphTarget> morphTargets;  ///< empty unless the glTF mesh has targets
 };
 
 struct HeadMesh {
