@@ -137,6 +137,7 @@ int main() {
   const double movingMsaa = movingFps(r4, cam, rest, moving, img);
   report("moving mesh, MSAA 4x", movingMsaa, baseline);
 
+  std::printf("MSAA 4x / samples 1 (moving mesh, frame time): %.2f\n", moving1 / movingMsaa);
   std::printf(
       "\nrendering alone at 640x480 (default options): %.2fx real time at 30 fps; "
       "render+encode needs 3x; load average now %s\n",

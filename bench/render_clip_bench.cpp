@@ -84,12 +84,17 @@ struct ChildResult {
 /// Renders the clip in a child process (no GL context exists in the parent yet).
 ChildResult renderInChild(const phonetics::Transcription& t, const media::AudioBuffer& audio,
                           const fs::path& out) {
+  std::fflush(stdout);  // the child must not print the parent's buffered lines again
   const auto t0 = Clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {
     try {
       compose::TalkingHead head(compose::loadHead("default"), {640, 480});
       head.renderClip(audio, "synthetic.wav", t, visemes::VisemeModel::builtin("cdv"), out);
+      std::printf("frames rendered %lld, repeated (held posture, not rendered nor encoded) %lld\n",
+                  static_cast<long long>(head.lastCounts().rendered),
+                  static_cast<long long>(head.lastCounts().reused));
+      std::fflush(stdout);
       ::_exit(0);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "render failed: %s\n", e.what());
@@ -105,21 +110,25 @@ ChildResult renderInChild(const phonetics::Transcription& t, const media::AudioB
   return r;
 }
 
-double decodeAll(const fs::path& clip, int64_t& frames) {
+double decodeAll(const fs::path& clip, int64_t& frames, double& cpu_s) {
   const auto t0 = Clock::now();
+  const double c0 = processCpu_s();
   media::ClipReader reader(clip);
   media::VideoFrame f;
   frames = 0;
   while (reader.nextFrame(f)) ++frames;
   const media::AudioBuffer a = reader.readAudio();
   if (a.frames() == 0) std::fprintf(stderr, "no audio decoded\n");
+  cpu_s = processCpu_s() - c0;
   return since(t0);
 }
 
-/// Per-stage times over `frames` frames of the trajectory, seconds per frame.
-void breakdown(const phonetics::Transcription& t, int frames) {
+/// Per-stage times over `frames` frames of the trajectory, seconds per frame,
+/// rendered with `samples` MSAA samples (1 = off). Returns the draw + readback
+/// stage's CPU seconds per frame.
+double breakdown(const phonetics::Transcription& t, int frames, int samples) {
   const auto tSetup = Clock::now();
-  compose::TalkingHead head(compose::loadHead("default"), {640, 480});
+  compose::TalkingHead head(compose::loadHead("default"), {640, 480}, {}, samples);
   const double setup_s = since(tSetup);
   const auto trajectory =
       motion::FiducialTrajectory::build(visemes::assignVisemes(t, visemes::VisemeModel::builtin("cdv")));
@@ -147,8 +156,9 @@ void breakdown(const phonetics::Transcription& t, int frames) {
   const double wall = deform.wall_s + upload.wall_s + draw.wall_s + encode.wall_s;
   const double cpu = deform.cpu_s + upload.cpu_s + draw.cpu_s + encode.cpu_s;
   std::printf(
-      "\nbreakdown over %d frames (ms per frame), default head %zu triangles, %zu vertices; set-up %.2f s\n",
-      frames, head.rig().rest().triangleCount(), head.rig().rest().vertexCount(), setup_s);
+      "\nbreakdown over %d frames (ms per frame), default head %zu triangles, %zu vertices, MSAA samples %d; "
+      "set-up %.2f s\n",
+      frames, head.rig().rest().triangleCount(), head.rig().rest().vertexCount(), samples, setup_s);
   std::printf("                        wall ms          CPU ms (all threads)\n");
   auto row = [&](const char* name, const Stage& s) {
     std::printf("  %-20s %7.2f (%4.1f %%)  %7.2f (%4.1f %%)\n", name, 1e3 * s.wall_s / n,
@@ -160,6 +170,7 @@ void breakdown(const phonetics::Transcription& t, int frames) {
   row("FFV1 encode", encode);
   std::printf("  %-20s %7.2f          %7.2f   -> %.2f x real time at 30 fps (wall, one thread of stages)\n",
               "total", 1e3 * wall / n, 1e3 * cpu / n, n / (30.0 * wall));
+  return draw.cpu_s / n;
 }
 
 }  // namespace
@@ -180,19 +191,24 @@ int main(int argc, char** argv) {
   const ChildResult r = renderInChild(t, audio, clip);
   if (!WIFEXITED(r.status) || WEXITSTATUS(r.status) != 0) return 1;
   int64_t frames = 0;
-  const double decode_s = decodeAll(clip, frames);
+  double decodeCpu_s = 0;
+  const double decode_s = decodeAll(clip, frames, decodeCpu_s);
   const double video_s = audio.duration_s();
   std::printf(
       "render + encode (whole process: head build, rig, GL, FFV1): %6.2f s wall, %6.2f s CPU -> %5.2f x real "
       "time\n",
       r.wall_s, r.cpu_s, video_s / r.wall_s);
   std::printf(
-      "baseline: decode the same clip (%lld frames + audio):     %6.2f s wall          -> %5.2f x real "
+      "baseline: decode the same clip (%lld frames + audio):     %6.2f s wall, %6.2f s CPU -> %5.2f x real "
       "time\n",
-      static_cast<long long>(frames), decode_s, video_s / decode_s);
-  std::printf("ratio render+encode / decode time: %.1f\n", r.wall_s / decode_s);
+      static_cast<long long>(frames), decode_s, decodeCpu_s, video_s / decode_s);
+  std::printf("ratio render+encode / decode: %.2f wall, %.2f CPU\n", r.wall_s / decode_s,
+              r.cpu_s / decodeCpu_s);
   std::printf("peak resident memory of the render process: %.1f MB (ru_maxrss)\n", r.maxRss_kB / 1024.0);
   std::printf("clip: %s (%.1f MB)\n", clip.c_str(), static_cast<double>(fs::file_size(clip)) / 1e6);
-  breakdown(t, 60);
+  const double draw1 = breakdown(t, 60, 1);
+  const double draw4 = breakdown(t, 60, 4);
+  std::printf("\nMSAA 4x / samples 1, draw + readback CPU per frame: %.2f / %.2f ms = %.2f\n", 1e3 * draw4,
+              1e3 * draw1, draw4 / draw1);
   return 0;
 }

@@ -58,6 +58,14 @@ motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const vis
   return t;
 }
 
+void addSamplesOption(CLI::App& cmd, int& samples) {
+  cmd.add_option("--samples", samples,
+                 "Anti-aliasing: MSAA samples per pixel (1 = off; 2, 4 … up to what the GL offers,\n"
+                 "4 on llvmpipe). Costs draw time: docs/render.md \"Anti-aliasing\"")
+      ->check(CLI::Range(1, 16))
+      ->capture_default_str();
+}
+
 void addTimingOption(CLI::App& cmd, std::string& timing) {
   cmd.add_option("--timing", timing,
                  "Trajectory timing: physiological (contacts held, speeds within human limits;\n"

@@ -25,7 +25,11 @@ struct HeadOptions {
   std::string model = "cdv";
   std::string phoneTier;
   std::string timing = "physiological";
+  int samples = 1;  ///< --samples: MSAA samples per pixel, 1 = off
 };
+
+/// Adds --samples (MSAA samples per pixel, 1 = off, the default) to `cmd`, bound to `samples`.
+void addSamplesOption(CLI::App& cmd, int& samples);
 
 /// --timing: "physiological" (default) or "paper"; InputError otherwise.
 motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model);

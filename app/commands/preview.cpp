@@ -92,6 +92,7 @@ void run(const Options& o) {
              " (drag: orbit, scroll: zoom, space: replay, Esc: quit)";
   wo.width = size.width;
   wo.height = size.height;
+  wo.samples = o.samples;
   render::Window window(wo);
   window.renderer().upload(head.mesh);
   const float aspect =
@@ -109,9 +110,10 @@ void run(const Options& o) {
     render::writePng(shot, last, window.framebufferWidth(), window.framebufferHeight());
   }
   std::printf(
-      "preview: %lld frames drawn in %.2f s (%.1f fps), audio clock at %.3f of %.3f s, device '%s'%s\n",
-      static_cast<long long>(stats.drawn), wall_s, wall_s > 0 ? stats.drawn / wall_s : 0.0, stats.lastClock_s,
-      player.duration_s(), player.deviceName().c_str(),
+      "preview: %lld frames drawn in %.2f s (%.1f fps), MSAA %d samples, audio clock at %.3f of %.3f s, "
+      "device '%s'%s\n",
+      static_cast<long long>(stats.drawn), wall_s, wall_s > 0 ? stats.drawn / wall_s : 0.0, window.samples(),
+      stats.lastClock_s, player.duration_s(), player.deviceName().c_str(),
       last.empty() ? "" : (", last frame in " + shot).c_str());
 }
 
@@ -126,6 +128,7 @@ void setup(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   addHeadOptions(*cmd, *o);
+  addSamplesOption(*cmd, o->samples);
   cmd->add_option("--size", o->size, "Window size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--exit-after-playback", o->exitAfterPlayback,
                 "Quit when the audio has played once (for tests)");

@@ -34,12 +34,15 @@ void run(const Options& o) {
   if (!o.frames.empty()) clip.framesDir = o.frames;
   ProgressBar bar("render");
   clip.progress = [&](int64_t done, int64_t total) { bar.update(done, total); };
-  compose::TalkingHead head(std::move(loaded), size);
+  compose::TalkingHead head(std::move(loaded), size, {}, o.samples);
   head.renderClip(audio, o.audio, phones, model, o.out, clip);
   bar.finish();
-  std::printf("wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s, %s timing\n", o.out.c_str(),
-              audio.duration_s(), size.width, size.height, fps.num, fps.den, model.name().c_str(),
-              o.timing.c_str());
+  std::printf(
+      "wrote %s: %.3f s of audio, %dx%d at %d/%d fps, model %s, %s timing; %lld frames rendered, %lld "
+      "repeating the previous one\n",
+      o.out.c_str(), audio.duration_s(), size.width, size.height, fps.num, fps.den, model.name().c_str(),
+      o.timing.c_str(), static_cast<long long>(head.lastCounts().rendered),
+      static_cast<long long>(head.lastCounts().reused));
 }
 
 void setup(CLI::App& app) {
@@ -55,6 +58,7 @@ void setup(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   addHeadOptions(*cmd, *o);
+  addSamplesOption(*cmd, o->samples);
   cmd->add_option("--fps", o->fps, "Frame rate: 30, 29.97 or 30000/1001")->capture_default_str();
   cmd->add_option("--size", o->size, "Frame size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("-o,--out", o->out, "Output clip (.mkv)")->required();

@@ -1,7 +1,6 @@
 #include "fala/stimuli/talking_head_frames.h"
 
-#include <array>
-#include <optional>
+#include <chrono>
 
 #include "fala/motion/trajectory.h"
 
@@ -26,30 +25,31 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
                                            const media::VideoFormat& format, int64_t count,
                                            const motion::TrajectoryOptions& trajectoryOptions,
                                            StageTimes* times) {
-  motion::TrajectoryOptions to = trajectoryOptions;
-  to.restLipGap_mm = model.restLipGap_mm();
-  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), to);
+  const motion::FiducialTrajectory trajectory =
+      compose::speechTrajectory(transcription, model, trajectoryOptions);
   media::VideoEncoder encoder(format);
-  std::optional<std::array<double, 12>> previous;  // posture of frame k − 1, exactly
-  for (int64_t k = 0; k < count; ++k) {
-    const visemes::Posture posture = trajectory.at(format.fps.frameTime_s(k));
-    const std::array<double, 12> flat = posture.flat();
-    if (previous == flat) {
-      encoder.repeatFrame();
-      tally(times, Tally::FramesReused);
-      continue;
-    }
-    render::Image image;
-    {
-      StageTimer timer(times, Stage::Rendering);
-      image = head.renderPosture(posture);
-    }
-    StageTimer timer(times, Stage::Encoding);
-    encoder.writeFrame(image.rgba);
-    tally(times, Tally::FramesRendered);
-    tally(times, Tally::FramesEncoded);
-    previous = flat;
+  // compose's frame loop: rendering here, encoding on the pipeline's thread
+  // (its time is summed there and added once the loop is done: StageTimes is
+  // one thread's), repeated postures neither rendered nor encoded again.
+  double encoding_s = 0;
+  auto timed = [&encoding_s](auto&& work) {
+    const auto t0 = std::chrono::steady_clock::now();
+    work();
+    encoding_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  compose::FrameSink sink;
+  sink.frame = [&](int64_t, const render::Image& image) { timed([&] { encoder.writeFrame(image.rgba); }); };
+  sink.repeat = [&](int64_t) { timed([&] { encoder.repeatFrame(); }); };
+  compose::FrameCounts counts;
+  {
+    StageTimer timer(times, Stage::Rendering);  // the loop's wall time, encoding overlapped
+    counts =
+        head.renderFrames([&](int64_t k) { return trajectory.at(format.fps.frameTime_s(k)); }, count, sink);
   }
+  if (times) times->add(Stage::Encoding, encoding_s);
+  tally(times, Tally::FramesRendered, counts.rendered);
+  tally(times, Tally::FramesEncoded, counts.rendered);
+  tally(times, Tally::FramesReused, counts.reused);
   StageTimer timer(times, Stage::Encoding);
   return encoder.finish();
 }

@@ -40,6 +40,37 @@ TEST(FramePipeline, ConsumesEveryFrameOnceInOrderOnAnotherThread) {
   EXPECT_EQ(pipeline.framesPushed(), 300);
 }
 
+TEST(FramePipeline, RepeatsKeepTheirPlaceInTheOrder) {
+  std::vector<int64_t> frames, repeats;
+  std::vector<uint8_t> firstByte;
+  FramePipeline pipeline(
+      [&](int64_t k, const render::Image& f) { frames.push_back(k), firstByte.push_back(f.rgba[0]); }, 1,
+      [&](int64_t k) { repeats.push_back(k); });
+  EXPECT_THROW(pipeline.pushRepeat(), std::logic_error);  // nothing to repeat yet
+  // 0 1 1 1 4 4 : frames 0, 1, 4 rendered, 2, 3, 5 repeated.
+  for (int64_t k : {0, 1, -1, -1, 4, -1}) {
+    if (k < 0) {
+      pipeline.pushRepeat();
+    } else {
+      render::Image f = frameNumbered(k);
+      pipeline.push(f);
+    }
+  }
+  pipeline.finish();
+  EXPECT_EQ(frames, (std::vector<int64_t>{0, 1, 4}));
+  EXPECT_EQ(firstByte, (std::vector<uint8_t>{0, 1, 4}));
+  EXPECT_EQ(repeats, (std::vector<int64_t>{2, 3, 5}));
+  EXPECT_EQ(pipeline.framesPushed(), 6);
+}
+
+TEST(FramePipeline, RepeatWithoutARepeatConsumerIsRefused) {
+  FramePipeline pipeline([](int64_t, const render::Image&) {});
+  render::Image f = frameNumbered(0);
+  pipeline.push(f);
+  EXPECT_THROW(pipeline.pushRepeat(), std::logic_error);
+  pipeline.finish();
+}
+
 TEST(FramePipeline, PixelsMoveIntoTheQueueNotCopied) {
   const uint8_t* consumedData = nullptr;
   FramePipeline pipeline([&](int64_t, const render::Image& f) { consumedData = f.rgba.data(); });

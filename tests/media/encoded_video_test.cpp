@@ -133,8 +133,25 @@ TEST_P(EncodedClip, MuxedFromReusedPacketsEqualsTheClipEncodedDirectly) {
   const fs::path withA = dir / ("a." + c.container), withB = dir / ("b." + c.container);
   ClipWriter(withA, video, audioA).finish();
   ClipWriter(withB, video, audioB).finish();
+  // Directly with the held frames repeated by the clip writer (the path of `fala render`).
+  const fs::path repeated = dir / ("repeated." + c.container);
+  {
+    ClipWriter w(repeated, format, audioA);
+    EXPECT_THROW(w.repeatFrame(), std::logic_error);  // nothing to repeat yet
+    for (int64_t k = 0; k < frames; ++k) {
+      if (k > 0 && heldIndex(k) == heldIndex(k - 1))
+        w.repeatFrame();
+      else
+        w.writeFrame(syntheticFrame(heldIndex(k)));
+    }
+    EXPECT_THROW(w.repeatFrame(), std::logic_error);  // the audio is covered
+    w.finish();
+  }
 
   const auto d = readPackets(direct), a = readPackets(withA), b = readPackets(withB);
+  const auto r = readPackets(repeated);
+  ASSERT_EQ(r.size(), d.size());
+  for (size_t n = 0; n < d.size(); ++n) ASSERT_TRUE(r[n] == d[n]) << "repeated: packet " << n << " differs";
   // The same audio: the whole packet sequence is the same, interleaving included.
   ASSERT_EQ(a.size(), d.size());
   for (size_t n = 0; n < d.size(); ++n) ASSERT_TRUE(a[n] == d[n]) << "packet " << n << " differs";

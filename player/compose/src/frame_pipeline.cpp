@@ -1,11 +1,15 @@
 #include "fala/compose/frame_pipeline.h"
 
+#include <stdexcept>
 #include <utility>
 
 namespace fala::compose {
 
-FramePipeline::FramePipeline(Consumer consumer, size_t depth)
-    : consumer_(std::move(consumer)), depth_(depth < 1 ? 1 : depth), thread_([this] { run(); }) {}
+FramePipeline::FramePipeline(Consumer consumer, size_t depth, RepeatConsumer repeat)
+    : consumer_(std::move(consumer)),
+      repeat_(std::move(repeat)),
+      depth_(depth < 1 ? 1 : depth),
+      thread_([this] { run(); }) {}
 
 FramePipeline::~FramePipeline() {
   {
@@ -21,21 +25,32 @@ void FramePipeline::rethrowIfFailed() {
   if (failure_) std::rethrow_exception(failure_);
 }
 
-void FramePipeline::push(render::Image& frame) {
+void FramePipeline::enqueue(Slot slot, render::Image* recycledInto) {
   render::Image recycled;
   {
     std::unique_lock lock(mutex_);
     changed_.wait(lock, [this] { return failure_ || queue_.size() < depth_; });
     rethrowIfFailed();
-    queue_.push_back(std::move(frame));
-    if (!free_.empty()) {
+    queue_.push_back(std::move(slot));
+    if (recycledInto && !free_.empty()) {
       recycled = std::move(free_.back());
       free_.pop_back();
     }
     ++pushed_;
   }
   changed_.notify_all();
-  frame = std::move(recycled);  // a consumed frame's buffer: the renderer overwrites it in place
+  // A consumed frame's buffer: the renderer overwrites it in place.
+  if (recycledInto) *recycledInto = std::move(recycled);
+}
+
+void FramePipeline::push(render::Image& frame) {
+  enqueue(Slot{std::move(frame), false}, &frame);
+}
+
+void FramePipeline::pushRepeat() {
+  if (!repeat_) throw std::logic_error("FramePipeline: pushRepeat without a repeat consumer");
+  if (pushed_ == 0) throw std::logic_error("FramePipeline: pushRepeat needs a frame to repeat");
+  enqueue(Slot{{}, true}, nullptr);
 }
 
 void FramePipeline::finish() {
@@ -54,13 +69,16 @@ void FramePipeline::run() {
   for (;;) {
     changed_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
     if (queue_.empty()) return;  // stopping with nothing left
-    render::Image frame = std::move(queue_.front());
+    Slot slot = std::move(queue_.front());
     queue_.pop_front();
     busy_ = true;
     lock.unlock();
     changed_.notify_all();  // a slot is free for push()
     try {
-      consumer_(k++, frame);
+      if (slot.repeat)
+        repeat_(k++);
+      else
+        consumer_(k++, slot.image);
     } catch (...) {
       lock.lock();
       failure_ = std::current_exception();
@@ -71,7 +89,7 @@ void FramePipeline::run() {
     }
     lock.lock();
     busy_ = false;
-    free_.push_back(std::move(frame));
+    if (!slot.repeat) free_.push_back(std::move(slot.image));
     changed_.notify_all();
   }
 }

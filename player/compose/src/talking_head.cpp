@@ -1,5 +1,6 @@
 #include "fala/compose/talking_head.h"
 
+#include <array>
 #include <charconv>
 #include <cstdio>
 
@@ -65,13 +66,24 @@ void checkAudioCoversTranscription(const media::AudioBuffer& audio, const std::s
   }
 }
 
-TalkingHead::TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions)
+motion::FiducialTrajectory speechTrajectory(const phonetics::Transcription& transcription,
+                                            const visemes::VisemeModel& model,
+                                            motion::TrajectoryOptions options) {
+  options.restLipGap_mm = model.restLipGap_mm();
+  return motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), options);
+}
+
+TalkingHead::TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions, int samples)
     : head_(std::move(head)),
       rig_([&] {
         if (rigOptions.sourceName.empty()) rigOptions.sourceName = head_.name;
         return face::FaceRig(head_.mesh, head_.landmarks, rigOptions);
       }()),
-      renderer_(render::OffscreenOptions{size.width, size.height}) {
+      renderer_([&] {
+        render::OffscreenOptions o;
+        o.width = size.width, o.height = size.height, o.samples = samples;
+        return o;
+      }()) {
   renderer_.setMesh(head_.mesh);
   setCullBackFaces(head_.name == kDefaultHeadName);
   camera_ = render::frameFace(head_.landmarks, renderer_.aspect());
@@ -85,25 +97,34 @@ render::Image TalkingHead::renderPosture(const visemes::Posture& posture) {
   return out;
 }
 
-void TalkingHead::renderFrames(const PostureAt& postureAt, int64_t count,
-                               const FramePipeline::Consumer& consumer) {
-  FramePipeline pipeline(consumer);
+FrameCounts TalkingHead::renderFrames(const PostureAt& postureAt, int64_t count, const FrameSink& sink) {
+  FramePipeline pipeline(sink.frame, 2, sink.repeat);
+  FrameCounts counts;
+  std::optional<std::array<double, 12>> previous;  // posture of frame k − 1, exactly
   for (int64_t k = 0; k < count; ++k) {
-    rig_.deform(postureAt(k), deformed_);
+    const visemes::Posture posture = postureAt(k);
+    const std::array<double, 12> flat = posture.flat();
+    if (previous == flat && sink.repeat) {
+      pipeline.pushRepeat();
+      ++counts.reused;
+      continue;
+    }
+    rig_.deform(posture, deformed_);
     renderer_.updateMesh(deformed_);
     renderer_.render(camera_, image_);
     pipeline.push(image_);
+    ++counts.rendered;
+    previous = flat;
   }
   pipeline.finish();
+  return counts;
 }
 
 void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string& audioName,
                              const phonetics::Transcription& transcription, const visemes::VisemeModel& model,
                              const fs::path& out, const ClipOptions& o) {
   checkAudioCoversTranscription(audio, audioName, transcription, o);
-  motion::TrajectoryOptions to = o.trajectory;
-  to.restLipGap_mm = model.restLipGap_mm();
-  const auto trajectory = motion::FiducialTrajectory::build(visemes::assignVisemes(transcription, model), to);
+  const motion::FiducialTrajectory trajectory = speechTrajectory(transcription, model, o.trajectory);
   media::VideoFormat format;
   format.width = renderer_.width();
   format.height = renderer_.height();
@@ -111,17 +132,28 @@ void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string&
   media::ClipWriter writer(out, format, audio);
   const int64_t frames = writer.framesExpected();
   if (o.framesDir) fs::create_directories(*o.framesDir);
+  auto pngName = [&](int64_t k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(k));
+    return *o.framesDir / name;
+  };
   // Encoding (and PNG writing) run on the pipeline's thread, overlapping the next frame's rendering.
-  auto consume = [&](int64_t k, const render::Image& image) {
+  FrameSink sink;
+  sink.frame = [&](int64_t k, const render::Image& image) {
     writer.writeFrame(image.rgba, media::RowOrder::TopFirst);
-    if (o.framesDir) {
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06lld.png", static_cast<long long>(k));
-      render::writePng(*o.framesDir / name, image);
+    if (o.framesDir) render::writePng(pngName(k), image);
+    if (o.progress) o.progress(k + 1, frames);
+  };
+  sink.repeat = [&](int64_t k) {
+    writer.repeatFrame();  // the previous frame's packet again: the same pixels
+    if (o.framesDir) {     // a copy of the previous PNG, under a temporary name until complete
+      const fs::path to = pngName(k), partial = to.string() + ".partial";
+      fs::copy_file(pngName(k - 1), partial, fs::copy_options::overwrite_existing);
+      fs::rename(partial, to);
     }
     if (o.progress) o.progress(k + 1, frames);
   };
-  renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, consume);
+  counts_ = renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, sink);
   writer.finish();
 }
 

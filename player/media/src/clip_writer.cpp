@@ -69,6 +69,7 @@ struct ClipWriter::Impl {
   AVStream* astream = nullptr;
   ff::FramePtr aframe;
   ff::PacketPtr packet = ff::allocPacket();
+  ff::PacketPtr lastVideo = ff::allocPacket();  // a reference to the last frame's packet (repeatFrame)
   int64_t framesWritten = 0;
   int64_t framesExpected = 0;
   int64_t audioFramesSent = 0;  // sample frames handed to the PCM encoder
@@ -276,10 +277,32 @@ void ClipWriter::writeFrame(std::span<const uint8_t> rgba, RowOrder order) {
     throw std::logic_error("ClipWriter: the audio is covered by " + std::to_string(m.framesExpected) +
                            " frames; no more may be written");
   }
-  m.venc->encode(rgba, order, m.framesWritten,
-                 [&m](AVPacket* p) { m.writeVideoPacket(p, m.venc->timeBase()); });
+  m.venc->encode(rgba, order, m.framesWritten, [&m](AVPacket* p) {
+    av_packet_unref(m.lastVideo.get());
+    ff::check(av_packet_ref(m.lastVideo.get(), p), "packet reference");
+    m.writeVideoPacket(p, m.venc->timeBase());
+  });
   ++m.framesWritten;
   m.sendAudioUpTo(m.audioFramesBefore(m.framesWritten));  // keeps the streams interleaved
+}
+
+void ClipWriter::repeatFrame() {
+  Impl& m = *impl_;
+  if (m.finished) throw std::logic_error("ClipWriter: repeatFrame after finish");
+  if (!m.venc) throw std::logic_error("ClipWriter: the video was given encoded; no frame may be written");
+  if (m.framesWritten == 0) throw std::logic_error("ClipWriter: repeatFrame needs a frame to repeat");
+  if (m.framesExpected > 0 && m.framesWritten >= m.framesExpected) {
+    throw std::logic_error("ClipWriter: the audio is covered by " + std::to_string(m.framesExpected) +
+                           " frames; no more may be written");
+  }
+  // The encoder has no delay (intra-only, slice threads): frame k − 1's packet is out already.
+  if (m.lastVideo->size == 0) throw std::logic_error("ClipWriter: the previous frame's packet is not ready");
+  ff::check(av_packet_ref(m.packet.get(), m.lastVideo.get()), "packet reference");
+  m.packet->pts = m.packet->dts = m.framesWritten;  // time base 1/fps
+  m.writeVideoPacket(m.packet.get(), m.venc->timeBase());
+  av_packet_unref(m.packet.get());
+  ++m.framesWritten;
+  m.sendAudioUpTo(m.audioFramesBefore(m.framesWritten));
 }
 
 void ClipWriter::finish() {

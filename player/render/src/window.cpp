@@ -50,6 +50,7 @@ Window::Window(const WindowOptions& options) {
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
   glfwWindowHint(GLFW_DEPTH_BITS, 24);
   glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
+  glfwWindowHint(GLFW_SAMPLES, options.samples > 1 ? options.samples : 0);
   window_ = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
   if (window_ == nullptr) {
     const std::string why = lastGlfwError();
@@ -63,6 +64,10 @@ Window::Window(const WindowOptions& options) {
     if (info.major * 10 + info.minor < 33 || !info.core) {
       throw SystemError("the window's context is OpenGL " + info.version + ", not a 3.3 core profile");
     }
+    GLint given = 0;
+    glGetIntegerv(GL_SAMPLES, &given);
+    samples_ = given;
+    if (samples_ > 1) glEnable(GL_MULTISAMPLE);  // on by default in GL; said for clarity
     renderer_ = std::make_unique<HeadRenderer>(options.lighting);
   } catch (...) {
     glfwDestroyWindow(window_);

@@ -60,11 +60,26 @@ struct ClipOptions {
   motion::TrajectoryOptions trajectory;
 };
 
+/// Where TalkingHead::renderFrames sends the frames: called on the pipeline's
+/// second thread (FramePipeline), in order, each frame exactly once.
+struct FrameSink {
+  FramePipeline::Consumer frame;         ///< frame k, new pixels (row 0 at the top)
+  FramePipeline::RepeatConsumer repeat;  ///< frame k shows exactly frame k − 1's pixels
+};
+
+/// What renderFrames did: frames rendered, and frames that repeated the previous one.
+struct FrameCounts {
+  int64_t rendered = 0;
+  int64_t reused = 0;
+};
+
 class TalkingHead {
  public:
-  /// Rigs the head and creates the offscreen renderer (EGL). Throws
-  /// InputError for a head the rig cannot use, SystemError without GL.
-  TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions = {});
+  /// Rigs the head and creates the offscreen renderer (EGL). `samples` > 1
+  /// renders with that many MSAA samples (render::OffscreenOptions::samples;
+  /// off by default, docs/render.md "Anti-aliasing"). Throws InputError for a
+  /// head the rig cannot use, SystemError without GL.
+  TalkingHead(Head head, FrameSize size, face::RigOptions rigOptions = {}, int samples = 0);
 
   /// Back-face culling (render::HeadRenderer::setCullBackFaces). On for the
   /// default head, whose surfaces are closed and wound consistently (the test
@@ -79,10 +94,15 @@ class TalkingHead {
   /// The posture of frame k (mm from rest).
   using PostureAt = std::function<visemes::Posture(int64_t k)>;
 
-  /// Renders frames 0 … count − 1 in the postures `postureAt` gives and hands
-  /// each to `consumer` on a second thread (FramePipeline), in order, while the
-  /// next one renders. Rethrows the consumer's exceptions here.
-  void renderFrames(const PostureAt& postureAt, int64_t count, const FramePipeline::Consumer& consumer);
+  /// The one frame loop of fala (`fala render` and the stimulus builder):
+  /// renders frames 0 … count − 1 in the postures `postureAt` gives and hands
+  /// each to `sink` on a second thread (FramePipeline), in order, while the
+  /// next one renders. A frame whose posture equals the previous frame's
+  /// exactly (the rest before and after speech, held targets) is not rendered
+  /// again: it goes to `sink.repeat`, the renderer being a function of the
+  /// posture (tests Determinism.*, TalkingHeadVideo.DecodesToTheFramesRenderedOneByOne).
+  /// Rethrows the sink's exceptions here.
+  FrameCounts renderFrames(const PostureAt& postureAt, int64_t count, const FrameSink& sink);
 
   /// Renders and encodes a clip: frame k at k / fps shows the trajectory's
   /// posture at that instant of the audio clock; the audio is copied
@@ -91,6 +111,8 @@ class TalkingHead {
   void renderClip(const media::AudioBuffer& audio, const std::string& audioName,
                   const phonetics::Transcription& transcription, const visemes::VisemeModel& model,
                   const std::filesystem::path& out, const ClipOptions& options = {});
+  /// What the last renderClip did.
+  const FrameCounts& lastCounts() const { return counts_; }
 
   const Head& head() const { return head_; }
   const face::FaceRig& rig() const { return rig_; }
@@ -104,7 +126,15 @@ class TalkingHead {
   render::Camera camera_;
   face::HeadMesh deformed_;
   render::Image image_;
+  FrameCounts counts_;
 };
+
+/// The fiducial trajectory of a transcription under a viseme model (the
+/// model's rest lip gap filled into `options`): what both `fala render` and
+/// the stimulus builder animate.
+motion::FiducialTrajectory speechTrajectory(const phonetics::Transcription& transcription,
+                                            const visemes::VisemeModel& model,
+                                            motion::TrajectoryOptions options = {});
 
 /// Refuses audio that does not fit the transcription (InputError naming both files).
 void checkAudioCoversTranscription(const media::AudioBuffer& audio, const std::string& audioName,

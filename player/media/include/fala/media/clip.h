@@ -81,6 +81,11 @@ class ClipWriter {
 
   /// Appends frame k = framesWritten(): width × height × 4 bytes of RGBA8.
   void writeFrame(std::span<const uint8_t> rgba, RowOrder order = RowOrder::TopFirst);
+  /// Appends frame k showing exactly frame k − 1's pixels without encoding
+  /// them again: frame k − 1's packet (every FFV1 frame is a key frame coded on
+  /// its own) with frame k's timestamp, as VideoEncoder::repeatFrame does.
+  /// std::logic_error before the first frame.
+  void repeatFrame();
   /// Flushes the encoders, writes the trailer, renames onto the target.
   void finish();
 

@@ -23,6 +23,9 @@ struct WindowOptions {
   int height = 480;
   bool visible = true;
   bool vsync = true;
+  /// MSAA samples of the default framebuffer (GLFW_SAMPLES); ≤ 1 = off. The
+  /// server may give fewer (or none): samples() says what was given.
+  int samples = 0;
   Lighting lighting = studioLighting();
 };
 
@@ -49,6 +52,8 @@ class Window {
   /// Framebuffer size in pixels (may differ from the window size on HiDPI).
   int framebufferWidth() const;
   int framebufferHeight() const;
+  /// MSAA samples of the default framebuffer as created (GL_SAMPLES; 0 = none).
+  int samples() const { return samples_; }
 
   /// Draws the mesh with the window's camera into the default framebuffer.
   void drawFrame();
@@ -76,6 +81,7 @@ class Window {
   GLFWwindow* window_ = nullptr;
   Camera camera_;
   std::unique_ptr<HeadRenderer> renderer_;
+  int samples_ = 0;
   bool dragging_ = false;
   double lastX_ = 0.0;
   double lastY_ = 0.0;
