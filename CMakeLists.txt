@@ -31,6 +31,7 @@ endif()
 #   core <- player/* <- stimuli <- experiment ;  analysis <- core
 add_subdirectory(core)
 add_subdirectory(player)
+add_subdirectory(plots)
 add_subdirectory(stimuli)
 add_subdirectory(experiment)
 add_subdirectory(analysis)

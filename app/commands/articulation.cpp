@@ -13,6 +13,7 @@
 #include "fala/face/lip_contact.h"
 #include "fala/motion/articulation_report.h"
 #include "fala/phonetics/transcription_io.h"
+#include "fala/plots/articulation_plot.h"
 
 #include "commands/options.h"
 #include "commands/registry.h"
@@ -148,8 +149,8 @@ void run(const Options& o) {
   fs::create_directories(o.out);
   const std::string title = fs::path(o.transcription).filename().string() + " - model " + model.name() +
                             ", " + std::string(motion::timingName(to.timing)) + " timing";
-  motion::plotArticulation(tr, track, ao, fs::path(o.out) / "articulation.png", title);
-  motion::plotArticulation(tr, track, ao, fs::path(o.out) / "articulation.svg", title);
+  plots::plotArticulation(tr, track, ao, fs::path(o.out) / "articulation.png", title);
+  plots::plotArticulation(tr, track, ao, fs::path(o.out) / "articulation.svg", title);
   writeFileAtomic(fs::path(o.out) / "articulation.json", j.dump(2) + "\n");
   std::printf(
       "%s: %.1f phones/s, %s timing; peak speed P1 %.0f, P2 %.0f, P3 %.0f, P4 %.0f mm/s; "

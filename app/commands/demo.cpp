@@ -4,15 +4,16 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "commands/registry.h"
-#include "commands/tables.h"
 #include "fala/compose/talking_head.h"
 #include "fala/core/files.h"
 #include "fala/media/audio.h"
 #include "fala/motion/trajectory.h"
-#include "fala/motion/trajectory_plot.h"
 #include "fala/phonetics/transcription_io.h"
+#include "fala/plots/trajectory_plot.h"
 #include "fala/visemes/viseme.h"
+
+#include "commands/registry.h"
+#include "commands/tables.h"
 
 namespace fala::cli {
 namespace {
@@ -23,7 +24,8 @@ struct DemoOptions {
   double fps = 30.0;
 };
 
-void writeModelOutputs(const phonetics::Transcription& t, const std::string& modelName, const DemoOptions& o) {
+void writeModelOutputs(const phonetics::Transcription& t, const std::string& modelName,
+                       const DemoOptions& o) {
   const visemes::VisemeModel model = visemes::VisemeModel::builtin(modelName);
   const visemes::VisemeTrack track = visemes::assignVisemes(t, model);
   const auto trajectory = motion::FiducialTrajectory::build(track);
@@ -31,10 +33,11 @@ void writeModelOutputs(const phonetics::Transcription& t, const std::string& mod
   writeFileAtomic(dir / ("visemes-" + modelName + ".tsv"), visemeTable(track, true));
   writeFileAtomic(dir / ("trajectory-" + modelName + ".csv"),
                   trajectoryTable(trajectory, o.fps, motion::framesCovering(t.end_s(), o.fps)));
-  motion::plotTrajectory(trajectory, track, dir / ("trajectory-" + modelName + ".png"),
-                         "\"Eu falo papa\" - fiducial trajectories, model " + modelName);
+  plots::plotTrajectory(trajectory, track, dir / ("trajectory-" + modelName + ".png"),
+                        "\"Eu falo papa\" - fiducial trajectories, model " + modelName);
   std::printf("  %-4s %zu phones -> visemes-%s.tsv, trajectory-%s.csv (%.0f fps), trajectory-%s.png\n",
-              modelName.c_str(), track.size(), modelName.c_str(), modelName.c_str(), o.fps, modelName.c_str());
+              modelName.c_str(), track.size(), modelName.c_str(), modelName.c_str(), o.fps,
+              modelName.c_str());
 }
 
 // The talking-head clip of the utterance: the bundled audio (fala's synthetic
@@ -45,15 +48,18 @@ void renderDemoClip(const phonetics::Transcription& t, const DemoOptions& o) {
   compose::ClipOptions options;
   options.fps = media::FrameRate::fromDouble(o.fps);
   compose::TalkingHead head(compose::loadHead("default"), compose::FrameSize{640, 480});
-  head.renderClip(media::readAudio(wav), wav.string(), t, visemes::VisemeModel::builtin("cdv"), clip, options);
-  std::printf("  clip %s: the default head speaking it (640x480, %.0f fps, FFV1 + PCM)\n", clip.string().c_str(), o.fps);
+  head.renderClip(media::readAudio(wav), wav.string(), t, visemes::VisemeModel::builtin("cdv"), clip,
+                  options);
+  std::printf("  clip %s: the default head speaking it (640x480, %.0f fps, FFV1 + PCM)\n",
+              clip.string().c_str(), o.fps);
 }
 
 void runDemo(const DemoOptions& o) {
   fs::create_directories(o.outDir);
   const fs::path utterance = findDataFile("demo/eu-falo-papa.TextGrid");
   const phonetics::Transcription t = phonetics::readTranscription(utterance);
-  std::printf("fala demo: the bundled utterance \"Eu falo papa\" (%.2f s, %zu phones)\n", t.end_s(), t.phones.size());
+  std::printf("fala demo: the bundled utterance \"Eu falo papa\" (%.2f s, %zu phones)\n", t.end_s(),
+              t.phones.size());
   for (const char* model : {"cdv", "civ"}) writeModelOutputs(t, model, o);
   renderDemoClip(t, o);
   std::printf("outputs in %s/\n", o.outDir.c_str());

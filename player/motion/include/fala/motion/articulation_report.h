@@ -66,11 +66,6 @@ ArticulationFigures measureArticulation(const FiducialTrajectory& trajectory,
 
 /// The lip aperture a viewer sees: restLipGap + P1y − P3y, never below 0 (the lips stop each other).
 double visibleAperture_mm(const visemes::Posture& posture, double restLipGap_mm);
-
-/// Writes a PNG or SVG (by extension): the visible lip aperture, P1y/P3y/P4y and
-/// the four points' speeds against time, phone boundaries and contacts marked.
-void plotArticulation(const FiducialTrajectory& trajectory, const visemes::VisemeTrack& track,
-                      const ArticulationOptions& options, const std::filesystem::path& out,
-                      const std::string& title);
+// The articulation plot is in the plots library: fala/plots/articulation_plot.h.
 
 }  // namespace fala::motion

@@ -2,6 +2,8 @@
 // the lip aperture a viewer sees (with the aimed aperture below contact),
 // the vertical motion of P1, P3 and P4, and the speed of every point with its
 // limit — phone boundaries dashed, contact segments shaded.
+#include "fala/plots/articulation_plot.h"
+
 #include <plplot/plplot.h>
 
 #include <algorithm>
@@ -11,11 +13,12 @@
 #include <glm/geometric.hpp>
 
 #include "fala/core/error.h"
-#include "fala/core/files.h"
 #include "fala/motion/articulation_limits.h"
 #include "fala/motion/articulation_report.h"
+#include "fala/plots/plot_file.h"
 
-namespace fala::motion {
+namespace fala::plots {
+using namespace motion;
 namespace {
 
 using Contact = visemes::Viseme::Contact;
@@ -96,17 +99,15 @@ void plotArticulation(const FiducialTrajectory& tr, const visemes::VisemeTrack& 
   if (track.empty()) throw Error("nothing to plot: the viseme track is empty");
   const Samples s = sampleTrajectory(tr, track, o.restLipGap_mm);
   const ArticulationLimits& limits = ArticulationLimits::builtin();
-  AtomicOutput file(out);
-  plsdev(out.extension() == ".svg" ? "svgcairo" : "pngcairo");
-  plsfnam(file.tempPath().c_str());
-  plspage(0, 0, 1400, 1000, 0, 0);
-  plscolbg(255, 255, 255);
-  plscol0(15, 0, 0, 0);
-  plscol0(11, 255, 228, 196);  // bilabial contact: light orange
-  plscol0(12, 210, 230, 255);  // labiodental contact: light blue
-  plscol0(7, 150, 150, 150);
-  plssub(1, 3);
-  plinit();
+  PageOptions page;
+  page.width_px = 1400, page.height_px = 1000, page.rows = 3;
+  page.beforeInit = [](plstream& pls) {
+    pls.scol0(11, 255, 228, 196);  // bilabial contact: light orange
+    pls.scol0(12, 210, 230, 255);  // labiodental contact: light blue
+    pls.scol0(7, 150, 150, 150);
+  };
+  PlotFile file(out, page);
+  file.stream();  // current for the C calls below
   auto [a0, a1] = range({&s.visible, &s.aimed});
   frame(track, a0, a1, "lip aperture (mm)", "", title, true);
   curve(s.t, s.visible, 1, 1, "seen", 0.85);
@@ -128,8 +129,7 @@ void plotArticulation(const FiducialTrajectory& tr, const visemes::VisemeTrack& 
   const std::vector<double> lt = {s.t.front(), s.t.back()};
   curve(lt, {limits.maxSpeed_mm_s[visemes::P3], limits.maxSpeed_mm_s[visemes::P3]}, 1, 3, "P3 limit", 0.25);
   curve(lt, {limits.maxSpeed_mm_s[visemes::P1], limits.maxSpeed_mm_s[visemes::P1]}, 9, 3, "P1 limit", 0.10);
-  plend();
   file.commit();
 }
 
-}  // namespace fala::motion
+}  // namespace fala::plots

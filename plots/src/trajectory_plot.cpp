@@ -1,4 +1,4 @@
-#include "fala/motion/trajectory_plot.h"
+#include "fala/plots/trajectory_plot.h"
 
 #include <plplot/plplot.h>
 
@@ -7,9 +7,10 @@
 #include <vector>
 
 #include "fala/core/error.h"
-#include "fala/core/files.h"
+#include "fala/plots/plot_file.h"
 
-namespace fala::motion {
+namespace fala::plots {
+using namespace motion;
 namespace {
 
 struct Curve {
@@ -92,18 +93,13 @@ void plotTrajectory(const FiducialTrajectory& trajectory, const visemes::VisemeT
     t.push_back(t0 + (t1 - t0) * i / 1000.0);
     p.push_back(trajectory.at(t.back()));
   }
-  AtomicOutput file(out);
-  const bool svg = out.extension() == ".svg";
-  plsdev(svg ? "svgcairo" : "pngcairo");
-  plsfnam(file.tempPath().c_str());
-  plspage(0, 0, 1400, 900, 0, 0);
-  plscolbg(255, 255, 255);
-  plscol0(15, 0, 0, 0);  // black text and axes on white
-  plssub(1, static_cast<PLINT>(kPanels.size()));
-  plinit();
-  for (size_t i = 0; i < kPanels.size(); ++i) drawPanel(kPanels[i], t, p, track, i == 0, i + 1 == kPanels.size(), title);
-  plend();
+  PageOptions page;
+  page.width_px = 1400, page.height_px = 900, page.rows = static_cast<int>(kPanels.size());
+  PlotFile file(out, page);
+  file.stream();  // current for the C calls below
+  for (size_t i = 0; i < kPanels.size(); ++i)
+    drawPanel(kPanels[i], t, p, track, i == 0, i + 1 == kPanels.size(), title);
   file.commit();
 }
 
-}  // namespace fala::motion
+}  // namespace fala::plots

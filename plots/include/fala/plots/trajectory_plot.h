@@ -3,16 +3,17 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "fala/motion/trajectory.h"
 #include "fala/visemes/viseme.h"
 
-namespace fala::motion {
+namespace fala::plots {
 
 /// Writes a PNG (or SVG, by extension) with three panels: vertical motion
 /// (P1y, P3y, P4y), protrusion (P1z, P3z) and mouth-corner spread (P2x), all
 /// in mm from rest, with the phone intervals and target instants marked.
-void plotTrajectory(const FiducialTrajectory& trajectory, const visemes::VisemeTrack& track,
+void plotTrajectory(const motion::FiducialTrajectory& trajectory, const visemes::VisemeTrack& track,
                     const std::filesystem::path& out, const std::string& title);
 
-}  // namespace fala::motion
+}  // namespace fala::plots
