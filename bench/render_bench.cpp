@@ -105,7 +105,11 @@ int main() {
   fala::face::HeadMesh moving = rest;
   const size_t triangles = rest.parts[0].primitives[0].indices.size() / 3;
 
-  OffscreenRenderer r;  // 640x480, no MSAA
+  // Full redraws (incremental off) for the rows below, as before incremental
+  // redraw existed; the moving-mesh row is repeated with it on at the end.
+  OffscreenOptions full;
+  full.incremental = false;
+  OffscreenRenderer r(full);  // 640x480, no MSAA
   const GlInfo info = currentGlInfo();
   std::printf("GL %s | %s | EGL platform %s\n", info.version.c_str(), info.renderer.c_str(),
               r.context().platform().c_str());
@@ -125,21 +129,25 @@ int main() {
   const double moving1 = movingFps(r, cam, rest, moving, img);
   report("moving mesh: deform + upload + draw + readback", moving1, baseline);
 
-  OffscreenOptions culling;
+  OffscreenOptions culling = full;
   culling.cullBackFaces = true;
   OffscreenRenderer rc(culling);
   const double movingCulled = movingFps(rc, cam, rest, moving, img);
   report("moving mesh, back faces culled", movingCulled, baseline);
 
-  OffscreenOptions msaa;
+  OffscreenOptions msaa = full;
   msaa.samples = 4;
   OffscreenRenderer r4(msaa);
   const double movingMsaa = movingFps(r4, cam, rest, moving, img);
   report("moving mesh, MSAA 4x", movingMsaa, baseline);
 
+  OffscreenRenderer ri;  // the default: incremental redraw (the lower half moves: about half the sphere)
+  const double movingIncremental = movingFps(ri, cam, rest, moving, img);
+  report("moving mesh, incremental redraw", movingIncremental, baseline);
   std::printf("MSAA 4x / samples 1 (moving mesh, frame time): %.2f\n", moving1 / movingMsaa);
+  std::printf("incremental / full redraw (moving mesh, frame time): %.2f\n", moving1 / movingIncremental);
   std::printf(
-      "\nrendering alone at 640x480 (default options): %.2fx real time at 30 fps; "
+      "\nrendering alone at 640x480 (full redraws): %.2fx real time at 30 fps; "
       "render+encode needs 3x; load average now %s\n",
       moving1 / kVideoFps, loadAverage().c_str());
   return 0;

@@ -126,9 +126,11 @@ double decodeAll(const fs::path& clip, int64_t& frames, double& cpu_s) {
 /// Per-stage times over `frames` frames of the trajectory, seconds per frame,
 /// rendered with `samples` MSAA samples (1 = off). Returns the draw + readback
 /// stage's CPU seconds per frame.
-double breakdown(const phonetics::Transcription& t, int frames, int samples) {
+double breakdown(const phonetics::Transcription& t, int frames, int samples, bool incremental = true) {
   const auto tSetup = Clock::now();
   compose::TalkingHead head(compose::loadHead("default"), {640, 480}, {}, samples);
+  head.renderer().renderer().setIncremental(incremental);
+  int64_t redrawn_px = 0;
   const double setup_s = since(tSetup);
   const auto trajectory =
       motion::FiducialTrajectory::build(visemes::assignVisemes(t, visemes::VisemeModel::builtin("cdv")));
@@ -146,6 +148,7 @@ double breakdown(const phonetics::Transcription& t, int frames, int samples) {
     head.renderer().updateMesh(deformed);
     upload.stop(), draw.start();
     head.renderer().render(head.camera(), image);
+    redrawn_px += head.renderer().renderer().lastRedrawnPixels();
     draw.stop(), encode.start();
     writer.writeFrame(image.rgba);
     encode.stop();
@@ -156,9 +159,10 @@ double breakdown(const phonetics::Transcription& t, int frames, int samples) {
   const double wall = deform.wall_s + upload.wall_s + draw.wall_s + encode.wall_s;
   const double cpu = deform.cpu_s + upload.cpu_s + draw.cpu_s + encode.cpu_s;
   std::printf(
-      "\nbreakdown over %d frames (ms per frame), default head %zu triangles, %zu vertices, MSAA samples %d; "
-      "set-up %.2f s\n",
-      frames, head.rig().rest().triangleCount(), head.rig().rest().vertexCount(), samples, setup_s);
+      "\nbreakdown over %d frames (ms per frame), default head %zu triangles, %zu vertices, MSAA samples %d, "
+      "incremental redraw %s (%.0f %% of the pixels redrawn); set-up %.2f s\n",
+      frames, head.rig().rest().triangleCount(), head.rig().rest().vertexCount(), samples,
+      incremental ? "on" : "off", 100.0 * redrawn_px / (frames * 640.0 * 480.0), setup_s);
   std::printf("                        wall ms          CPU ms (all threads)\n");
   auto row = [&](const char* name, const Stage& s) {
     std::printf("  %-20s %7.2f (%4.1f %%)  %7.2f (%4.1f %%)\n", name, 1e3 * s.wall_s / n,
@@ -206,7 +210,10 @@ int main(int argc, char** argv) {
               r.cpu_s / decodeCpu_s);
   std::printf("peak resident memory of the render process: %.1f MB (ru_maxrss)\n", r.maxRss_kB / 1024.0);
   std::printf("clip: %s (%.1f MB)\n", clip.c_str(), static_cast<double>(fs::file_size(clip)) / 1e6);
+  const double full1 = breakdown(t, 60, 1, false);
   const double draw1 = breakdown(t, 60, 1);
+  std::printf("\nincremental / full redraw, draw + readback CPU per frame: %.2f / %.2f ms = %.2f\n",
+              1e3 * draw1, 1e3 * full1, draw1 / full1);
   const double draw4 = breakdown(t, 60, 4);
   std::printf("\nMSAA 4x / samples 1, draw + readback CPU per frame: %.2f / %.2f ms = %.2f\n", 1e3 * draw4,
               1e3 * draw1, draw4 / draw1);

@@ -57,6 +57,44 @@ TEST(FrameReuse, RenderedClipWithRepeatedFramesIsEveryPostureRenderedOnItsOwn) {
   EXPECT_EQ(held, counts.reused);  // exactly the held postures were reused
 }
 
+// Incremental redraw (render::HeadRenderer::setIncremental, on in the
+// offscreen renderer): frames drawn one after the other, each redrawing only
+// the region that changed, are bit-identical to the same postures drawn in
+// full, with and without MSAA; and most frames redraw much less than the frame.
+class IncrementalRedraw : public ::testing::TestWithParam<int> {};
+
+TEST_P(IncrementalRedraw, FramesEqualFullRedrawsOfTheSamePostures) {
+  const int samples = GetParam();
+  const phonetics::Transcription t = demoTranscription();
+  const visemes::VisemeModel model = visemes::VisemeModel::builtin("cdv");
+  const motion::FiducialTrajectory trajectory = compose::speechTrajectory(t, model);
+  compose::TalkingHead head(compose::loadHead("default"), {160, 120}, {}, samples);
+  render::HeadRenderer& renderer = head.renderer().renderer();
+  const int64_t frames = media::framesCovering(t.end_s(), {30, 1});
+  std::vector<render::Image> incremental;
+  int64_t partial = 0, redrawn = 0;
+  for (int64_t k = 0; k < frames; ++k) {
+    incremental.push_back(head.renderPosture(trajectory.at(k / 30.0)));
+    redrawn += renderer.lastRedrawnPixels();
+    partial += renderer.lastRedrawnPixels() < 160 * 120;
+  }
+  renderer.setIncremental(false);
+  for (int64_t k = 0; k < frames; ++k) {
+    const render::Image full = head.renderPosture(trajectory.at(k / 30.0));
+    ASSERT_EQ(full.rgba, incremental[static_cast<size_t>(k)].rgba)
+        << "frame " << k << ": "
+        << render::differingPixelCount(full.rgba, incremental[static_cast<size_t>(k)].rgba)
+        << " pixels differ from the full redraw (samples " << samples << ")";
+    ASSERT_EQ(renderer.lastRedrawnPixels(), 160 * 120);
+  }
+  EXPECT_GE(partial, frames - 2) << "all but the first frames redraw a region";
+  EXPECT_LT(static_cast<double>(redrawn) / (frames * 160.0 * 120.0), 0.6)
+      << "the region is most of the frame";
+}
+
+INSTANTIATE_TEST_SUITE_P(Samples, IncrementalRedraw, ::testing::Values(1, 4),
+                         [](const auto& p) { return "samples" + std::to_string(p.param); });
+
 TEST(FrameReuse, MsaaChangesPixelsAtEdges) {
   const visemes::Posture a = visemes::VisemeModel::builtin("cdv").viseme("a").target;
   compose::TalkingHead plain(compose::loadHead("default"), {160, 120});

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -155,8 +156,23 @@ struct HeadRenderer::Gpu {
     GLuint ebo = 0;
     size_t vertexCount = 0;
     std::vector<DrawRange> ranges;
-    std::vector<float> uploaded;  // what dynamicVbo holds, to skip unchanged parts
+    std::vector<float> uploaded;    // what dynamicVbo holds, to skip unchanged parts
+    std::vector<float> drawn;       // what it held at the last draw (incremental redraw)
+    std::vector<uint32_t> indices;  // the triangles, for the region they cover
+    // Incremental draws: the triangles that reach the redrawn region, per range.
+    GLuint subsetEbo = 0;
+    std::vector<uint32_t> subset;
+    std::vector<DrawRange> subsetRanges;
   };
+  /// What the last draw drew with: an incremental draw needs all of it unchanged.
+  struct LastDraw {
+    bool valid = false;
+    glm::mat4 viewProjection{1.0f};
+    int width = 0, height = 0;
+    bool cull = false;
+    Lighting lighting;
+  };
+  LastDraw last;
   struct Uniforms {
     GLint viewProjection, eye, baseColor, texture, specular, shininess;
     GLint keyDirection, keyColor, fillDirection, fillColor, skyAmbient, groundAmbient;
@@ -190,8 +206,8 @@ struct HeadRenderer::Gpu {
 
   void releaseMesh() {
     for (Part& p : parts) {
-      const GLuint buffers[] = {p.dynamicVbo, p.staticVbo, p.ebo};
-      glDeleteBuffers(3, buffers);
+      const GLuint buffers[] = {p.dynamicVbo, p.staticVbo, p.ebo, p.subsetEbo};
+      glDeleteBuffers(4, buffers);
       glDeleteVertexArrays(1, &p.vao);
     }
     parts.clear();
@@ -296,7 +312,9 @@ void HeadRenderer::upload(const face::HeadMesh& mesh) {
     glGenBuffers(1, &part.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, part.ebo);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(uint32_t), indices.data(), GL_STATIC_DRAW);
+    part.indices = std::move(indices);
   }
+  gpu_->last.valid = false;
   glBindVertexArray(0);
   detail::checkGl("uploading the head mesh");
 }
@@ -341,7 +359,136 @@ size_t HeadRenderer::update(const face::HeadMesh& mesh) {
   return uploads;
 }
 
+namespace {
+
+bool sameLighting(const Lighting& a, const Lighting& b) {
+  return a.key.direction == b.key.direction && a.key.color == b.key.color &&
+         a.fill.direction == b.fill.direction && a.fill.color == b.fill.color &&
+         a.skyAmbient == b.skyAmbient && a.groundAmbient == b.groundAmbient &&
+         std::memcmp(a.background, b.background, 3) == 0;
+}
+
+}  // namespace
+
+/// A pixel rectangle [x0, x1) × [y0, y1), GL window coordinates (origin bottom left).
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+void HeadRenderer::invalidate() {
+  gpu_->last.valid = false;
+}
+
+std::optional<PixelRect> HeadRenderer::changedRegion(const glm::mat4& viewProjection, int width, int height) {
+  const Gpu::LastDraw& last = gpu_->last;
+  if (!last.valid || last.viewProjection != viewProjection || last.width != width || last.height != height ||
+      last.cull != cullBackFaces_ || !sameLighting(last.lighting, lighting_))
+    return std::nullopt;
+  float xmin = INFINITY, ymin = INFINITY, xmax = -INFINITY, ymax = -INFINITY;
+  bool behind = false;
+  auto cover = [&](const float* v) {  // a vertex's position in the head frame (mm) → window pixels
+    const glm::vec4 c = viewProjection * glm::vec4(v[0], v[1], v[2], 1.0f);
+    if (c.w <= 1e-6f) {
+      behind = true;
+      return;
+    }
+    const float x = (c.x / c.w * 0.5f + 0.5f) * static_cast<float>(width);
+    const float y = (c.y / c.w * 0.5f + 0.5f) * static_cast<float>(height);
+    xmin = std::min(xmin, x), xmax = std::max(xmax, x), ymin = std::min(ymin, y), ymax = std::max(ymax, y);
+  };
+  std::vector<uint8_t> changed;
+  for (const Gpu::Part& part : gpu_->parts) {
+    if (part.drawn == part.uploaded) continue;
+    // A vertex changed when its position or its normal did: every triangle
+    // touching one is drawn differently, where it is now and where it was.
+    changed.assign(part.vertexCount, 0);
+    for (size_t v = 0; v < part.vertexCount; ++v)
+      changed[v] = std::memcmp(&part.drawn[6 * v], &part.uploaded[6 * v], 6 * sizeof(float)) != 0;
+    for (size_t t = 0; t + 2 < part.indices.size(); t += 3) {
+      const uint32_t* tri = &part.indices[t];
+      if (!changed[tri[0]] && !changed[tri[1]] && !changed[tri[2]]) continue;
+      for (int k = 0; k < 3; ++k) {
+        cover(&part.drawn[6 * static_cast<size_t>(tri[k])]);
+        cover(&part.uploaded[6 * static_cast<size_t>(tri[k])]);
+      }
+    }
+  }
+  if (behind) return std::nullopt;
+  if (xmin > xmax) return PixelRect{};  // nothing changed
+  // Two pixels of margin for the rounding of this projection against GL's.
+  constexpr int kMargin_px = 2;
+  PixelRect r;
+  r.x0 = std::clamp(static_cast<int>(std::floor(xmin)) - kMargin_px, 0, width);
+  r.y0 = std::clamp(static_cast<int>(std::floor(ymin)) - kMargin_px, 0, height);
+  r.x1 = std::clamp(static_cast<int>(std::ceil(xmax)) + kMargin_px, 0, width);
+  r.y1 = std::clamp(static_cast<int>(std::ceil(ymax)) + kMargin_px, 0, height);
+  return r;
+}
+
+void HeadRenderer::selectTriangles(const glm::mat4& viewProjection, int width, int height,
+                                   const PixelRect& region) {
+  const float w = static_cast<float>(width), h = static_cast<float>(height);
+  std::vector<glm::vec2> px;
+  std::vector<uint8_t> behind;
+  for (Gpu::Part& part : gpu_->parts) {
+    px.resize(part.vertexCount);
+    behind.assign(part.vertexCount, 0);
+    for (size_t v = 0; v < part.vertexCount; ++v) {
+      const float* p = &part.uploaded[6 * v];
+      const glm::vec4 c = viewProjection * glm::vec4(p[0], p[1], p[2], 1.0f);
+      if (c.w <= 1e-6f) {
+        behind[v] = 1;
+        continue;
+      }
+      px[v] = {(c.x / c.w * 0.5f + 0.5f) * w, (c.y / c.w * 0.5f + 0.5f) * h};
+    }
+    // A triangle is kept when its pixel bounding box, one pixel wider, meets
+    // the region (or a vertex is behind the eye): every triangle that covers
+    // a pixel of the region is drawn, in its order, so depth ties resolve as
+    // in a full draw.
+    const float x0 = static_cast<float>(region.x0) - 1, x1 = static_cast<float>(region.x1) + 1;
+    const float y0 = static_cast<float>(region.y0) - 1, y1 = static_cast<float>(region.y1) + 1;
+    part.subset.clear();
+    part.subsetRanges.clear();
+    for (const DrawRange& range : part.ranges) {
+      DrawRange kept{0, part.subset.size() * sizeof(uint32_t), range.material};
+      const size_t first = range.offset_bytes / sizeof(uint32_t);
+      for (size_t i = first; i + 2 < first + static_cast<size_t>(range.count); i += 3) {
+        const uint32_t a = part.indices[i], b = part.indices[i + 1], c = part.indices[i + 2];
+        if (!(behind[a] | behind[b] | behind[c])) {
+          const float xmin = std::min({px[a].x, px[b].x, px[c].x}),
+                      xmax = std::max({px[a].x, px[b].x, px[c].x});
+          const float ymin = std::min({px[a].y, px[b].y, px[c].y}),
+                      ymax = std::max({px[a].y, px[b].y, px[c].y});
+          if (xmax < x0 || xmin > x1 || ymax < y0 || ymin > y1) continue;
+        }
+        part.subset.insert(part.subset.end(), {a, b, c});
+        kept.count += 3;
+      }
+      if (kept.count > 0) part.subsetRanges.push_back(kept);
+    }
+    glBindVertexArray(part.vao);
+    if (part.subsetEbo == 0) {  // room for every triangle, allocated once
+      glGenBuffers(1, &part.subsetEbo);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, part.subsetEbo);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, part.indices.size() * sizeof(uint32_t), nullptr, GL_DYNAMIC_DRAW);
+    }
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, part.subsetEbo);
+    if (!part.subset.empty())
+      glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0, part.subset.size() * sizeof(uint32_t), part.subset.data());
+  }
+  glBindVertexArray(0);
+}
+
 void HeadRenderer::draw(const Camera& camera, int width, int height) {
+  const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
+  const glm::mat4 viewProjection = camera.projection(aspect) * camera.view();
+  std::optional<PixelRect> region;
+  if (incremental_) region = changedRegion(viewProjection, width, height);
+  lastRedrawn_px_ = region ? static_cast<int64_t>(region->x1 - region->x0) * (region->y1 - region->y0)
+                           : static_cast<int64_t>(width) * height;
+  if (region && region->empty()) return;  // the target holds this very frame already
   glViewport(0, 0, width, height);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -357,11 +504,22 @@ void HeadRenderer::draw(const Camera& camera, int width, int height) {
   glDisable(GL_FRAMEBUFFER_SRGB);  // the shader encodes sRGB itself
   glClearColor(lighting_.background[0] / 255.0f, lighting_.background[1] / 255.0f,
                lighting_.background[2] / 255.0f, 1.0f);
+  if (region) selectTriangles(viewProjection, width, height, *region);
+  if (region) {
+    // Only the changed region is cleared and drawn; the pixels outside it are
+    // the last frame's, which no changed triangle covered before or covers now.
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(region->x0, region->y0, region->x1 - region->x0, region->y1 - region->y0);
+  }
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (gpu_->parts.empty()) return;
+  Gpu::LastDraw& last = gpu_->last;
+  last = Gpu::LastDraw{true, viewProjection, width, height, cullBackFaces_, lighting_};
+  for (Gpu::Part& part : gpu_->parts) part.drawn = part.uploaded;
+  if (gpu_->parts.empty()) {
+    glDisable(GL_SCISSOR_TEST);
+    return;
+  }
 
-  const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
-  const glm::mat4 viewProjection = camera.projection(aspect) * camera.view();
   for (const Gpu::Program& p : gpu_->programs)
     Gpu::setFrameUniforms(p, lighting_, viewProjection, camera.eye());
   glActiveTexture(GL_TEXTURE0);
@@ -373,7 +531,8 @@ void HeadRenderer::draw(const Camera& camera, int width, int height) {
   const Gpu::Program* current = nullptr;
   for (const Gpu::Part& part : gpu_->parts) {
     glBindVertexArray(part.vao);
-    for (const DrawRange& range : part.ranges) {
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, region ? part.subsetEbo : part.ebo);  // VAO state
+    for (const DrawRange& range : region ? part.subsetRanges : part.ranges) {
       const face::Material& m = gpu_->materials[range.material];
       const Gpu::Program& p = gpu_->programs[m.texture >= 0 ? 1 : 0];
       if (&p != current) {
@@ -392,6 +551,7 @@ void HeadRenderer::draw(const Camera& camera, int width, int height) {
     }
   }
   glBindVertexArray(0);
+  glDisable(GL_SCISSOR_TEST);
   detail::checkGl("drawing the head");
 }
 

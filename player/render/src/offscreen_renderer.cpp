@@ -27,6 +27,7 @@ OffscreenRenderer::OffscreenRenderer(const OffscreenOptions& options) : options_
   target_ = std::make_unique<Framebuffer>(options.width, options.height, options.samples);
   renderer_ = std::make_unique<HeadRenderer>(options.lighting);
   renderer_->setCullBackFaces(options.cullBackFaces);
+  renderer_->setIncremental(options.incremental);
 }
 
 OffscreenRenderer::~OffscreenRenderer() {
@@ -72,6 +73,7 @@ void OffscreenRenderer::resize(int width, int height) {
   checkSize(width, height);
   context_->makeCurrent();
   target_ = std::make_unique<Framebuffer>(width, height, options_.samples);
+  renderer_->invalidate();  // a new target holds no frame
   options_.width = width;
   options_.height = height;
 }

@@ -14,9 +14,11 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
 #include "fala/face/mesh.h"
@@ -43,6 +45,8 @@ struct Lighting {
 /// The default studio set-up: soft grey-blue backdrop, warm key light from the
 /// viewer's upper left, cool fill from the right, gentle ambient.
 Lighting studioLighting();
+
+struct PixelRect;  // a region of the target (head_renderer.cpp)
 
 class HeadRenderer {
  public:
@@ -72,6 +76,20 @@ class HeadRenderer {
   /// the bound framebuffer.
   void draw(const Camera& camera, int width, int height);
 
+  /// Incremental redraw (off by default; on in OffscreenRenderer, whose target
+  /// keeps its pixels between frames): when the camera, viewport, lighting and
+  /// culling are those of the last draw, only the pixel rectangle covered by
+  /// the triangles whose vertices changed (positions or normals) since then —
+  /// where they were and where they are — is cleared and drawn (scissor);
+  /// nothing when no vertex changed. The target must still hold the last
+  /// frame: call invalidate() when it may not. A window's back buffer does
+  /// not keep its pixels over a swap: leave this off there.
+  void setIncremental(bool on) { incremental_ = on; }
+  /// The next draw redraws everything.
+  void invalidate();
+  /// Pixels the last draw cleared and drew (width × height for a full one).
+  int64_t lastRedrawnPixels() const { return lastRedrawn_px_; }
+
   /// Drops the GL names without deleting them, for when the owning context
   /// cannot be made current (its destruction frees them).
   void forgetGlObjects();
@@ -89,8 +107,12 @@ class HeadRenderer {
 
  private:
   struct Gpu;  // GL objects
+  std::optional<PixelRect> changedRegion(const glm::mat4& viewProjection, int width, int height);
+  void selectTriangles(const glm::mat4& viewProjection, int width, int height, const PixelRect& region);
   Lighting lighting_;
   bool cullBackFaces_ = false;
+  bool incremental_ = false;
+  int64_t lastRedrawn_px_ = 0;
   std::unique_ptr<Gpu> gpu_;
 };
 

@@ -22,6 +22,10 @@ struct OffscreenOptions {
   int samples = 0;
   Lighting lighting = studioLighting();
   bool cullBackFaces = false;  ///< HeadRenderer::setCullBackFaces
+  /// HeadRenderer::setIncremental: redraw only the region that changed since
+  /// the last frame (the target keeps its pixels). The frames are the same as
+  /// full redraws (test Render.Incremental*); docs/render.md "Speed".
+  bool incremental = true;
 };
 
 class OffscreenRenderer {
