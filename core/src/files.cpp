@@ -52,19 +52,29 @@ AtomicOutput::~AtomicOutput() {
   }
 }
 
-void AtomicOutput::commit() {
+void AtomicOutput::commit(Sync sync) {
   if (!fs::exists(temp_)) throw SystemError("internal: nothing was written to " + temp_.string());
-  fsyncPath(temp_, false);
+  if (sync == Sync::Now) fsyncPath(temp_, false);
   std::error_code ec;
   fs::rename(temp_, target_, ec);
   if (ec)
     throw SystemError("cannot rename " + temp_.string() + " to " + target_.string() + ": " + ec.message());
   committed_ = true;
+  if (sync == Sync::Deferred) return;
   const fs::path dir = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   fsyncPath(dir, true);
 }
 
-void writeFileAtomic(const fs::path& path, std::string_view bytes) {
+void syncFilesystem(const fs::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd < 0) throw SystemError("cannot open " + dir.string() + " to sync it: " + std::strerror(errno));
+  const int r = ::syncfs(fd);
+  const int e = errno;
+  ::close(fd);
+  if (r != 0) throw SystemError("cannot sync the files under " + dir.string() + ": " + std::strerror(e));
+}
+
+void writeFileAtomic(const fs::path& path, std::string_view bytes, Sync sync) {
   AtomicOutput out(path);
   {
     std::ofstream f(out.tempPath(), std::ios::binary | std::ios::trunc);
@@ -73,7 +83,7 @@ void writeFileAtomic(const fs::path& path, std::string_view bytes) {
     f.flush();
     if (!f) throw SystemError("cannot write " + out.tempPath().string() + ": " + std::strerror(errno));
   }
-  out.commit();
+  out.commit(sync);
 }
 
 // "<name>.tmp-<pid>-<n>" → pid; 0 when `name` is not an AtomicOutput temporary.

@@ -28,7 +28,7 @@ std::optional<std::string> doneSha256(const fs::path& dir, const std::string& re
 std::string recordDone(const fs::path& dir, const std::string& relative, const std::string& inputs) {
   const std::string sha = sha256File(dir / relative);
   fs::create_directories(journalPath(dir, relative).parent_path());
-  writeFileAtomic(journalPath(dir, relative), sha + "\n" + inputs);
+  writeFileAtomic(journalPath(dir, relative), sha + "\n" + inputs, Sync::Deferred);
   return sha;
 }
 

@@ -136,6 +136,9 @@ SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observ
 
   {
     StageTimer timer(&report.stages, Stage::Manifest);
+    // The clips, masters and journal entries were written with Sync::Deferred:
+    // they reach the disk here, once, before the manifest that lists them.
+    syncFilesystem(dir);
     std::vector<ManifestFile> files;
     for (const auto& r : results) files.insert(files.end(), r.begin(), r.end());
     report.files = files.size();

@@ -45,7 +45,11 @@ render::Image stillFrame(StillFrame still, const media::VideoFormat& format) {
 media::EncodedVideo stillVideo(const render::Image& still, const media::VideoFormat& format, int64_t count,
                                StageTimes* times) {
   StageTimer timer(times, Stage::Encoding);
-  media::VideoEncoder encoder(format);
+  // ZMBV: the picture is stored once, each further frame an empty delta (a
+  // few bytes), lossless as FFV1 (docs/stimuli.md "Audio-only clips").
+  media::VideoFormat zmbv = format;
+  zmbv.codec = media::VideoCodec::Zmbv;
+  media::VideoEncoder encoder(zmbv);
   encoder.writeFrame(still.rgba);
   for (int64_t k = 1; k < count; ++k) encoder.repeatFrame();
   tally(times, Tally::FramesEncoded);

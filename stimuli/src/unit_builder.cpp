@@ -50,7 +50,9 @@ void writeClip(const fs::path& path, const media::EncodedVideo& video, const med
                StageTimes* times) {
   StageTimer timer(times, Stage::Muxing);
   removeStaleTemporaries(path);
-  media::ClipWriter(path, video, audio).finish();
+  // Not fsynced one by one: the build syncs the set's filesystem once before
+  // its manifest, and a resume re-hashes every file against its journal entry.
+  media::ClipWriter(path, video, audio).finish(Sync::Deferred);
   tally(times, Tally::Clips);
   tally(times, Tally::ClipBytes, static_cast<int64_t>(fs::file_size(path)));
 }
@@ -90,7 +92,7 @@ std::vector<ManifestFile> buildAudioUnit(const BuildContext& x, size_t i, StageT
       {
         StageTimer timer(times, Stage::Masters);
         removeStaleTemporaries(x.dir / master);
-        media::writeWav(x.dir / master, a.master);
+        media::writeWav(x.dir / master, a.master, Sync::Deferred);
       }
       record(x, master, i, times);
     }

@@ -212,6 +212,42 @@ TEST(EncodedVideo, RepeatedFrameIsTheBytesOfEncodingItAgain) {
   }
 }
 
+// ZMBV (inter frames): held frames repeated by the encoder or the clip writer
+// decode to exactly the frames written, and a held frame costs little.
+TEST(EncodedVideo, ZmbvHeldFramesDecodeExactlyAndAreSmall) {
+  const fs::path dir = test::scratchDir("encoded-zmbv");
+  VideoFormat format{kW, kH, {30, 1}};
+  format.codec = VideoCodec::Zmbv;
+  const AudioBuffer audio = noiseAudio(0.5, 16000, 1, SampleEncoding::Pcm16);
+  const int64_t frames = framesCovering(audio, format.fps);
+  VideoEncoder encoder(format);
+  {
+    ClipWriter w(dir / "direct.mkv", format, audio);
+    for (int64_t k = 0; k < frames; ++k) {
+      const bool held = k > 0 && heldIndex(k) == heldIndex(k - 1);
+      if (held) {
+        encoder.repeatFrame();
+        w.repeatFrame();
+      } else {
+        encoder.writeFrame(syntheticFrame(heldIndex(k)));
+        w.writeFrame(syntheticFrame(heldIndex(k)));
+      }
+    }
+    w.finish();
+  }
+  const EncodedVideo video = encoder.finish();
+  ClipWriter(dir / "muxed.mkv", video, audio).finish();
+  for (const char* name : {"direct.mkv", "muxed.mkv"}) {
+    const auto pixels = decodedFrames(dir / name);
+    ASSERT_EQ(static_cast<int64_t>(pixels.size()), frames) << name;
+    for (int64_t k = 0; k < frames; ++k)
+      ASSERT_EQ(pixels[static_cast<size_t>(k)], syntheticFrame(heldIndex(k))) << name << " frame " << k;
+  }
+  const auto packets = only(readPackets(dir / "muxed.mkv"), true);
+  ASSERT_EQ(static_cast<int64_t>(packets.size()), frames);
+  EXPECT_LT(packets[1].bytes.size() * 20, packets[0].bytes.size()) << "a held frame is small";
+}
+
 TEST(EncodedVideo, OneVideoMuxedFromTwoThreadsAtOnce) {
   const fs::path dir = test::scratchDir("encoded-threads");
   const VideoFormat format{kW, kH, {30, 1}};

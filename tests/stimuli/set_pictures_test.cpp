@@ -83,6 +83,31 @@ TEST(StillVideo, EveryFrameIsTheStill) {
   for (const auto& f : frames) ASSERT_EQ(f, still.rgba);
 }
 
+// The still is stored once (ZMBV: one key frame, empty deltas): every frame
+// decodes to the still exactly, at a small part of the size of FFV1 packets
+// repeated for every frame (what audio-only clips were before).
+TEST(StillVideo, NeutralFaceStoredOnceLosslessly) {
+  const fs::path dir = test::scratchDir("still-once");
+  const media::VideoFormat format{320, 240, {30, 1}};
+  const render::Image still = stillFrame(StillFrame::NeutralFace, format);
+  const int64_t count = 90;
+  const media::EncodedVideo once = stillVideo(still, format, count);
+  media::VideoEncoder ffv1(format);
+  ffv1.writeFrame(still.rgba);
+  for (int64_t k = 1; k < count; ++k) ffv1.repeatFrame();
+  const media::EncodedVideo repeated = ffv1.finish();
+  EXPECT_LT(once.bytes(), repeated.bytes() / 10) << once.bytes() << " vs " << repeated.bytes() << " bytes";
+  media::ClipWriter(dir / "still.mkv", once, media::AudioBuffer{}).finish();
+  media::ClipReader reader(dir / "still.mkv");
+  EXPECT_EQ(reader.info().frameCount, count);
+  int64_t k = 0;
+  for (media::VideoFrame f; reader.nextFrame(f); ++k) {
+    ASSERT_EQ(f.pts_s, format.fps.frameTime_s(k));
+    ASSERT_TRUE(sameRgb(f.rgba, still.rgba)) << "frame " << k;
+  }
+  EXPECT_EQ(k, count);
+}
+
 TEST(Shards, EveryUnitInExactlyOneShardInProtocolOrder) {
   const Protocol p = loadProtocol(test::fixture("protocols/minimal.toml"));
   const std::vector<WorkUnit> every = allUnits(p);

@@ -375,7 +375,7 @@ int sndfileFormat(const AudioBuffer& audio) {
 
 }  // namespace
 
-void writeWav(const fs::path& path, const AudioBuffer& audio) {
+void writeWav(const fs::path& path, const AudioBuffer& audio, Sync sync) {
   checkWritable(audio);
   AtomicOutput out(path);
   SF_INFO info{};
@@ -402,7 +402,7 @@ void writeWav(const fs::path& path, const AudioBuffer& audio) {
     }
     if (sf_close(file.release()) != 0) throw SystemError("cannot finish " + out.tempPath().string());
   }
-  out.commit();
+  out.commit(sync);
 }
 
 }  // namespace fala::media

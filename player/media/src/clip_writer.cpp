@@ -295,6 +295,12 @@ void ClipWriter::repeatFrame() {
     throw std::logic_error("ClipWriter: the audio is covered by " + std::to_string(m.framesExpected) +
                            " frames; no more may be written");
   }
+  if (!m.venc->intraOnly()) {  // ZMBV: an empty delta frame
+    m.venc->encodeAgain(m.framesWritten, [&m](AVPacket* p) { m.writeVideoPacket(p, m.venc->timeBase()); });
+    ++m.framesWritten;
+    m.sendAudioUpTo(m.audioFramesBefore(m.framesWritten));
+    return;
+  }
   // The encoder has no delay (intra-only, slice threads): frame k − 1's packet is out already.
   if (m.lastVideo->size == 0) throw std::logic_error("ClipWriter: the previous frame's packet is not ready");
   ff::check(av_packet_ref(m.packet.get(), m.lastVideo.get()), "packet reference");
@@ -305,7 +311,7 @@ void ClipWriter::repeatFrame() {
   m.sendAudioUpTo(m.audioFramesBefore(m.framesWritten));
 }
 
-void ClipWriter::finish() {
+void ClipWriter::finish(Sync sync) {
   Impl& m = *impl_;
   if (m.finished) return;
   if (m.framesWritten == 0) throw std::logic_error("ClipWriter: a clip needs at least one frame");
@@ -332,7 +338,7 @@ void ClipWriter::finish() {
   }
   ff::check(av_write_trailer(m.mux), "cannot finish " + m.out.tempPath().string());
   ff::check(avio_closep(&m.mux->pb), "cannot close " + m.out.tempPath().string());
-  m.out.commit();
+  m.out.commit(sync);
   m.finished = true;
 }
 

@@ -67,6 +67,11 @@ void VideoEncoder::repeatFrame() {
   Impl& m = *impl_;
   if (m.finished) throw std::logic_error("VideoEncoder: repeatFrame after finish");
   if (m.framesWritten == 0) throw std::logic_error("VideoEncoder: repeatFrame needs a frame to repeat");
+  if (!m.encoder.intraOnly()) {  // ZMBV: an empty delta frame
+    m.encoder.encodeAgain(m.framesWritten, [&m](AVPacket* p) { m.keep(p); });
+    ++m.framesWritten;
+    return;
+  }
   // The encoder has no delay (intra-only, slice threads): frame k − 1's packet is out already.
   if (static_cast<int64_t>(m.video->packets.size()) != m.framesWritten)
     throw std::logic_error("VideoEncoder: the previous frame's packet is not ready");

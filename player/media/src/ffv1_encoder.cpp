@@ -28,20 +28,28 @@ void checkVideoFormat(const VideoFormat& format) {
 
 Ffv1Encoder::Ffv1Encoder(const VideoFormat& format, bool globalHeader) : format_(format) {
   checkVideoFormat(format);
-  const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_FFV1);
-  if (!codec) throw SystemError("this FFmpeg has no FFV1 encoder");
+  const bool zmbv = format.codec == VideoCodec::Zmbv;
+  const AVCodec* codec = avcodec_find_encoder(zmbv ? AV_CODEC_ID_ZMBV : AV_CODEC_ID_FFV1);
+  if (!codec) throw SystemError(zmbv ? "this FFmpeg has no ZMBV encoder" : "this FFmpeg has no FFV1 encoder");
   enc_.reset(avcodec_alloc_context3(codec));
   AVCodecContext* c = enc_.get();
   c->width = format.width;
   c->height = format.height;
-  c->pix_fmt = AV_PIX_FMT_0RGB32;  // lossless RGB; FFV1 codes it with a reversible colour transform
+  c->pix_fmt =
+      AV_PIX_FMT_0RGB32;  // lossless RGB (bgr0 bytes); FFV1 codes it with a reversible colour transform
   c->time_base = AVRational{format.fps.den, format.fps.num};  // 1/fps: frame k has pts k
   c->framerate = AVRational{format.fps.num, format.fps.den};
-  c->gop_size = 1;  // every frame a key frame: each is coded on its own
-  c->level = 3;     // FFV1 version 3: slices, hence slice threads
-  c->slices = format.slices;
-  c->thread_count = format.threads;
-  c->thread_type = FF_THREAD_SLICE;
+  if (zmbv) {
+    // One key frame, then XOR deltas against the previous frame: a still's
+    // repeats are empty deltas. ZMBV's key-frame interval is keyint_min.
+    c->gop_size = c->keyint_min = 1 << 30;
+  } else {
+    c->gop_size = 1;  // every frame a key frame: each is coded on its own
+    c->level = 3;     // FFV1 version 3: slices, hence slice threads
+    c->slices = format.slices;
+    c->thread_count = format.threads;
+    c->thread_type = FF_THREAD_SLICE;
+  }
   if (globalHeader) c->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   c->flags |= AV_CODEC_FLAG_BITEXACT;  // reproducible files: no encoder version string in the tags
   ff::check(avcodec_open2(c, codec, nullptr), "cannot open the FFV1 encoder");
@@ -68,6 +76,12 @@ void Ffv1Encoder::encode(std::span<const uint8_t> rgba, RowOrder order, int64_t 
   }
   frame_->pts = pts;
   ff::check(avcodec_send_frame(enc_.get(), frame_.get()), "FFV1 encoding");
+  drain(sink);
+}
+
+void Ffv1Encoder::encodeAgain(int64_t pts, const std::function<void(AVPacket*)>& sink) {
+  frame_->pts = pts;  // the pixels of the last encode() are still in frame_
+  ff::check(avcodec_send_frame(enc_.get(), frame_.get()), "video encoding");
   drain(sink);
 }
 

@@ -28,6 +28,11 @@ class Ffv1Encoder {
   /// ready to `sink`, which may take its contents (av_packet_move_ref).
   void encode(std::span<const uint8_t> rgba, RowOrder order, int64_t pts,
               const std::function<void(AVPacket*)>& sink);
+  /// Encodes the last frame's pixels again as frame `pts` (for an inter-frame
+  /// codec, where repeating the packet would not do: ZMBV).
+  void encodeAgain(int64_t pts, const std::function<void(AVPacket*)>& sink);
+  /// Whether a repeated frame can reuse the last packet (every frame a key frame: FFV1).
+  bool intraOnly() const { return format_.codec == VideoCodec::Ffv1; }
   /// Drains the encoder at the end of the stream.
   void flush(const std::function<void(AVPacket*)>& sink);
 

@@ -12,8 +12,18 @@ namespace fala {
 /// cannot be opened or read.
 std::string readFile(const std::filesystem::path& path);
 
+/// When an atomic output reaches the disk: at once (fsync of the file and its
+/// folder at commit), or deferred to a later syncFilesystem() — for the many
+/// files of a resumable build, whose resume check re-hashes each file against
+/// its journal entry, so a file lost or torn by a power cut is built again.
+enum class Sync { Now, Deferred };
+
 /// Writes `bytes` to `path` atomically (temporary sibling, fsync, rename).
-void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes);
+void writeFileAtomic(const std::filesystem::path& path, std::string_view bytes, Sync sync = Sync::Now);
+
+/// Flushes every file of the filesystem holding `dir` to the disk (syncfs):
+/// one wait for all the Sync::Deferred outputs written there. SystemError on failure.
+void syncFilesystem(const std::filesystem::path& dir);
 
 /// An output file that appears under its final name only after commit().
 /// Until then it lives as "<name>.tmp-<pid>-<n>" beside the target; if the
@@ -29,8 +39,9 @@ class AtomicOutput {
   /// Path to write to (the temporary).
   const std::filesystem::path& tempPath() const { return temp_; }
   const std::filesystem::path& target() const { return target_; }
-  /// fsyncs the temporary and renames it onto the target.
-  void commit();
+  /// fsyncs the temporary and renames it onto the target (then fsyncs the
+  /// folder); with Sync::Deferred only renames.
+  void commit(Sync sync = Sync::Now);
 
  private:
   std::filesystem::path target_;

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "fala/core/files.h"
+
 namespace fala::media {
 
 /// How the samples are encoded in the source (and in PCM written from it).
@@ -52,6 +54,6 @@ AudioBuffer fromDouble(const std::vector<double>& interleaved, int sampleRate, i
                        SampleEncoding encoding);
 
 /// Writes a WAV file (WAVE_FORMAT_EXTENSIBLE where needed) atomically.
-void writeWav(const std::filesystem::path& path, const AudioBuffer& audio);
+void writeWav(const std::filesystem::path& path, const AudioBuffer& audio, Sync sync = Sync::Now);
 
 }  // namespace fala::media

@@ -16,6 +16,7 @@
 #include <memory>
 #include <span>
 
+#include "fala/core/files.h"
 #include "fala/media/audio.h"
 
 namespace fala::media {
@@ -41,6 +42,15 @@ int64_t framesCovering(double duration_s, FrameRate fps);
 /// The same, exact in integers: ceil(frames × num / (sampleRate × den)).
 int64_t framesCovering(const AudioBuffer& audio, FrameRate fps);
 
+/// The lossless video codec of a clip.
+enum class VideoCodec {
+  Ffv1,  ///< FFV1 version 3, every frame a key frame coded on its own (the default)
+  /// ZMBV (Zip Motion Blocks Video), lossless with inter frames: a frame equal
+  /// to the previous one costs a few bytes. For still pictures (audio-only
+  /// stimuli): the picture is stored once. One key frame, at frame 0.
+  Zmbv,
+};
+
 /// The video stream of a clip.
 struct VideoFormat {
   int width = 640;
@@ -48,6 +58,7 @@ struct VideoFormat {
   FrameRate fps;
   int threads = 2;  ///< FFV1 slice threads (this project's machines have 2 cores)
   int slices = 4;   ///< FFV1 level-3 slices (4, 6, 9, 12 … are valid); more slices, more parallelism
+  VideoCodec codec = VideoCodec::Ffv1;
 };
 
 class EncodedVideo;  // fala/media/encoded_video.h
@@ -86,8 +97,9 @@ class ClipWriter {
   /// its own) with frame k's timestamp, as VideoEncoder::repeatFrame does.
   /// std::logic_error before the first frame.
   void repeatFrame();
-  /// Flushes the encoders, writes the trailer, renames onto the target.
-  void finish();
+  /// Flushes the encoders, writes the trailer, renames onto the target
+  /// (fsynced, or with Sync::Deferred left to a later syncFilesystem()).
+  void finish(Sync sync = Sync::Now);
 
   int64_t framesWritten() const;
   /// framesCovering(audio, fps) with audio; 0 (no constraint) without.
