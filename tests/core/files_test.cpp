@@ -40,6 +40,24 @@ TEST(Files, AtomicOutputLeavesNothingWithoutCommit) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
 
+// Sync::Deferred renames without fsync: the file is complete under its name,
+// no temporary is left; syncFilesystem flushes it, and names a missing folder.
+TEST(Files, DeferredSyncWritesTheSameFileAndSyncFilesystemNamesABadFolder) {
+  const fs::path dir = test::scratchDir("files-deferred");
+  writeFileAtomic(dir / "a.txt", "deferred", Sync::Deferred);
+  EXPECT_EQ(readFile(dir / "a.txt"), "deferred");
+  size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u);
+  EXPECT_NO_THROW(syncFilesystem(dir));
+  try {
+    syncFilesystem(dir / "missing");
+    FAIL() << "no error for a missing folder";
+  } catch (const SystemError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Files, StaleTemporariesOfDeadProcessesAreRemovedAndNothingElse) {
   const fs::path dir = test::scratchDir("stale");
   const pid_t dead = ::fork();
