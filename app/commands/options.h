@@ -26,6 +26,7 @@ struct HeadOptions {
   std::string model = "cdv";
   std::string phoneTier;
   std::string timing = "physiological";
+  int samples = 1;  ///< --samples: MSAA samples per pixel, 1 = off
 };
 
 /// --face-life, --life-seed and --camera of render and preview (docs/face-life.md, docs/render.md).
@@ -38,6 +39,8 @@ void addLifeOptions(CLI::App& cmd, LifeOptions& o);
 /// "off" | "on" | "blinks,gaze,head" (any subset) → options; InputError naming `key` otherwise.
 motion::FaceLifeOptions parseFaceLife(const std::string& text, uint64_t seed,
                                       const std::string& key = "--face-life");
+/// Adds --samples (MSAA samples per pixel, 1 = off, the default) to `cmd`, bound to `samples`.
+void addSamplesOption(CLI::App& cmd, int& samples);
 
 /// --timing: "physiological" (default) or "paper"; InputError otherwise.
 motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model);

@@ -133,8 +133,25 @@ TEST_P(EncodedClip, MuxedFromReusedPacketsEqualsTheClipEncodedDirectly) {
   const fs::path withA = dir / ("a." + c.container), withB = dir / ("b." + c.container);
   ClipWriter(withA, video, audioA).finish();
   ClipWriter(withB, video, audioB).finish();
+  // Directly with the held frames repeated by the clip writer (the path of `fala render`).
+  const fs::path repeated = dir / ("repeated." + c.container);
+  {
+    ClipWriter w(repeated, format, audioA);
+    EXPECT_THROW(w.repeatFrame(), std::logic_error);  // nothing to repeat yet
+    for (int64_t k = 0; k < frames; ++k) {
+      if (k > 0 && heldIndex(k) == heldIndex(k - 1))
+        w.repeatFrame();
+      else
+        w.writeFrame(syntheticFrame(heldIndex(k)));
+    }
+    EXPECT_THROW(w.repeatFrame(), std::logic_error);  // the audio is covered
+    w.finish();
+  }
 
   const auto d = readPackets(direct), a = readPackets(withA), b = readPackets(withB);
+  const auto r = readPackets(repeated);
+  ASSERT_EQ(r.size(), d.size());
+  for (size_t n = 0; n < d.size(); ++n) ASSERT_TRUE(r[n] == d[n]) << "repeated: packet " << n << " differs";
   // The same audio: the whole packet sequence is the same, interleaving included.
   ASSERT_EQ(a.size(), d.size());
   for (size_t n = 0; n < d.size(); ++n) ASSERT_TRUE(a[n] == d[n]) << "packet " << n << " differs";
@@ -193,6 +210,42 @@ TEST(EncodedVideo, RepeatedFrameIsTheBytesOfEncodingItAgain) {
     ASSERT_EQ(r[k].pts, d[k].pts) << "frame " << k;
     ASSERT_EQ(r[k].bytes, d[0].bytes) << "frame " << k << ": FFV1 gave other bytes for the same pixels";
   }
+}
+
+// ZMBV (inter frames): held frames repeated by the encoder or the clip writer
+// decode to exactly the frames written, and a held frame costs little.
+TEST(EncodedVideo, ZmbvHeldFramesDecodeExactlyAndAreSmall) {
+  const fs::path dir = test::scratchDir("encoded-zmbv");
+  VideoFormat format{kW, kH, {30, 1}};
+  format.codec = VideoCodec::Zmbv;
+  const AudioBuffer audio = noiseAudio(0.5, 16000, 1, SampleEncoding::Pcm16);
+  const int64_t frames = framesCovering(audio, format.fps);
+  VideoEncoder encoder(format);
+  {
+    ClipWriter w(dir / "direct.mkv", format, audio);
+    for (int64_t k = 0; k < frames; ++k) {
+      const bool held = k > 0 && heldIndex(k) == heldIndex(k - 1);
+      if (held) {
+        encoder.repeatFrame();
+        w.repeatFrame();
+      } else {
+        encoder.writeFrame(syntheticFrame(heldIndex(k)));
+        w.writeFrame(syntheticFrame(heldIndex(k)));
+      }
+    }
+    w.finish();
+  }
+  const EncodedVideo video = encoder.finish();
+  ClipWriter(dir / "muxed.mkv", video, audio).finish();
+  for (const char* name : {"direct.mkv", "muxed.mkv"}) {
+    const auto pixels = decodedFrames(dir / name);
+    ASSERT_EQ(static_cast<int64_t>(pixels.size()), frames) << name;
+    for (int64_t k = 0; k < frames; ++k)
+      ASSERT_EQ(pixels[static_cast<size_t>(k)], syntheticFrame(heldIndex(k))) << name << " frame " << k;
+  }
+  const auto packets = only(readPackets(dir / "muxed.mkv"), true);
+  ASSERT_EQ(static_cast<int64_t>(packets.size()), frames);
+  EXPECT_LT(packets[1].bytes.size() * 20, packets[0].bytes.size()) << "a held frame is small";
 }
 
 TEST(EncodedVideo, OneVideoMuxedFromTwoThreadsAtOnce) {
