@@ -24,21 +24,16 @@ int main(int argc, char** argv) {
 
   if (argc < 2) {  // no subcommand: show what there is
     std::fputs(app.help().c_str(), stderr);
-    return cli::kInputError;
+    return kExitInputError;
   }
   try {
     app.parse(argc, argv);
-    return cli::kOk;
+    return kExitOk;
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? cli::kOk : cli::kInputError;
-  } catch (const InputError& e) {
-    std::fprintf(stderr, "fala: error: %s\n", e.what());
-    return cli::kInputError;
-  } catch (const SystemError& e) {
-    std::fprintf(stderr, "fala: system error: %s\n", e.what());
-    return cli::kSystemError;
+    return app.exit(e) == 0 ? kExitOk : kExitInputError;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "fala: error: %s\n", e.what());
-    return cli::kFailure;
+    const ErrorReport report = reportError(e);
+    std::fprintf(stderr, "fala: %s\n", report.text.c_str());
+    return report.exitCode;
   }
 }

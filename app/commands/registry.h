@@ -1,7 +1,8 @@
 // Self-registering subcommands. A command file defines
 //   static void setup(CLI::App& app);   // adds the subcommand, its options and callback
 //   FALA_COMMAND(setup);
-// and main.cpp calls every registered setup in name order.
+// and main.cpp calls every registered setup in name order. Exit codes are
+// fala::ExitCode (core/include/fala/core/error.h).
 #pragma once
 
 #include <functional>
@@ -23,15 +24,6 @@ struct Registry {
 
 struct Registrar {
   Registrar(const char* file, Setup setup) { Registry::all().emplace_back(file, setup); }
-};
-
-/// Exit codes of the `fala` binary.
-enum ExitCode : int {
-  kOk = 0,
-  kFailure = 1,       ///< a check failed (verify found problems, etc.)
-  kInputError = 2,    ///< bad input file, protocol or option
-  kSystemError = 3,   ///< I/O, GL, codec or other environment failure
-  kInterrupted = 130,
 };
 
 }  // namespace fala::cli

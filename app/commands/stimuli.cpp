@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "fala/core/error.h"
 #include "fala/stimuli/set_builder.h"
 #include "fala/stimuli/shards.h"
 #include "fala/stimuli/verify.h"
@@ -91,7 +92,9 @@ void runVerify(const std::string& dir) {
   for (const std::string& f : report.failures) std::printf("FAIL %s\n", f.c_str());
   std::printf("%zu files checked, %zu failures\n", report.filesChecked, report.failures.size());
   std::fflush(stdout);
-  if (!report.ok()) std::exit(kFailure);
+  if (!report.ok())
+    throw CheckFailed(std::to_string(report.failures.size()) + " of " + std::to_string(report.filesChecked) +
+                      " files failed verification in " + dir);
 }
 
 void runMerge(const std::string& dir) {
@@ -100,7 +103,8 @@ void runMerge(const std::string& dir) {
     std::printf("shard %s not built yet (%s missing)\n", s.label().c_str(),
                 shardManifestPath(dir, s).filename().string().c_str());
   std::fflush(stdout);
-  if (!merge.merged) std::exit(kFailure);
+  if (!merge.merged)
+    throw CheckFailed(std::to_string(merge.missing.size()) + " shard(s) not built yet: nothing merged in " + dir);
   std::printf("manifest.csv and manifest.json written in %s\n", dir.c_str());
 }
 

@@ -53,7 +53,7 @@ AtomicOutput::~AtomicOutput() {
 }
 
 void AtomicOutput::commit() {
-  if (!fs::exists(temp_)) throw SystemError("internal: nothing was written to " + temp_.string());
+  if (!fs::exists(temp_)) throw InternalError("AtomicOutput::commit: nothing was written to " + temp_.string());
   fsyncPath(temp_, false);
   std::error_code ec;
   fs::rename(temp_, target_, ec);
@@ -124,8 +124,8 @@ fs::path findDataFile(std::string_view relative) {
     if (fs::is_regular_file(candidate, ec)) return candidate;
     searched += "\n  " + candidate.string();
   }
-  throw InputError({std::string(relative)}, "bundled data file not found; searched:" + searched +
-                                                "\n(set FALA_DATA_DIR to the folder holding fala's data/)");
+  throw SystemError(std::string(relative) + ": bundled data file not found (an incomplete installation); searched:" +
+                    searched + "\n(set FALA_DATA_DIR to the folder holding fala's data/)");
 }
 
 std::string sha256Hex(std::string_view bytes) {

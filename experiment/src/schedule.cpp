@@ -137,10 +137,12 @@ class Search {
   long steps_ = 0;
 };
 
-std::string describeInfeasible(const ScheduleOptions& o) {
-  return "the stimuli cannot be ordered under the schedule constraints (no item twice in a row, at most " +
+// An input error of the protocol: its stimuli and its [session.schedule]
+// constraints contradict each other.
+InputError infeasible(const ScheduleOptions& o) {
+  return InputError({"", 0, "session.schedule"}, "the stimuli cannot be ordered under the schedule constraints (no item twice in a row, at most " +
          std::to_string(o.maxRunCondition) + " trials of one condition and " + std::to_string(o.maxRunSnr) +
-         " of one SNR in a row): relax max_run_condition / max_run_snr in the protocol's [session.schedule]";
+         " of one SNR in a row): relax max_run_condition / max_run_snr in the protocol's [session.schedule]");
 }
 
 }  // namespace
@@ -190,14 +192,14 @@ Schedule makeSchedule(const std::vector<Stimulus>& stimuli, const ScheduleOption
       std::vector<int> pool;
       for (size_t s = 0; s < stimuli.size(); ++s)
         if (coded.condition[s] == blocks[b]) pool.push_back(static_cast<int>(s));
-      if (!search.run(pool, order, /*capConditions=*/false)) throw Error(describeInfeasible(options));
+      if (!search.run(pool, order, /*capConditions=*/false)) throw infeasible(options);
       blockOf.resize(order.size(), static_cast<int>(b));
       schedule.blockOrder.push_back(conditionNames[blocks[b]]);
     }
   } else {
     std::vector<int> pool(stimuli.size());
     std::iota(pool.begin(), pool.end(), 0);
-    if (!search.run(pool, order, /*capConditions=*/true)) throw Error(describeInfeasible(options));
+    if (!search.run(pool, order, /*capConditions=*/true)) throw infeasible(options);
     blockOf.assign(order.size(), 0);
   }
 

@@ -34,7 +34,7 @@ Session::Session(Store& store, const StudySpec& spec, const std::string& subject
 }
 
 const ScheduledTrial& Session::current() const {
-  if (done()) throw Error("internal: the session has no current trial (all answered)");
+  if (done()) throw InternalError("Session::current: the session has no current trial (all answered)");
   return schedule_.trials[static_cast<size_t>(position_)];
 }
 

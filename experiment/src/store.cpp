@@ -528,7 +528,7 @@ bool Store::hasSchedule(int64_t subjectId) const {
 }
 
 void Store::saveSchedule(int64_t subjectId, const Schedule& s) {
-  if (hasSchedule(subjectId)) throw Error("internal: subject already has a schedule");
+  if (hasSchedule(subjectId)) throw InternalError("Store::saveSchedule: subject already has a schedule");
   std::string blocks;
   for (const auto& b : s.blockOrder) blocks += (blocks.empty() ? "" : ",") + b;
   exec("BEGIN IMMEDIATE");
@@ -563,7 +563,7 @@ Schedule Store::loadSchedule(int64_t subjectId) const {
   Schedule s;
   Statement head(db_, "SELECT seed, block_order FROM schedules WHERE subject_id = ?", path_);
   if (!head.bind(1, subjectId).step())
-    throw Error("internal: no schedule stored for subject " + std::to_string(subjectId));
+    throw InternalError("Store::loadSchedule: no schedule stored for subject " + std::to_string(subjectId));
   s.seed = std::stoull(head.text(0));
   const std::string blocks = head.text(1);
   for (size_t pos = 0; pos < blocks.size();) {

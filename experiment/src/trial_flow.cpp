@@ -73,7 +73,7 @@ const Stimulus* TrialFlow::nextStimulus() const {
 
 void TrialFlow::startTrial() {
   const Stimulus* s = nextStimulus();
-  if (!s) throw Error("internal: no trial to start");
+  if (!s) throw InternalError("TrialFlow: no trial to start");
   current_ = *s;
   replays_ = 0;
   answerPause_ms_ = 0;

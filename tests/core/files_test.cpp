@@ -70,12 +70,17 @@ TEST(Files, Sha256KnownVectors) {
   EXPECT_EQ(sha256Hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
-TEST(Files, FindDataFileReportsSearchedPlaces) {
+TEST(Files, AMissingBundledDataFileIsAnEnvironmentError) {
+  // The installation lacks it, not the user's input: SystemError (exit 3),
+  // naming the file and every place searched.
   try {
     findDataFile("visemes/no-such-model.toml");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("searched"), std::string::npos);
+    FAIL() << "expected SystemError";
+  } catch (const SystemError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("visemes/no-such-model.toml: bundled data file not found", 0), 0u) << what;
+    EXPECT_NE(what.find("searched"), std::string::npos) << what;
+    EXPECT_EQ(reportError(e).exitCode, kExitSystemError);
   }
 }
 

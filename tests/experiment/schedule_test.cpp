@@ -120,11 +120,14 @@ TEST(Schedule, InfeasibleConstraintsAreReported) {
   // Three trials of one item and one of another cannot avoid repeats.
   std::vector<Stimulus> s = {{"a1", "a", "A", 0, ""}, {"a2", "a", "A", -6, ""}, {"a3", "a", "A", -12, ""},
                              {"b1", "b", "A", 0, ""}};
+  // An input error of the protocol (exit 2), naming its [session.schedule].
   try {
     makeSchedule(s, {}, 1, 0);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.where().key, "session.schedule");
     EXPECT_NE(std::string(e.what()).find("cannot be ordered"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("max_run_snr"), std::string::npos);
   }
 }
 

@@ -16,7 +16,7 @@ namespace {
 void checkIncreasing(const std::vector<PointKnot>& knots, int point) {
   for (size_t i = 1; i < knots.size(); ++i)
     if (!(knots[i].t_s > knots[i - 1].t_s))
-      throw Error("internal: P" + std::to_string(point + 1) + " knots not strictly increasing at " +
+      throw InternalError("P" + std::to_string(point + 1) + " knots not strictly increasing at " +
                   std::to_string(knots[i].t_s) + " s (" + knots[i].viseme + ")");
 }
 
@@ -37,7 +37,7 @@ Timing parseTiming(std::string_view name, const std::string& key) {
 FiducialTrajectory::FiducialTrajectory(std::vector<Knot> knots) : knots_(std::move(knots)) {
   for (size_t i = 1; i < knots_.size(); ++i) {
     if (!(knots_[i].t_s > knots_[i - 1].t_s)) {
-      throw Error("internal: trajectory knots not strictly increasing at " + std::to_string(knots_[i].t_s) +
+      throw InternalError("trajectory knots not strictly increasing at " + std::to_string(knots_[i].t_s) +
                   " s (" + knots_[i].viseme + ")");
     }
   }

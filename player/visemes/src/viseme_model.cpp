@@ -28,10 +28,9 @@ VisemeModel VisemeModel::parse(std::string_view text, const std::filesystem::pat
 }
 
 VisemeModel VisemeModel::builtin(std::string_view name) {
-  const bool plain = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
-  });
-  if (!plain)
+  // A name not bundled is the caller's input error; a bundled model missing
+  // from the installation is the environment's (findDataFile: SystemError).
+  if (name != "cdv" && name != "civ")
     throw InputError({"", 0, "model"},
                      "unknown viseme model '" + std::string(name) + "'; expected cdv or civ");
   return load(findDataFile("visemes/" + std::string(name) + ".toml"));

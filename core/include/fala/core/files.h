@@ -46,7 +46,8 @@ int removeStaleTemporaries(const std::filesystem::path& dir);
 
 /// Finds a bundled data file (e.g. "visemes/cdv.toml"). Search order:
 /// $FALA_DATA_DIR, <executable dir>/../share/fala, the source tree's data/.
-/// Throws InputError listing the places searched when none has it.
+/// Throws SystemError (the environment: an incomplete installation) listing
+/// the places searched when none has it.
 std::filesystem::path findDataFile(std::string_view relative);
 
 /// Lowercase hex SHA-256 of bytes / of a file's contents.
