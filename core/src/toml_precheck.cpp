@@ -56,17 +56,29 @@ bool terminator(char c) {
   return blank(c) || (c >= '\n' && c <= '\r') || c == ',' || c == ']' || c == '}' || c == '#';
 }
 
+// Line and column (1-based, in code points) of byte `at`, for the message.
+static SourceLocation locate(std::string_view text, size_t at, const std::string& file) {
+  SourceLocation where{file, 1, "", 1};
+  for (size_t j = 0; j < at && j < text.size(); ++j) {
+    if (text[j] == '\n') {
+      ++where.line;
+      where.column = 1;
+    } else if ((static_cast<unsigned char>(text[j]) & 0xC0) != 0x80) {
+      ++where.column;
+    }
+  }
+  return where;
+}
+
 void checkTomlText(std::string_view text, const std::string& file) {
-  int line = 1;
   std::string open;          // brackets of values, innermost last: '[' array, '{' inline table
   bool lineStart = true;     // only blanks since the last newline
   bool expectValue = false;  // the next token is a value (after '=', or in an array)
   size_t i = 0;
-  auto fail = [&](const std::string& what) { throw InputError({file, line, ""}, what); };
+  auto fail = [&](size_t at, const std::string& what) { throw InputError(locate(text, at, file), what); };
   while (i < text.size()) {
     const char c = text[i];
     if (c == '\n') {
-      ++line;
       lineStart = true;
       if (open.empty()) expectValue = false;
       ++i;
@@ -78,13 +90,11 @@ void checkTomlText(std::string_view text, const std::string& file) {
       size_t badLineEnd = std::string_view::npos;
       const size_t end = skipString(text, i, badLineEnd);
       if (badLineEnd != std::string_view::npos) {
-        for (size_t j = i; j < badLineEnd; ++j) line += text[j] == '\n';
-        fail(
+        fail(badLineEnd,
             "a backslash in a multi-line string is followed by a non-ASCII character (directly: not an "
             "escape; or on the next line, after a line-ending backslash), which toml++ 3.3.0 cannot read "
             "safely: remove the backslash or put that character on its line");
       }
-      for (size_t j = i; j < end; ++j) line += text[j] == '\n';
       i = end;
       lineStart = false;
       expectValue = false;
@@ -99,11 +109,11 @@ void checkTomlText(std::string_view text, const std::string& file) {
         spaced = false;  // "[[ [" reaches the key parser too
       }
       if (j < text.size() && !keyStart(text[j]) && text[j] != ']' && !(text[j] == '[' && spaced))
-        fail("not valid TOML: a table header needs a key after '['");
+        fail(j, "not valid TOML: a table header needs a key after '['");
       i = j;  // the key and the closing brackets are read on as any text
       lineStart = false;
     } else if (static_cast<unsigned char>(c) >= 0x80) {
-      fail(
+      fail(i,
           "not valid TOML: a non-ASCII character outside a string or a comment (keys with such characters "
           "must be quoted)");
     } else if (expectValue && c == '[') {
@@ -122,7 +132,7 @@ void checkTomlText(std::string_view text, const std::string& file) {
       auto scan = [&] {
         while (j < text.size() && !terminator(text[j])) {
           if (static_cast<unsigned char>(text[j]) >= 0x80)
-            fail("not valid TOML: a value runs into a non-ASCII character (a separator is missing)");
+            fail(j, "not valid TOML: a value runs into a non-ASCII character (a separator is missing)");
           ++j;
         }
       };
@@ -140,7 +150,7 @@ void checkTomlText(std::string_view text, const std::string& file) {
       // toml++ hands '}' to its value parser where an array expects a value
       // (an assertion in a debug build).
       if (c == '}' && expectValue && !open.empty() && open.back() == '[')
-        fail("not valid TOML: '}' where an array value is expected");
+        fail(i, "not valid TOML: '}' where an array value is expected");
       if (c == '=') expectValue = true;
       if (c == ',' && !open.empty()) expectValue = open.back() == '[';
       if ((c == ']' || c == '}') && !open.empty()) {

@@ -11,15 +11,13 @@
 
 #include "fala/core/files.h"
 #include "fala/core/text.h"
-#include "fala/core/toml_precheck.h"
+#include "fala/core/toml_reader.h"
 #include "fala/phonetics/inventory.h"
 #include "fala/stimuli/tts.h"
 
-#include "toml_reader.h"
-
 namespace fala::stimuli {
 
-using detail::TableReader;
+using TableReader = TomlTableReader;
 
 std::vector<std::string> Phonemic::phoneSequence() const {
   std::vector<std::string> out;
@@ -371,14 +369,7 @@ OutputSettings readOutput(TableReader& root) {
 
 Protocol parseProtocol(std::string_view bytes, const std::string& name,
                        const std::filesystem::path& baseDir) {
-  checkTomlText(bytes, name);
-  toml::table doc;
-  try {
-    doc = toml::parse(bytes, name);
-  } catch (const toml::parse_error& e) {
-    throw InputError({name, static_cast<int>(e.source().begin.line), ""},
-                     "not valid TOML: " + std::string(e.description()));
-  }
+  const toml::table doc = parseToml(bytes, name);
   Protocol p;
   p.path = name;
   p.hash = sha256Hex(bytes);

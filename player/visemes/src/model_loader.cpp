@@ -1,7 +1,6 @@
 // Reads and validates a viseme model file (TOML; format in docs/visemes.md).
-// Every problem is an InputError naming file:line:key and what was expected.
-#include <toml++/toml.h>
-
+// Every problem is an InputError naming file:line:col: key and what was
+// expected (fala's one TOML reader, core/include/fala/core/toml_reader.h).
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -9,7 +8,7 @@
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
-#include "fala/core/toml_precheck.h"
+#include "fala/core/toml_reader.h"
 
 #include "model_impl.h"
 
@@ -19,82 +18,22 @@ namespace {
 const std::set<std::string> kKinds = {"consonantal", "vocalic", "rest"};
 
 int lineOf(const toml::node* n) {
-  return n ? static_cast<int>(n->source().begin.line) : 0;
+  return n ? tomlLine(*n) : 0;
 }
 
-/// Typed access to a TOML table with errors at file:line:key.
-class Reader {
+/// fala's strict TOML reader (core/toml_reader.h) with the shorthands of this file.
+class Reader : public TomlReader {
  public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(int line, const std::string& key, const std::string& message) const {
-    throw InputError({file_, line, key}, message);
-  }
-  [[noreturn]] void fail(const toml::node* n, const std::string& key, const std::string& message) const {
-    fail(lineOf(n), key, message);
-  }
-
-  /// Rejects keys not in `allowed` (catches typos such as "instnat").
-  void onlyKeys(const toml::table& t, const std::string& path, const std::set<std::string>& allowed) const {
-    for (auto&& [k, v] : t) {
-      if (!allowed.count(std::string(k.str())))
-        fail(&v, join(path, k.str()), "unknown key; expected one of: " + list(allowed));
-    }
-  }
+  using TomlReader::TomlReader;
 
   const toml::node& require(const toml::table& t, const std::string& path, std::string_view key) const {
-    const toml::node* n = t.get(key);
-    if (!n) fail(&t, join(path, key), "missing field");
-    return *n;
-  }
-
-  std::string string(const toml::node& n, const std::string& key) const {
-    const auto* s = n.as_string();
-    if (!s) fail(&n, key, "expected a string");
-    return s->get();
-  }
-  double number(const toml::node& n, const std::string& key) const {
-    if (!n.is_number()) fail(&n, key, "expected a number");
-    const double v =
-        n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
-    if (!std::isfinite(v)) fail(&n, key, "expected a finite number");
-    return v;
-  }
-  bool boolean(const toml::node& n, const std::string& key) const {
-    const auto* b = n.as_boolean();
-    if (!b) fail(&n, key, "expected true or false");
-    return b->get();
-  }
-  const toml::table& table(const toml::node& n, const std::string& key) const {
-    const auto* t = n.as_table();
-    if (!t) fail(&n, key, "expected a table");
-    return *t;
-  }
-  std::vector<std::string> strings(const toml::node& n, const std::string& key) const {
-    const auto* a = n.as_array();
-    if (!a) fail(&n, key, "expected an array of strings");
-    std::vector<std::string> out;
-    for (size_t i = 0; i < a->size(); ++i)
-      out.push_back(string(*a->get(i), key + "[" + std::to_string(i) + "]"));
-    return out;
+    return TomlReader::require(t, path, key, "a value");
   }
   std::string optString(const toml::table& t, const std::string& path, std::string_view key) const {
     const toml::node* n = t.get(key);
     return n ? string(*n, join(path, key)) : std::string();
   }
-
-  static std::string join(const std::string& path, std::string_view key) {
-    return path.empty() ? std::string(key) : path + "." + std::string(key);
-  }
-  static std::string list(const std::set<std::string>& s) {
-    std::string out;
-    for (const auto& x : s) out += (out.empty() ? "" : ", ") + x;
-    return out;
-  }
-  const std::string& file() const { return file_; }
-
- private:
-  std::string file_;
+  static std::string join(const std::string& path, std::string_view key) { return tomlKeyPath(path, key); }
 };
 
 VowelClass requireClass(const Reader& r, const toml::node& n, const std::string& key) {
@@ -376,14 +315,7 @@ std::shared_ptr<const VisemeModel::Impl> loadModel(const std::filesystem::path& 
 std::shared_ptr<const VisemeModel::Impl> parseModel(std::string_view text,
                                                     const std::filesystem::path& path) {
   const Reader r(path.string());
-  checkTomlText(text, path.string());
-  toml::table root;
-  try {
-    root = toml::parse(text, path.string());
-  } catch (const toml::parse_error& e) {
-    r.fail(static_cast<int>(e.source().begin.line), "",
-           std::string("invalid TOML: ") + std::string(e.description()));
-  }
+  const toml::table root = parseToml(text, path.string());
   auto m = std::make_shared<VisemeModel::Impl>();
   m->path = path;
   readHeader(r, root, *m);

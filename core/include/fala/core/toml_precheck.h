@@ -21,7 +21,8 @@
 
 namespace fala {
 
-/// Throws InputError at `file`:line for any problem above. Text it finds
+/// Throws InputError at `file`:line:col for any problem above (parseToml of
+/// toml_reader.h runs it before toml++; use that). Text it finds
 /// nothing wrong in is left to toml++, which reports every other error. Valid
 /// TOML passes, except a multi-line string's line-ending backslash followed
 /// by a non-ASCII character (the message says how to write it instead).
