@@ -12,7 +12,6 @@ endif()
 
 option(FALA_BUILD_TESTS "Build the test suite" ON)
 option(FALA_BUILD_BENCH "Build the benchmarks" ON)
-# (A new name: build folders still cache the former FALA_BUILD_FUZZ=OFF.)
 option(FALA_FUZZERS "Build the libFuzzer targets and their fuzz.* tests (needs clang; skipped with a message without it)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
@@ -28,8 +27,9 @@ if(FALA_BUILD_TESTS)
 endif()
 
 # Library dependency order (see docs/ARCHITECTURE.md):
-#   core <- player/* <- stimuli <- experiment ;  analysis <- core
+#   core <- player/* <- stimuli <- experiment ;  core <- study <- experiment, analysis
 add_subdirectory(core)
+add_subdirectory(study)
 add_subdirectory(player)
 add_subdirectory(stimuli)
 add_subdirectory(experiment)

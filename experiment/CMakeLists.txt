@@ -1,2 +1,2 @@
 # Sessions: schedules, the voting window, playback, the SQLite response store, simulated subjects.
-fala_library(fala_experiment DEPS fala_stimuli PRIVATE_DEPS PkgConfig::SQLITE nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw PkgConfig::OPENGL PkgConfig::OPENAL Threads::Threads)
+fala_library(fala_experiment DEPS fala_stimuli fala_study PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::IMGUI glfw PkgConfig::OPENGL PkgConfig::OPENAL Threads::Threads)

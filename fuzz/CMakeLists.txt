@@ -109,8 +109,7 @@ file(GLOB _phonetics CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/player/phonetics/src/
 file(GLOB _visemes CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/player/visemes/src/*.cpp)
 # The protocol reader checks [speech.tts] voice against espeak-ng's own voice list (tts_espeak.cpp).
 set(_protocol ${_core} ${_phonetics} ${CMAKE_SOURCE_DIR}/stimuli/src/protocol.cpp
-              ${CMAKE_SOURCE_DIR}/stimuli/src/toml_reader.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/tts_espeak.cpp
-              ${CMAKE_SOURCE_DIR}/player/media/src/audio.cpp)
+              ${CMAKE_SOURCE_DIR}/stimuli/src/tts_espeak.cpp ${CMAKE_SOURCE_DIR}/player/media/src/audio.cpp)
 set(_protocol_libs -lespeak-ng -lsndfile -lcrypto)
 set(_face ${_core} ${CMAKE_SOURCE_DIR}/player/face/src/gltf_loader.cpp
           ${CMAKE_SOURCE_DIR}/player/face/src/landmarks_io.cpp ${CMAKE_SOURCE_DIR}/player/face/src/mesh.cpp
@@ -123,8 +122,9 @@ fala_fuzzer(protocol SOURCES ${_protocol} LIBS ${_protocol_libs})
 fala_fuzzer(viseme_model SOURCES ${_core} ${_phonetics} ${_visemes} LIBS -lcrypto)
 fala_fuzzer(landmarks SOURCES ${_face} LIBS -lcrypto)
 fala_fuzzer(gltf SOURCES ${_face} LIBS -lcrypto)
-fala_fuzzer(trials_csv SOURCES ${_core} ${CMAKE_SOURCE_DIR}/analysis/src/trials_csv.cpp
-                               ${CMAKE_SOURCE_DIR}/analysis/src/csv.cpp ${CMAKE_SOURCE_DIR}/analysis/src/trials_db.cpp
+file(GLOB _study CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/study/src/*.cpp)
+fala_fuzzer(trials_csv SOURCES ${_core} ${_study} ${CMAKE_SOURCE_DIR}/analysis/src/trials_csv.cpp
+                               ${CMAKE_SOURCE_DIR}/analysis/src/trials_db.cpp
             LIBS -lsqlite3 -lcrypto)
 fala_fuzzer(manifest SOURCES ${_protocol} ${CMAKE_SOURCE_DIR}/experiment/src/study_loader.cpp
                              ${CMAKE_SOURCE_DIR}/stimuli/src/set_check.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/manifest.cpp

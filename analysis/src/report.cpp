@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fala/analysis/csv.h"
+#include "fala/core/csv.h"
 #include "fala/analysis/logatomes.h"
 #include "fala/analysis/plots.h"
 #include "fala/core/error.h"

@@ -5,7 +5,7 @@
 #include <map>
 #include <string>
 
-#include "fala/analysis/csv.h"
+#include "fala/core/csv.h"
 #include "fala/analysis/trials.h"
 #include "fala/core/error.h"
 #include "fala/core/files.h"

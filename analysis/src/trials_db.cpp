@@ -1,32 +1,27 @@
 // Reader of the fala study database (docs/database.md, schema versions 1 and 2),
 // read-only with sqlite3: the same rows as `fala session export`.
-#include <sqlite3.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <string>
 
 #include "fala/analysis/trials.h"
 #include "fala/core/error.h"
 #include "fala/core/text.h"
+#include "fala/study/schema.h"
+#include "fala/study/sqlite.h"
 
 namespace fala::analysis {
 
 namespace {
 
-// Version 2 only added the session_owners table (the live-session lock),
-// which analysis does not read: both are read alike.
-constexpr int kOldestSchemaVersion = 1, kNewestSchemaVersion = 2;
-
-// The tables and columns analysis reads (the same in schema versions 1 and 2).
-struct TableColumns {
-  const char* table;
-  std::vector<const char*> columns;
-};
-const TableColumns kNeeded[] = {
+// The tables and columns analysis reads, checked against the schema of
+// fala/study/schema.h (version 2 only added session_owners, which analysis
+// does not read: versions 1 and 2 are read alike).
+const std::vector<study::TableColumns> kNeeded = {
     {"meta", {"key", "value"}},
     {"study", {"study_id", "protocol_hash", "manifest_hash", "created_utc", "fala_version"}},
     {"subjects", {"id", "code"}},
@@ -36,103 +31,8 @@ const TableColumns kNeeded[] = {
       "rt_from_end_ms", "undone"}},
 };
 
-class Db {
- public:
-  explicit Db(const std::string& path) : path_(path) {
-    // Read-only and never created: a missing file or a read-only folder is not changed.
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
-      sqlite3_close(db_);
-      throw InputError({path}, "cannot open the study database read-only: " + why);
-    }
-    sqlite3_busy_timeout(db_, 5000);
-  }
-  ~Db() { sqlite3_close(db_); }
-  Db(const Db&) = delete;
-  Db& operator=(const Db&) = delete;
-
-  sqlite3* handle() const { return db_; }
-  const std::string& path() const { return path_; }
-
-  [[noreturn]] void fail(const std::string& what) const {
-    throw InputError({path_}, what + ": " + sqlite3_errmsg(db_));
-  }
-
- private:
-  std::string path_;
-  sqlite3* db_ = nullptr;
-};
-
-class Query {
- public:
-  Query(const Db& db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db.handle(), sql, -1, &stmt_, nullptr) != SQLITE_OK)
-      db.fail("not a readable fala study database");
-  }
-  ~Query() { sqlite3_finalize(stmt_); }
-  Query(const Query&) = delete;
-  Query& operator=(const Query&) = delete;
-
-  Query& bind(int i, const std::string& v) {
-    sqlite3_bind_text(stmt_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-    return *this;
-  }
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    db_.fail("reading the study database failed");
-  }
-  int type(int col) const { return sqlite3_column_type(stmt_, col); }
-  std::string text(int col) const {
-    const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, col));
-    return p ? std::string(p, static_cast<size_t>(sqlite3_column_bytes(stmt_, col))) : std::string();
-  }
-  int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
-  double real(int col) const { return sqlite3_column_double(stmt_, col); }
-
- private:
-  const Db& db_;
-  sqlite3_stmt* stmt_ = nullptr;
-};
-
-int checkSchema(const Db& db) {
-  std::set<std::string> tables;
-  {
-    Query q(db, "SELECT name FROM sqlite_master WHERE type = 'table'");
-    while (q.step()) tables.insert(q.text(0));
-  }
-  if (!tables.count("meta"))
-    throw InputError({db.path()}, tables.empty() ? "an empty SQLite database, not a fala study database"
-                                                 : "an SQLite database, but not a fala study database "
-                                                   "(no meta table; see docs/database.md)");
-  Query v(db, "SELECT value FROM meta WHERE key = 'schema_version'");
-  if (!v.step())
-    throw InputError({db.path(), 0, "meta.schema_version"}, "missing: not a fala study database");
-  const std::string text = v.text(0);
-  int version = 0;
-  if (std::sscanf(text.c_str(), "%d", &version) != 1 || std::to_string(version) != text)
-    throw InputError({db.path(), 0, "meta.schema_version"}, "expected an integer, got \"" + text + "\"");
-  if (version < kOldestSchemaVersion || version > kNewestSchemaVersion)
-    throw InputError({db.path(), 0, "meta.schema_version"},
-                     "schema version " + text + " is not one this fala's analysis reads (versions " +
-                         std::to_string(kOldestSchemaVersion) + " to " +
-                         std::to_string(kNewestSchemaVersion) + ")" +
-                         (version > kNewestSchemaVersion ? ": use a newer fala" : ""));
-  for (const TableColumns& t : kNeeded) {
-    if (!tables.count(t.table))
-      throw InputError({db.path(), 0, t.table},
-                       "table missing from a fala study database of schema version " + text);
-    std::set<std::string> columns;
-    Query q(db, ("SELECT name FROM pragma_table_info('" + std::string(t.table) + "')").c_str());
-    while (q.step()) columns.insert(q.text(0));
-    for (const char* c : t.columns)
-      if (!columns.count(c))
-        throw InputError({db.path(), 0, std::string(t.table) + "." + c},
-                         "column missing from a fala study database of schema version " + text);
-  }
-  return version;
-}
+using Db = study::Connection;
+using Query = study::Statement;
 
 StudyRecord readStudy(const Db& db, int schemaVersion) {
   StudyRecord s;
@@ -173,9 +73,18 @@ bool isSqliteFile(const std::filesystem::path& path) {
   return in.gcount() == 16 && std::memcmp(head, "SQLite format 3\0", 16) == 0;
 }
 
-TrialSet readStudyDatabase(const std::filesystem::path& path) {
-  const Db db(path.string());
-  const int schemaVersion = checkSchema(db);
+namespace {
+
+TrialSet readOpenDatabase(const std::filesystem::path& path) {
+  // Read-only and never created: a missing file or a read-only folder is not changed.
+  std::unique_ptr<Db> opened;
+  try {
+    opened = std::make_unique<Db>(path.string(), Db::Mode::ReadOnly);
+  } catch (const study::SqliteError& e) {
+    throw InputError({path.string()}, std::string("cannot open the study database read-only: ") + e.what());
+  }
+  const Db& db = *opened;
+  const int schemaVersion = study::checkStudySchema(db, kNeeded);
   TrialSet set;
   set.source = path.string();
   set.format = "study-db";
@@ -214,6 +123,17 @@ TrialSet readStudyDatabase(const std::filesystem::path& path) {
   }
   set.hasResponse = allResponses && !set.trials.empty();
   return set;
+}
+
+}  // namespace
+
+TrialSet readStudyDatabase(const std::filesystem::path& path) {
+  try {
+    return readOpenDatabase(path);
+  } catch (const study::SqliteError& e) {
+    // What SQLite cannot read of the file is the file's problem (as before the study library).
+    throw InputError({path.string()}, std::string("not a readable fala study database: ") + e.what());
+  }
 }
 
 }  // namespace fala::analysis

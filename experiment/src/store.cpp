@@ -19,64 +19,17 @@
 #include <sstream>
 #include <thread>
 
+#include "fala/core/csv.h"
 #include "fala/core/error.h"
 #include "fala/core/version.h"
-
-#include "sqlite_util.h"
+#include "fala/study/schema.h"
+#include "fala/study/sqlite.h"
 
 namespace fala::experiment {
 namespace {
 
-using detail::SqliteError;
-using detail::Statement;
-
-// Schema version 1 (docs/database.md). Responses are never deleted: an undo
-// flags a row; the partial unique index forbids two live answers to a trial.
-const char* kSchemaV1 = R"sql(
-CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
-CREATE TABLE study (
-  id INTEGER PRIMARY KEY CHECK (id = 1),
-  study_id TEXT NOT NULL, protocol_hash TEXT NOT NULL, manifest_hash TEXT NOT NULL,
-  created_utc TEXT NOT NULL, fala_version TEXT NOT NULL);
-CREATE TABLE subjects (
-  id INTEGER PRIMARY KEY, code TEXT NOT NULL UNIQUE, created_utc TEXT NOT NULL);
-CREATE TABLE sessions (
-  id INTEGER PRIMARY KEY, subject_id INTEGER NOT NULL REFERENCES subjects(id),
-  mode TEXT NOT NULL, status TEXT NOT NULL, started_utc TEXT NOT NULL, ended_utc TEXT,
-  fala_version TEXT NOT NULL);
-CREATE TABLE schedules (
-  subject_id INTEGER PRIMARY KEY REFERENCES subjects(id), seed TEXT NOT NULL,
-  block_order TEXT NOT NULL, created_utc TEXT NOT NULL);
-CREATE TABLE schedule_trials (
-  subject_id INTEGER NOT NULL REFERENCES subjects(id), trial INTEGER NOT NULL, block INTEGER NOT NULL,
-  stimulus TEXT NOT NULL, item TEXT NOT NULL, condition TEXT NOT NULL, snr_db REAL NOT NULL,
-  sha256 TEXT NOT NULL, PRIMARY KEY (subject_id, trial));
-CREATE TABLE responses (
-  id INTEGER PRIMARY KEY, subject_id INTEGER NOT NULL REFERENCES subjects(id),
-  session_id INTEGER NOT NULL REFERENCES sessions(id), trial INTEGER NOT NULL,
-  stimulus TEXT NOT NULL, item TEXT NOT NULL, condition TEXT NOT NULL, snr_db REAL NOT NULL,
-  answer TEXT NOT NULL, correct INTEGER NOT NULL,
-  rt_from_end_ms REAL NOT NULL, rt_from_start_ms REAL NOT NULL,
-  clip_start_utc TEXT NOT NULL, clip_end_utc TEXT NOT NULL, answered_utc TEXT NOT NULL,
-  replays INTEGER NOT NULL, av_offset_mean_ms REAL NOT NULL, av_offset_max_ms REAL NOT NULL,
-  late_frames INTEGER NOT NULL, dropped_frames INTEGER NOT NULL, frame_log TEXT NOT NULL,
-  undone INTEGER NOT NULL DEFAULT 0);
-CREATE UNIQUE INDEX responses_live ON responses(subject_id, trial) WHERE undone = 0;
-CREATE TABLE events (
-  id INTEGER PRIMARY KEY, session_id INTEGER REFERENCES sessions(id), at_utc TEXT NOT NULL,
-  kind TEXT NOT NULL, detail TEXT NOT NULL);
-)sql";
-
-// Added by schema version 2: the process that owns a live ("running") session.
-// The row exists while that process runs the session; its heartbeat is
-// refreshed every kHeartbeatInterval_s. Migration from version 1 only adds
-// this table, so every saved row is kept as it was.
-const char* kSchemaV2 = R"sql(
-CREATE TABLE session_owners (
-  session_id INTEGER PRIMARY KEY REFERENCES sessions(id),
-  pid INTEGER NOT NULL, host TEXT NOT NULL, boot_id TEXT NOT NULL, process_start TEXT NOT NULL,
-  started_utc TEXT NOT NULL, heartbeat_ms INTEGER NOT NULL);
-)sql";
+using study::SqliteError;
+using study::Statement;
 
 int64_t unixNow_ms() {
   using namespace std::chrono;
@@ -443,8 +396,7 @@ void Store::migrate() {
     any.step();
     if (any.integer(0) != 0) throw InputError({path_}, "an SQLite database, but not a fala study database");
     exec("BEGIN IMMEDIATE");
-    exec(kSchemaV1);
-    exec(kSchemaV2);
+    for (int version = 1; version <= kSchemaVersion; ++version) exec(std::string(study::schemaSql(version)).c_str());
     Statement(db_, "INSERT INTO meta VALUES ('schema_version', ?)", path_)
         .bind(1, std::to_string(kSchemaVersion))
         .run();
@@ -464,7 +416,7 @@ void Store::migrate() {
     // 1 → 2 adds a table; no existing row is touched.
     exec("BEGIN IMMEDIATE");
     try {
-      exec(kSchemaV2);
+      exec(std::string(study::schemaSql(2)).c_str());
       exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
       Statement(db_, "INSERT OR REPLACE INTO meta VALUES ('migrated_1_to_2', ?)", path_)
           .bind(1, utcNow() + " " + versionLine())
@@ -846,13 +798,6 @@ int Store::countEvents(const std::string& kind) const {
   Statement q(db_, "SELECT count(*) FROM events WHERE kind = ?", path_);
   q.bind(1, kind).step();
   return static_cast<int>(q.integer(0));
-}
-
-static std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 std::string trialsCsv(const std::vector<TrialRow>& rows) {

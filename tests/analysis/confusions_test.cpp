@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <set>
 
 #include "fala/analysis/logatomes.h"
 #include "fala/analysis/simulate.h"
@@ -35,6 +36,17 @@ TEST(AnalysisConfusions, FeatureTableCoversThePaperConsonants) {
   EXPECT_EQ(featureValue("xyz", "place"), "other");
   EXPECT_EQ(featureValue("ʃaʃɐ", "manner"), "fricative");
   EXPECT_EQ(featureValue("ʎiʎɪ", "place"), "palatal");
+}
+
+TEST(AnalysisConfusions, VisemeClassesAreTheGroupsOfTheBundledModel) {
+  // data/visemes/cdv.toml: [groups.p] phones = ["p", "b", "m"], [groups.r] holds the rhotics.
+  EXPECT_EQ(featureValue("papɐ", "viseme"), "p");
+  EXPECT_EQ(featureValue("ʃiʃɪ", "viseme"), "ʃ");
+  EXPECT_EQ(featureValue("ʁuʁʊ", "viseme"), "r");
+  // One consonant of each group in the test set: nine distinct classes.
+  std::set<std::string> classes;
+  for (const auto& f : consonantFeatures()) classes.insert(f.viseme);
+  EXPECT_EQ(classes.size(), consonantFeatures().size());
 }
 
 TEST(AnalysisConfusions, MatricesCountEveryTrialAndDiagonalIsCorrect) {

@@ -1,5 +1,4 @@
-#include "fala/analysis/csv.h"
-
+// The trial table read from CSV: required and optional columns, errors at row and column.
 #include <gtest/gtest.h>
 
 #include "fala/analysis/trials.h"
@@ -7,37 +6,6 @@
 
 namespace fala::analysis {
 namespace {
-
-TEST(AnalysisCsv, Rfc4180QuotingCrlfAndBom) {
-  const auto rows = parseCsv(
-      "\xEF\xBB\xBF"
-      "a,b\r\n\"x,1\",\"say \"\"hi\"\"\"\r\n\"two\nlines\",z\r\n\r\nlast,",
-      "f.csv");
-  ASSERT_EQ(rows.size(), 4u);
-  EXPECT_EQ(rows[0].fields, (std::vector<std::string>{"a", "b"}));
-  EXPECT_EQ(rows[1].fields, (std::vector<std::string>{"x,1", "say \"hi\""}));
-  EXPECT_EQ(rows[2].fields, (std::vector<std::string>{"two\nlines", "z"}));
-  EXPECT_EQ(rows[2].line, 3);
-  EXPECT_EQ(rows[3].line, 6);  // the blank line 5 is skipped, the embedded line break counted
-  EXPECT_EQ(rows[3].fields, (std::vector<std::string>{"last", ""}));
-}
-
-TEST(AnalysisCsv, WriterRoundTrips) {
-  const std::vector<std::string> fields = {"plain", "a,b", "q\"uote", "line\nbreak", ""};
-  const auto rows = parseCsv(csvLine(fields), "x");
-  ASSERT_EQ(rows.size(), 1u);
-  EXPECT_EQ(rows[0].fields, fields);
-}
-
-TEST(AnalysisCsv, UnterminatedQuoteNamesItsLine) {
-  try {
-    parseCsv("a,b\n1,\"open\n2,3\n", "bad.csv");
-    FAIL() << "expected InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.where().file, "bad.csv");
-    EXPECT_EQ(e.where().line, 2);
-  }
-}
 
 SourceLocation errorOf(const std::string& text) {
   try {

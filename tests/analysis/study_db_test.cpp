@@ -21,7 +21,8 @@ namespace fala::analysis {
 namespace {
 namespace fs = std::filesystem;
 
-// The tables analysis reads, as schema version 1 defines them (experiment/src/store.cpp).
+// The tables analysis reads, as schema version 1 defines them (study/src/schema.cpp), written
+// by hand: a database of another writer that holds only these columns is read too.
 const char* kSchema = R"sql(
 CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE study (id INTEGER PRIMARY KEY CHECK (id = 1), study_id TEXT NOT NULL, protocol_hash TEXT NOT NULL,
@@ -129,7 +130,7 @@ TEST(AnalysisStudyDb, FilesThatAreNotFalaStudiesAreNamed) {
 TEST(AnalysisStudyDb, AnUnknownSchemaVersionIsRefused) {
   const fs::path db = studyDb("db-v3", "UPDATE meta SET value = '3' WHERE key = 'schema_version';");
   const std::string e = errorOf(db);
-  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 3 is not one this fala's analysis reads"),
+  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 3 is not one this fala reads"),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("use a newer fala"), std::string::npos) << e;

@@ -12,7 +12,9 @@
 namespace fala::analysis {
 
 /// Phonetic features and viseme class of a consonant of the paper's logatomes
-/// (IPA; Brazilian Portuguese). See phonetic_features.cpp for the sources.
+/// (IPA; Brazilian Portuguese). See phonetic_features.cpp for the sources; the
+/// viseme class is the name of the consonant's homophene group in the bundled
+/// viseme model (data/visemes/cdv.toml: "p" for [p b m], "r" for [ʁ] …).
 struct ConsonantFeatures {
   std::string consonant, place, manner, voicing, viseme;
 };

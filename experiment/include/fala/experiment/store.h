@@ -17,14 +17,16 @@
 
 #include "fala/core/error.h"
 #include "fala/experiment/schedule.h"
+#include "fala/study/schema.h"
 
 struct sqlite3;
 
 namespace fala::experiment {
 
-/// 2 added `session_owners` (the live-session lock); version 1 databases are
-/// migrated in place on opening, keeping every row (docs/database.md).
-inline constexpr int kSchemaVersion = 2;
+/// The schema version written (fala/study/schema.h): 2 added `session_owners`
+/// (the live-session lock); version 1 databases are migrated in place on
+/// opening, keeping every row (docs/database.md).
+using study::kSchemaVersion;
 
 /// A live session refreshes its owner row this often (background thread).
 inline constexpr double kHeartbeatInterval_s = 5.0;

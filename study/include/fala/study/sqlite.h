@@ -1,4 +1,6 @@
-// Thin RAII helpers over the SQLite C API, with errors that name the database.
+// One RAII wrapper over the SQLite C API for every reader and writer of a
+// study database (experiment's Store, analysis), with errors that name the
+// database and keep SQLite's result code.
 #pragma once
 
 #include <sqlite3.h>
@@ -8,7 +10,7 @@
 
 #include "fala/core/error.h"
 
-namespace fala::experiment::detail {
+namespace fala::study {
 
 /// An SQLite call failed; `code` is its primary result code (SQLITE_CORRUPT,
 /// SQLITE_READONLY …), so callers can tell a damaged file from a failing system.
@@ -21,11 +23,36 @@ class SqliteError : public SystemError {
   int code_;
 };
 
+/// One connection, closed when destroyed.
+class Connection {
+ public:
+  enum class Mode {
+    ReadOnly,         ///< never creates nor changes the file
+    ReadWriteCreate,  ///< serialized (SQLITE_OPEN_FULLMUTEX): the store's background threads share none of it
+  };
+  /// Throws SqliteError (the code of the failed open) when SQLite cannot open it.
+  Connection(const std::string& path, Mode mode, int busyTimeout_ms = 5000);
+  ~Connection();
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
+
+  sqlite3* handle() const { return db_; }
+  const std::string& path() const { return path_; }
+  /// Runs SQL without results (several statements allowed); SqliteError on failure.
+  void exec(const char* sql) const;
+  /// Closes now (the destructor does nothing more); for a caller that must
+  /// close before it reports an error.
+  void close();
+
+ private:
+  std::string path_;
+  sqlite3* db_ = nullptr;
+};
+
 class Statement {
  public:
-  Statement(sqlite3* db, const char* sql, const std::string& dbPath) : db_(db), path_(dbPath) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) fail("prepare");
-  }
+  Statement(sqlite3* db, const char* sql, const std::string& dbPath);
+  Statement(const Connection& db, const char* sql) : Statement(db.handle(), sql, db.path()) {}
   ~Statement() { sqlite3_finalize(stmt_); }
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
@@ -39,13 +66,7 @@ class Statement {
   Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
 
   /// true while a row is available.
-  bool step() {
-    const int rc = sqlite3_step(stmt_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    fail("step");
-    return false;
-  }
+  bool step();
   void run() {
     while (step()) {
     }
@@ -55,28 +76,22 @@ class Statement {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
   }
+  int type(int col) const { return sqlite3_column_type(stmt_, col); }  ///< SQLITE_INTEGER, SQLITE_TEXT …
+  bool isNull(int col) const { return type(col) == SQLITE_NULL; }
   int64_t integer(int col) const { return sqlite3_column_int64(stmt_, col); }
   double real(int col) const { return sqlite3_column_double(stmt_, col); }
-  std::string text(int col) const {
-    const auto* p = sqlite3_column_text(stmt_, col);
-    return p ? std::string(reinterpret_cast<const char*>(p),
-                           static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
-             : std::string();
-  }
-  bool isNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+  std::string text(int col) const;
 
  private:
   Statement& check(int rc) {
     if (rc != SQLITE_OK) fail("bind");
     return *this;
   }
-  [[noreturn]] void fail(const char* what) const {
-    throw SqliteError(path_ + ": SQLite " + what + " failed: " + sqlite3_errmsg(db_),
-                      sqlite3_errcode(db_) & 0xff);
-  }
+  [[noreturn]] void fail(const char* what) const;
+
   sqlite3* db_;
   sqlite3_stmt* stmt_ = nullptr;
   std::string path_;
 };
 
-}  // namespace fala::experiment::detail
+}  // namespace fala::study

@@ -1,8 +1,8 @@
-#include "fala/analysis/csv.h"
+#include "fala/core/csv.h"
 
 #include "fala/core/error.h"
 
-namespace fala::analysis {
+namespace fala {
 
 namespace {
 
@@ -112,4 +112,4 @@ std::string csvLine(const std::vector<std::string>& fields) {
   return out;
 }
 
-}  // namespace fala::analysis
+}  // namespace fala

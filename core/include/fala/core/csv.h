@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-namespace fala::analysis {
+namespace fala {
 
 /// One parsed record and the 1-based physical line where it starts.
 struct CsvRecord {
@@ -26,4 +26,4 @@ std::string csvField(std::string_view value);
 /// Joins fields into one CSV line ending in "\n".
 std::string csvLine(const std::vector<std::string>& fields);
 
-}  // namespace fala::analysis
+}  // namespace fala

@@ -1,0 +1,1 @@
+fala_test(study DEPS fala_study)
