@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <thread>
@@ -33,6 +34,27 @@
 #include "../tests/experiment/gui/synthetic_set.h"  // the same synthetic set as the GUI test
 
 namespace {
+
+/// Passes every screen and answers the right item as soon as the panel
+/// opens; after `stopAfter` test answers (0: never) it closes the window,
+/// as an abort.
+class RightAnswers : public experiment::AnswerDriver {
+ public:
+  explicit RightAnswers(int stopAfter) : stopAfter_(stopAfter) {}
+  void tick(experiment::TrialFlow& flow) override {
+    using experiment::Screen;
+    const Screen s = flow.screen();
+    if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End) {
+      flow.proceed();
+    } else if (s == Screen::Answering) {
+      flow.answer(flow.currentStimulus().item);
+      if (stopAfter_ > 0 && static_cast<int>(flow.commitLatencies_ms().size()) >= stopAfter_) flow.windowClosed();
+    }
+  }
+
+ private:
+  int stopAfter_;
+};
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0;
@@ -246,8 +268,7 @@ int main(int argc, char** argv) {
   const experiment::StimulusSetInfo set = experiment::openStimulusSet(dir);
   experiment::Store store(dir / "study.db");
   experiment::VotingWindowOptions w;
-  w.autoAnswer = true;
-  w.stopAfterAnswers = maxTrials;
+  w.answerDriver = std::make_shared<RightAnswers>(maxTrials);
   w.realtime = realtime;
   std::vector<double> offsets, maxima, commits, drawSwap, overshoot;
   int late = 0, dropped = 0, shown = 0, trials = 0;

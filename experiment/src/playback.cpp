@@ -126,6 +126,10 @@ double AvClipPlayer::frameTime_s(int64_t k) const {
   return impl_->info.fps.frameTime_s(k);
 }
 
+media::FrameRate AvClipPlayer::fps() const {
+  return impl_->info.fps;
+}
+
 int64_t AvClipPlayer::lastHanded() const {
   return impl_->lastHanded;
 }
@@ -144,9 +148,6 @@ void AvClipPlayer::presented(int64_t k, double clock) {
     impl_->frames[static_cast<size_t>(k)].shown_s = clock;
 }
 
-double AvClipPlayer::framePeriod_s() const {
-  return impl_->info.fps.frameTime_s(1);
-}
 int AvClipPlayer::width() const {
   return impl_->info.width;
 }

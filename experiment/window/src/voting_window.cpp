@@ -14,7 +14,6 @@
 #include <imgui.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,8 +22,10 @@
 #include <deque>
 #include <filesystem>
 #include <thread>
+#include <utility>
 
 #include "fala/core/error.h"
+#include "fala/experiment/frame_pacing.h"
 #include "fala/experiment/trial_flow.h"
 #include "fala/render/image.h"
 
@@ -36,29 +37,37 @@ double steadyMs() {
   return std::chrono::duration<double, std::milli>(SteadyClock::now().time_since_epoch()).count();
 }
 
-// Keys pressed since the last tick (GLFW key codes with modifiers).
+// A key pressed (GLFW key code with modifiers).
 struct KeyPress {
   int key = 0, mods = 0;
 };
-std::deque<KeyPress> gKeys;
-// Set by every input callback: idle screens are redrawn only after input.
-std::atomic<bool> gInput{false};
 
-void keyCallback(GLFWwindow*, int key, int, int action, int mods) {
-  gInput = true;
-  if (action == GLFW_PRESS) gKeys.push_back({key, mods});
+/// What the window's input callbacks report, owned by the window (its GLFW
+/// user pointer): the keys pressed since the last tick, and whether there
+/// was any input at all (idle screens are redrawn only after input).
+struct InputEvents {
+  std::deque<KeyPress> keys;
+  bool any = false;
+};
+
+InputEvents& eventsOf(GLFWwindow* window) {
+  return *static_cast<InputEvents*>(glfwGetWindowUserPointer(window));
 }
-void mouseButtonCallback(GLFWwindow*, int, int, int) {
-  gInput = true;
+void keyCallback(GLFWwindow* w, int key, int, int action, int mods) {
+  eventsOf(w).any = true;
+  if (action == GLFW_PRESS) eventsOf(w).keys.push_back({key, mods});
 }
-void cursorCallback(GLFWwindow*, double, double) {
-  gInput = true;
+void mouseButtonCallback(GLFWwindow* w, int, int, int) {
+  eventsOf(w).any = true;
 }
-void scrollCallback(GLFWwindow*, double, double) {
-  gInput = true;
+void cursorCallback(GLFWwindow* w, double, double) {
+  eventsOf(w).any = true;
 }
-void charCallback(GLFWwindow*, unsigned int) {
-  gInput = true;
+void scrollCallback(GLFWwindow* w, double, double) {
+  eventsOf(w).any = true;
+}
+void charCallback(GLFWwindow* w, unsigned int) {
+  eventsOf(w).any = true;
 }
 
 std::string glfwErrorText() {
@@ -98,6 +107,7 @@ class Gui {
     // No vsync: frames are paced by the audio clock, and Xvfb has no vblank.
     glfwSwapInterval(0);
     // Before ImGui, which chains to them.
+    glfwSetWindowUserPointer(window_, &input_);
     glfwSetKeyCallback(window_, keyCallback);
     glfwSetMouseButtonCallback(window_, mouseButtonCallback);
     glfwSetCursorPosCallback(window_, cursorCallback);
@@ -136,6 +146,7 @@ class Gui {
   Gui& operator=(const Gui&) = delete;
 
   GLFWwindow* window() const { return window_; }
+  InputEvents& input() { return input_; }
   ImTextureID texture() const { return reinterpret_cast<ImTextureID>(static_cast<intptr_t>(texture_)); }
   int textureWidth() const { return texW_; }
   int textureHeight() const { return texH_; }
@@ -267,6 +278,7 @@ class Gui {
   }
 
   GLFWwindow* window_ = nullptr;
+  InputEvents input_;  // filled by the input callbacks (the window's user pointer)
   GLuint texture_ = 0;
   GLuint cacheFbo_ = 0, cacheTex_ = 0;
   int cacheW_ = 0, cacheH_ = 0;
@@ -527,30 +539,6 @@ void hookButtons(const PanelLayout& l, const StudySpec& spec) {
 
 // ---- pacing ----
 
-/// Median of the last `n` values added (robust against a single slow frame).
-class RecentMedian {
- public:
-  /// Starts as if `initial` had been seen a few times, so that the first
-  /// values (a cold first swap) do not steer the first frames alone.
-  RecentMedian(size_t n, double initial)
-      : n_(n), initial_(initial), values_(std::min<size_t>(n, 5), initial) {}
-  void add(double v) {
-    values_.push_back(v);
-    if (values_.size() > n_) values_.pop_front();
-  }
-  double get() const {
-    if (values_.empty()) return initial_;
-    std::vector<double> v(values_.begin(), values_.end());
-    std::nth_element(v.begin(), v.begin() + static_cast<ptrdiff_t>(v.size() / 2), v.end());
-    return v[v.size() / 2];
-  }
-
- private:
-  size_t n_;
-  double initial_;
-  std::deque<double> values_;
-};
-
 /// Presents the frames of the clip being played, one per step
 /// (docs/session-gui.md, "A/V sync"): as soon as frame k − 1 is on screen,
 /// frame k is taken from the decode-ahead queue, uploaded and drawn; the
@@ -590,20 +578,16 @@ class FramePacer {
       finishDrawing(draw, ft);
       player_.startAudio();
     } else {
-      const int64_t next = player_.lastHanded() + 1;
-      if (next >= player_.frameCount()) {  // every frame handed out: the audio's tail plays
+      const PacingStep step = nextPacedFrame(player_.lastHanded() + 1, player_.frameCount(), player_.clock_s(),
+                                             prepare_.get() + swap_.get(), player_.fps());
+      if (step.action == PacingStep::Action::AudioTail) {  // every frame handed out: the audio's tail plays
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
         return;
       }
-      // Frames that can no longer be on screen before their successor is due are dropped.
-      const double now = player_.clock_s();
-      const double lead = prepare_.get() + swap_.get();
-      k = next;
-      while (k + 1 < player_.frameCount() && now + lead >= player_.frameTime_s(k + 1)) ++k;
+      k = step.frame;
       // Wait for the decoder at most until the frame has to be drawn.
-      const double budget_s = std::max(0.0, player_.frameTime_s(k) - lead - now);
-      const media::FrameStatus st =
-          player_.frame(k, frame_, std::chrono::microseconds(static_cast<int64_t>(budget_s * 1e6)));
+      const media::FrameStatus st = player_.frame(
+          k, frame_, std::chrono::microseconds(static_cast<int64_t>(step.decodeBudget_s * 1e6)));
       if (st != media::FrameStatus::New) {
         if (st == media::FrameStatus::NotReady) ++notReady_;
         return;  // decoder behind: the next step decides again (the frame may be dropped then)
@@ -615,7 +599,7 @@ class FramePacer {
       prepare_.add(std::chrono::duration<double>(SteadyClock::now() - t1).count());
     }
     const double due_s = player_.frameTime_s(k);
-    const double target_s = due_s - swap_.get();
+    const double target_s = swapTarget_s(k, player_.fps(), swap_.get());
     const auto waitStart = SteadyClock::now();
     ft.clockJump_ms = waitForClock(target_s);
     ft.wakeLate_ms = (player_.clock_s() - target_s) * 1000.0;
@@ -767,14 +751,14 @@ std::string windowTitle(const StimulusSetInfo& set, const std::string& subjectCo
 
 VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
                              const VotingWindowOptions& opt, Gui& gui) {
-  Session session(store, set.spec, subjectCode, opt.autoAnswer ? "window-auto" : "window");
+  Session session(store, set.spec, subjectCode, opt.answerDriver ? "window-auto" : "window");
   AvClipPlayer player(set.dir);
   const std::string firstCondition =
       set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
   TrialFlow flow(session, set.spec, practiceStimuli(set.spec, firstCondition), player, steadyMs);
   Drawer drawer{set, flow, gui, opt};
   VotingRunSummary sum;
-  gKeys.clear();
+  gui.input().keys.clear();
 
   Screen shown = Screen::Aborted;  // forces the first hook line
   bool shotTaken = false;
@@ -794,21 +778,11 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
       flow.windowClosed();
       break;
     }
-    while (!gKeys.empty()) {
-      handleKey(gKeys.front(), flow, set.spec);
-      gKeys.pop_front();
-    }
+    for (std::deque<KeyPress>& keys = gui.input().keys; !keys.empty(); keys.pop_front())
+      handleKey(keys.front(), flow, set.spec);
     flow.tick();
-    if (opt.autoAnswer) {
-      const Screen s = flow.screen();
-      if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End) {
-        flow.proceed();
-      } else if (s == Screen::Answering) {
-        flow.answer(flow.currentStimulus().item);
-        if (opt.stopAfterAnswers > 0 &&
-            static_cast<int>(flow.commitLatencies_ms().size()) >= opt.stopAfterAnswers)
-          flow.windowClosed();
-      }
+    if (opt.answerDriver) {
+      opt.answerDriver->tick(flow);
       if (flow.finished()) break;
     }
     const bool changed = flow.screen() != shown;
@@ -854,7 +828,7 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
     }
     realtime.set(false);
     // Idle screens are redrawn after input, on a change, and at least every 100 ms.
-    const bool input = gInput.exchange(false);
+    const bool input = std::exchange(gui.input().any, false);
     if (input) inputFrames = 2;  // ImGui sees a click on the frame after the button's release
     if (!changed && inputFrames == 0 && SteadyClock::now() - lastDraw < std::chrono::milliseconds(100))
       continue;

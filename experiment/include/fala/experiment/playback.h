@@ -92,6 +92,7 @@ class AvClipPlayer : public ClipPlayer {
   int64_t frameCount() const;
   /// k / fps.
   double frameTime_s(int64_t k) const;
+  media::FrameRate fps() const;
   /// The frame last handed out (-1: none yet in this play).
   int64_t lastHanded() const;
   /// Frame k (> lastHanded()) from the decode-ahead queue, waiting up to
@@ -100,7 +101,6 @@ class AvClipPlayer : public ClipPlayer {
   media::FrameStatus frame(int64_t k, media::VideoFrame& out, std::chrono::microseconds maxWait);
   /// The frame k handed out last appeared at audio time `clock_s`.
   void presented(int64_t k, double clock_s);
-  double framePeriod_s() const;
   int width() const;
   int height() const;
   /// How long each load() took (ms), for the benchmark.

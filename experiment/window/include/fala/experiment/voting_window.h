@@ -6,13 +6,26 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "fala/experiment/playback.h"
 #include "fala/experiment/study_loader.h"
+#include "fala/experiment/trial_flow.h"
 
 namespace fala::experiment {
+
+/// Answers in place of a subject, so that a whole schedule plays unattended
+/// (benchmarks: bench/playback_bench.cpp brings its own). Called once per
+/// tick of the window, after the subject's keys and before drawing; it may
+/// proceed, answer or close the flow. A session run with one is recorded
+/// with mode "window-auto".
+class AnswerDriver {
+ public:
+  virtual ~AnswerDriver() = default;
+  virtual void tick(TrialFlow& flow) = 0;
+};
 
 struct VotingWindowOptions {
   int width = 1280;  ///< window size in screen pixels (ignored with fullscreen)
@@ -22,12 +35,8 @@ struct VotingWindowOptions {
   bool testHooks = false;
   /// Write a PNG of the window when the first test trial's panel opens (env FALA_SCREENSHOT).
   std::string screenshotPath;
-  /// Benchmarks only: pass every screen and answer the right item as soon as
-  /// the panel opens, so a whole schedule plays unattended.
-  bool autoAnswer = false;
-  /// Benchmarks only (with autoAnswer): stop (as an abort) after this many
-  /// test answers; 0 plays the whole schedule.
-  int stopAfterAnswers = 0;
+  /// Answers in place of a subject (see AnswerDriver); none for a subject.
+  std::shared_ptr<AnswerDriver> answerDriver;
   /// Real-time priority (SCHED_FIFO) for the window's thread while a clip
   /// plays (env FALA_REALTIME=1); needs CAP_SYS_NICE or an rtprio limit,
   /// else a warning and normal priority.
