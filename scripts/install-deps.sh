@@ -5,9 +5,9 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  build-essential cmake pkg-config git clang libclang-rt-14-dev
-  # tests and benchmarks
-  libgtest-dev libgmock-dev libbenchmark-dev
+  build-essential cmake pkg-config git clang clang-format libclang-rt-14-dev
+  # tests
+  libgtest-dev libgmock-dev
   # math, data files, CLI
   libglm-dev libeigen3-dev libboost-math-dev libnlopt-cxx-dev libnlopt-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libssl-dev

@@ -12,6 +12,7 @@
 
 #include "fala/core/files.h"
 
+#include "support/reference.h"
 #include "support/test_support.h"
 
 namespace fala::analysis {
@@ -118,6 +119,25 @@ TEST(AnalyzeStudyDb, DatabaseAndItsExportGiveTheSameResults) {
   EXPECT_EQ(ra.dump(1), rb.dump(1));
   EXPECT_EQ(readFile(fromDb / "percent_correct.csv"), readFile(fromCsv / "percent_correct.csv"));
   EXPECT_EQ(readFile(fromDb / "confusions.csv"), readFile(fromCsv / "confusions.csv"));
+}
+
+// The seeded study's results.json against the committed one
+// (tests/reference/study/results.json; FALA_REGENERATE_REFERENCES=1 rewrites
+// it): the schedule, the simulated observers, the store and every statistic
+// end to end. Relative tolerance 1e-6: room for floating-point differences
+// between compilers and libraries, none for a changed statistic (the
+// simulation and the bootstrap draws are seeded); the input's
+// description (paths, hashes, dates), the reference's origin (a path) and
+// fala's version are left out.
+TEST(AnalyzeStudyDb, TheSeededStudysResultsMatchTheCommittedOnes) {
+  const Study& s = study();
+  ASSERT_TRUE(s.ok);
+  const fs::path out = s.dir / "report-reference";
+  const auto r = test::runFala(
+      {"analyze", s.db.string(), "-o", out.string(), "--bootstrap", "200", "--include-simulated"});
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(test::matchesReferenceJson(readFile(out / "results.json"), "study/results.json", 1e-6,
+                                         {"source", "input", "fala_version", "reference_from"}));
 }
 
 TEST(AnalyzeStudyDb, ReferenceDefaultsToTheProtocolsAudioOnlyCondition) {

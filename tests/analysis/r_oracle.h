@@ -1,6 +1,7 @@
 // Helpers for the tests that compare fala's statistics with R (the oracle).
-// R is a test dependency (r-base-core, r-cran-lme4; scripts/install-deps.sh):
-// when Rscript is missing these tests FAIL, never skip.
+// R's values are committed (tests/reference/r-oracle/, see runRscriptCached):
+// R (r-base-core, r-cran-lme4; scripts/install-deps.sh) is needed only to
+// regenerate them; without it a regeneration FAILS, never skips.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -40,24 +41,49 @@ inline bool runRscript(const std::string& script, const std::vector<std::string>
   return rc == 0;
 }
 
-/// As runRscript, writing `out`, but reuses an earlier result for the same script
-/// text and input files (ctest runs each test in its own process; this keeps one
-/// R run per dataset). The cache lives in the system temp folder, keyed by SHA-256.
+/// The R oracle's values are committed (tests/reference/r-oracle/): a test
+/// needs R only to regenerate them. The file of a script and its inputs is
+/// "<script>-<first 16 hex of SHA-256(script text, extra argument, input
+/// hashes)>.csv", so a changed simulation or script finds no reference and
+/// fails, saying how to regenerate:
+///   FALA_REGENERATE_REFERENCES=1 ctest -R 'AnalysisOracle|AnalysisGlmm'
+/// runs Rscript and writes the new files into the source tree, to be committed.
+inline std::filesystem::path rReference(const std::string& script, const std::string& key) {
+  const std::string stem = std::filesystem::path(script).stem().string();
+  return std::filesystem::path(FALA_SOURCE_DIR) / "tests" / "reference" / "r-oracle" /
+         (stem + "-" + fala::sha256Hex(key).substr(0, 16) + ".csv");
+}
+
+inline bool regeneratingReferences() {
+  const char* v = std::getenv("FALA_REGENERATE_REFERENCES");
+  return v && std::string(v) == "1";
+}
+
+/// Copies the committed R values for this script and these inputs to `out`;
+/// with FALA_REGENERATE_REFERENCES=1, runs R first and commits nothing but
+/// the file in the source tree.
 inline bool runRscriptCached(const std::string& script, const std::vector<std::string>& inputs,
                              const std::string& extraArg, const std::filesystem::path& out) {
   std::string key = fala::readFile(fala::test::fixture("analysis/" + script)) + extraArg;
   for (const auto& in : inputs) key += fala::sha256File(in);
-  const auto cached =
-      std::filesystem::temp_directory_path() / ("fala-r-oracle-" + fala::sha256Hex(key) + ".csv");
-  if (!std::filesystem::exists(cached)) {
+  const std::filesystem::path reference = rReference(script, key);
+  if (!std::filesystem::exists(reference)) {
+    if (!regeneratingReferences()) {
+      ADD_FAILURE() << "no committed R oracle values " << reference.filename()
+                    << " for these inputs (the simulation or " << script
+                    << " changed): regenerate them with R, FALA_REGENERATE_REFERENCES=1 ctest -R "
+                       "'AnalysisOracle|AnalysisGlmm', and commit tests/reference/r-oracle/";
+      return false;
+    }
+    std::filesystem::create_directories(reference.parent_path());
     std::vector<std::string> args = inputs;
-    const auto temp = cached.string() + ".tmp-" + std::to_string(::getpid());
+    const auto temp = reference.string() + ".tmp-" + std::to_string(::getpid());
     args.push_back(temp);
     if (!extraArg.empty()) args.push_back(extraArg);
     if (!runRscript(script, args)) return false;
-    std::filesystem::rename(temp, cached);
+    std::filesystem::rename(temp, reference);
   }
-  std::filesystem::copy_file(cached, out, std::filesystem::copy_options::overwrite_existing);
+  std::filesystem::copy_file(reference, out, std::filesystem::copy_options::overwrite_existing);
   return true;
 }
 

@@ -1,6 +1,7 @@
-// AudioPlayer under OpenAL Soft's null driver (no sound card): the clock
-// follows the wall clock loosely (bounds of ±50 %, never tighter: tests do not
-// assert timing), is monotone, and ends at the buffer's duration.
+// AudioPlayer under OpenAL Soft's null driver (no sound card): the clock is
+// monotone, ends at the buffer's duration and freezes on stop(). Nothing here
+// compares it with the wall clock (the estimator behind it is tested on a fake
+// clock: recent_max_test.cpp); waits are bounded only to end a hung test.
 #include "fala/media/audio_player.h"
 
 #include <gtest/gtest.h>
@@ -30,7 +31,7 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-TEST_F(AudioPlayerTest, ClockFollowsWallTimeIsMonotoneAndEndsAtDuration) {
+TEST_F(AudioPlayerTest, ClockIsMonotoneAndEndsAtDuration) {
   AudioPlayer player(silence(1.0, 48000, 2, SampleEncoding::Pcm24));
   EXPECT_DOUBLE_EQ(player.duration_s(), 1.0);
   EXPECT_EQ(player.clock_s(), 0.0);
@@ -40,38 +41,39 @@ TEST_F(AudioPlayerTest, ClockFollowsWallTimeIsMonotoneAndEndsAtDuration) {
 
   player.start();
   const Clock::time_point t0 = Clock::now();
-  double previous = 0.0, atHalf = -1.0;
-  while (player.isPlaying() && secondsSince(t0) < 5.0) {
+  double previous = 0.0;
+  int distinct = 0;  // how many times the clock moved on
+  while (player.isPlaying() && secondsSince(t0) < 30.0) {
     const double c = player.clock_s();
     ASSERT_GE(c, previous) << "the clock stepped back";
     ASSERT_LE(c, 1.0);
+    distinct += c > previous;
     previous = c;
-    if (atHalf < 0.0 && secondsSince(t0) >= 0.5) atHalf = c;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  const double elapsed = secondsSince(t0);
-  EXPECT_FALSE(player.isPlaying()) << "still playing after 5 s of a 1-s buffer";
+  EXPECT_FALSE(player.isPlaying()) << "still playing after 30 s of a 1-s buffer";
   EXPECT_EQ(player.clock_s(), 1.0);
-  EXPECT_GT(elapsed, 0.5) << "a 1-s buffer finished in " << elapsed << " s";
-  EXPECT_LT(elapsed, 1.5);
-  EXPECT_GT(atHalf, 0.25) << "clock after 0.5 s of wall time";
-  EXPECT_LT(atHalf, 0.75);
+  EXPECT_GT(distinct, 1) << "the clock jumped from 0 to the end";
 }
 
 TEST_F(AudioPlayerTest, StopFreezesAndStartRestarts) {
   AudioPlayer player(silence(2.0, 16000, 1, SampleEncoding::Float32));
   player.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const Clock::time_point t0 = Clock::now();
+  while (player.clock_s() < 0.5 && secondsSince(t0) < 30.0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   player.stop();
   EXPECT_FALSE(player.isPlaying());
   const double frozen = player.clock_s();
-  EXPECT_GT(frozen, 0.15);
-  EXPECT_LT(frozen, 0.45);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  EXPECT_EQ(player.clock_s(), frozen);
+  EXPECT_GE(frozen, 0.5);
+  EXPECT_LT(frozen, 2.0);
+  for (int i = 0; i < 50; ++i) {  // the clock no longer moves, however often it is read
+    EXPECT_EQ(player.clock_s(), frozen);
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
 
   player.start();
-  EXPECT_LT(player.clock_s(), 0.1) << "start() plays from the first sample again";
+  // From the first sample again: it would take half a second between these two calls to reach `frozen`.
+  EXPECT_LT(player.clock_s(), frozen) << "start() plays from the first sample again";
   EXPECT_TRUE(player.isPlaying());
 }
 

@@ -1,6 +1,7 @@
 // FrameQueue: frames handed out in order with the right k and pixels, drops
-// counted when the consumer skips, bounded decode-ahead; and a short
-// audio-locked playback under OpenAL's null driver.
+// counted when the consumer skips, bounded decode-ahead, playback on a fake
+// clock (exact counts), and a short audio-locked playback under OpenAL's null
+// driver. No sleeps: the tests wait on the queue's own conditions.
 #include "fala/media/frame_queue.h"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <thread>
+#include <vector>
 
 #include "fala/core/error.h"
 #include "fala/media/audio_player.h"
@@ -71,49 +73,103 @@ TEST(FrameQueue, SkippedFramesAreDroppedAndCounted) {
 
 TEST(FrameQueue, DecodesAheadButNoMoreThanItsCapacity) {
   FrameQueue queue(makeClip(), 5);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (queue.queued() < 5 && std::chrono::steady_clock::now() - t0 < 5s) std::this_thread::sleep_for(5ms);
-  std::this_thread::sleep_for(100ms);  // time to overfill, if it would
+  // Held back by the full queue (the sixth frame decoded, waiting for space): no sleep, no guess.
+  ASSERT_TRUE(queue.waitUntilDecoderWaits(30s));
   EXPECT_EQ(queue.queued(), 5u);
   EXPECT_FALSE(queue.decoderFinished());
   VideoFrame f;
   ASSERT_EQ(queue.frameFor(0.0, f), FrameStatus::New);  // already decoded: no wait needed
   EXPECT_EQ(queue.notReady(), 0);
+  // One taken, one more decoded: full again, never beyond.
+  ASSERT_TRUE(queue.waitUntilDecoderWaits(30s));
+  EXPECT_EQ(queue.queued(), 5u);
 }
 
 TEST(FrameQueue, BadClipIsAnInputError) {
   EXPECT_THROW(FrameQueue(test::scratchDir("queue-bad") / "none.mkv"), InputError);
 }
 
-// The playback loop of a session: frames follow the audio clock of a real
-// OpenAL source (null driver). Only order and counts are asserted, not timing.
+/// A clock the test advances by hand, one tick at a time: the audio time a
+/// session would read at tick n is n / rate (computed, never accumulated).
+struct FakeClock {
+  double rate_hz;
+  int64_t ticks = 0;
+  double now_s() const { return static_cast<double>(ticks) / rate_hz; }
+  void tick() { ++ticks; }
+};
+
+// The playback loop of a session, on a fake audio clock ticking at a display's
+// 120 Hz: every frame is shown once, in order, at its time; none late, none
+// dropped (the wait stands for the decoder's head start, as a session's).
+TEST(FrameQueue, AudioLockedPlaybackOnAFakeClockShowsEveryFrameOnce) {
+  const fs::path path = makeClip({30, 1}, 1.0);
+  FrameQueue queue(path, 8);
+  FakeClock clock{120.0};
+  VideoFrame f;
+  int64_t last = -1;
+  FrameStatus s = FrameStatus::Same;
+  for (; clock.ticks < 1000 && s != FrameStatus::End; clock.tick()) {
+    s = queue.frameFor(clock.now_s(), f, 30s);
+    if (s == FrameStatus::New) {
+      ASSERT_EQ(f.index, last + 1) << "at " << clock.now_s() << " s";
+      ASSERT_EQ(f.index, clock.ticks / 4);  // 120 Hz ticks, 30 fps: a new frame every 4th tick
+      ASSERT_EQ(f.rgba, syntheticFrame(f.index));
+      last = f.index;
+    }
+    ASSERT_NE(s, FrameStatus::NotReady);
+  }
+  EXPECT_EQ(s, FrameStatus::End);
+  EXPECT_EQ(last, 29);
+  EXPECT_EQ(queue.presented(), 30);
+  EXPECT_EQ(queue.dropped(), 0);
+  EXPECT_EQ(queue.notReady(), 0);
+}
+
+// A consumer slower than the frame rate (a fake clock at 12 Hz, 2.5 frames a
+// tick): exactly the frames between two ticks are dropped, and counted.
+TEST(FrameQueue, ASlowConsumerOnAFakeClockDropsExactlyTheSkippedFrames) {
+  FrameQueue queue(makeClip({30, 1}, 1.0), 8);
+  FakeClock clock{12.0};
+  VideoFrame f;
+  std::vector<int64_t> shown;
+  FrameStatus s = FrameStatus::Same;
+  for (; clock.ticks < 100 && s != FrameStatus::End; clock.tick()) {
+    s = queue.frameFor(clock.now_s(), f, 30s);
+    if (s == FrameStatus::New) shown.push_back(f.index);
+  }
+  // floor(n × 30 / 12) for n = 0 … 11: 0 2 5 7 10 12 15 17 20 22 25 27.
+  EXPECT_EQ(shown, (std::vector<int64_t>{0, 2, 5, 7, 10, 12, 15, 17, 20, 22, 25, 27}));
+  EXPECT_EQ(queue.presented(), 12);
+  EXPECT_EQ(queue.dropped(), 30 - 12);
+}
+
+// With a real OpenAL source (null driver) the frames follow its clock in
+// order; only order and counts are asserted, never timing.
 TEST(FrameQueue, AudioLockedPlaybackShowsFramesInOrder) {
   ::setenv("ALSOFT_DRIVERS", "null", 1);
   const fs::path path = makeClip({30, 1}, 1.0);
   FrameQueue queue(path, 8);
   AudioPlayer player(ClipReader(path).readAudio());
-  std::this_thread::sleep_for(50ms);  // let the decoder get ahead, as a session does before a trial
+  ASSERT_TRUE(queue.waitUntilDecoderWaits(30s));  // the decoder ahead, as a session has it before a trial
   player.start();
   VideoFrame f;
   int64_t last = -1;
-  const auto t0 = std::chrono::steady_clock::now();
   FrameStatus s = FrameStatus::Same;
-  while (s != FrameStatus::End && std::chrono::steady_clock::now() - t0 < 5s) {
-    s = queue.frameFor(player.clock_s(), f);
+  const auto t0 = std::chrono::steady_clock::now();  // only to end a hung test
+  while (s != FrameStatus::End && std::chrono::steady_clock::now() - t0 < 30s) {
+    s = queue.frameFor(player.clock_s(), f, 2ms);
     if (s == FrameStatus::New) {
       ASSERT_GT(f.index, last);
       ASSERT_EQ(f.rgba, syntheticFrame(f.index));
       last = f.index;
     }
-    std::this_thread::sleep_for(1ms);
+    if (s == FrameStatus::Same || s == FrameStatus::NotReady) std::this_thread::yield();
   }
   // The clock ends at the duration, 1 s = frame 30's time: past the last frame.
   EXPECT_EQ(s, FrameStatus::End);
   EXPECT_GE(last, 0);
   EXPECT_LE(last, 29);
   EXPECT_EQ(queue.presented() + queue.dropped(), 30) << "every frame is either shown or counted as dropped";
-  std::cerr << "presented " << queue.presented() << ", dropped " << queue.dropped() << ", not ready "
-            << queue.notReady() << "\n";
 }
 
 }  // namespace

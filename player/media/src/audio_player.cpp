@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fala/core/error.h"
+#include "fala/media/recent_max.h"
 
 namespace fala::media {
 
@@ -28,43 +29,6 @@ using Clock = std::chrono::steady_clock;
 double wall_s() {
   return std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
 }
-
-/// The largest value added over the last ~3 s (12 buckets of 250 ms). Used
-/// for (time heard − wall clock): every report is at most the truth, so the
-/// largest recent one is the best estimate. The window lets the estimate come
-/// down when the device loses time (a real device's underrun) or runs slower
-/// than the wall clock (crystal drift: 100 ppm is 0.3 ms over the window).
-class RecentMax {
- public:
-  void add(double value, double at_s) {
-    const int64_t id = bucketOf(at_s);
-    Bucket& b = buckets_[static_cast<size_t>(id % kBuckets)];
-    if (b.id != id) b = {id, value};
-    b.max = std::max(b.max, value);
-  }
-  /// False when nothing was added within the window before `at_s`.
-  bool get(double at_s, double& out) const {
-    const int64_t now = bucketOf(at_s);
-    bool any = false;
-    for (const Bucket& b : buckets_) {
-      if (b.id <= now - kBuckets || b.id > now) continue;
-      out = any ? std::max(out, b.max) : b.max;
-      any = true;
-    }
-    return any;
-  }
-  void clear() { buckets_.fill(Bucket{}); }
-
- private:
-  static constexpr int64_t kBuckets = 12;
-  static constexpr double kBucket_s = 0.25;
-  static int64_t bucketOf(double t_s) { return static_cast<int64_t>(std::floor(t_s / kBucket_s)); }
-  struct Bucket {
-    int64_t id = std::numeric_limits<int64_t>::min() / 2;
-    double max = 0;
-  };
-  std::array<Bucket, kBuckets> buckets_{};
-};
 
 struct PcmUpload {
   ALenum format = 0;

@@ -42,15 +42,22 @@ void FrameQueue::decodeLoop() {
       error_ = std::current_exception();
       finished_ = true;
       frameAdded_.notify_all();
+      decoderWaits_.notify_all();
       return;
     }
     std::unique_lock lock(mutex_);
     if (!more) {
       finished_ = true;
       frameAdded_.notify_all();
+      decoderWaits_.notify_all();
       return;
     }
-    spaceFreed_.wait(lock, [this] { return stop_ || queue_.size() < capacity_; });
+    if (!stop_ && queue_.size() >= capacity_) {
+      waitingForSpace_ = true;
+      decoderWaits_.notify_all();
+      spaceFreed_.wait(lock, [this] { return stop_ || queue_.size() < capacity_; });
+      waitingForSpace_ = false;
+    }
     if (stop_) return;
     queue_.push_back(std::move(frame));
     frameAdded_.notify_all();
@@ -118,6 +125,14 @@ size_t FrameQueue::queued() const {
 bool FrameQueue::decoderFinished() const {
   std::lock_guard lock(mutex_);
   return finished_;
+}
+
+bool FrameQueue::waitUntilDecoderWaits(std::chrono::milliseconds timeout) const {
+  std::unique_lock lock(mutex_);
+  // The flag stays set until the decoder wakes: held back means it and a full queue.
+  const auto heldBack = [this] { return waitingForSpace_ && queue_.size() >= capacity_; };
+  decoderWaits_.wait_for(lock, timeout, [&] { return heldBack() || finished_; });
+  return heldBack();
 }
 
 }  // namespace fala::media

@@ -56,6 +56,10 @@ class FrameQueue {
   int64_t notReady() const;      ///< calls that found frame k not yet decoded
   size_t queued() const;         ///< frames decoded and waiting
   bool decoderFinished() const;  ///< the last frame has been decoded (or decoding failed)
+  /// Waits until the decoder is held back by a full queue (capacity frames
+  /// waiting and the next one decoded) or has finished, at most `timeout`;
+  /// true when it is held back. Lets tests see the bound without sleeping.
+  bool waitUntilDecoderWaits(std::chrono::milliseconds timeout) const;
 
  private:
   void decodeLoop();
@@ -65,10 +69,12 @@ class FrameQueue {
   size_t capacity_;
   mutable std::mutex mutex_;
   std::condition_variable spaceFreed_, frameAdded_;
+  mutable std::condition_variable decoderWaits_;
   std::deque<VideoFrame> queue_;
   std::vector<VideoFrame> spare_;  // buffers handed back by the consumer
   bool stop_ = false;
   bool finished_ = false;
+  bool waitingForSpace_ = false;  // the decoder holds a decoded frame and waits for space
   std::exception_ptr error_;
   int64_t lastHanded_ = -1;
   int64_t dropped_ = 0, presented_ = 0, notReady_ = 0;
