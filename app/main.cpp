@@ -7,15 +7,17 @@
 
 #include <CLI/CLI.hpp>
 
-#include "commands/registry.h"
 #include "fala/core/error.h"
 #include "fala/core/version.h"
 
+#include "commands/registry.h"
+
 int main(int argc, char** argv) {
   using namespace fala;
-  CLI::App app{"fala: a Brazilian Portuguese talking head (De Martino & Violaro) and the\n"
-               "audiovisual intelligibility experiment that evaluates it.",
-               "fala"};
+  CLI::App app{
+      "fala: a Brazilian Portuguese talking head (De Martino & Violaro) and the\n"
+      "audiovisual intelligibility experiment that evaluates it.",
+      "fala"};
   app.require_subcommand(1);
   app.set_version_flag("-V,--version", versionLine());
   auto& commands = cli::Registry::all();

@@ -48,7 +48,8 @@ class RightAnswers : public experiment::AnswerDriver {
       flow.proceed();
     } else if (s == Screen::Answering) {
       flow.answer(flow.currentStimulus().item);
-      if (stopAfter_ > 0 && static_cast<int>(flow.commitLatencies_ms().size()) >= stopAfter_) flow.windowClosed();
+      if (stopAfter_ > 0 && static_cast<int>(flow.commitLatencies_ms().size()) >= stopAfter_)
+        flow.windowClosed();
     }
   }
 

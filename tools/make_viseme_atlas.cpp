@@ -28,7 +28,8 @@ std::string slug(const std::string& name) {
       {"ʃ", "S"}, {"ʎ", "L"}, {"ɪ", "I"}, {"ɐ", "6"}, {"ʊ", "U"}};
   std::string s = name;
   for (const auto& [ipa, ascii] : kMap) {
-    for (size_t at = s.find(ipa); at != std::string::npos; at = s.find(ipa)) s.replace(at, std::strlen(ipa), ascii);
+    for (size_t at = s.find(ipa); at != std::string::npos; at = s.find(ipa))
+      s.replace(at, std::strlen(ipa), ascii);
   }
   return s;
 }
@@ -47,8 +48,9 @@ render::Image enlarged(const render::Image& in, int f) {
 
 // A shot's material mask as a picture: each class one flat colour.
 render::Image maskPicture(const compose::AtlasShot& shot) {
-  static const uint8_t kColours[][3] = {{40, 40, 160},  {230, 180, 150}, {255, 255, 255}, {255, 255, 0},
-                                        {0, 200, 0},    {255, 0, 255},   {0, 0, 0},       {255, 0, 0},     {255, 255, 180}};
+  static const uint8_t kColours[][3] = {{40, 40, 160}, {230, 180, 150}, {255, 255, 255},
+                                        {255, 255, 0}, {0, 200, 0},     {255, 0, 255},
+                                        {0, 0, 0},     {255, 0, 0},     {255, 255, 180}};
   render::Image out{shot.crop.width, shot.crop.height, {}};
   for (compose::MaskClass c : shot.mask) {
     const uint8_t* k = kColours[static_cast<int>(c)];
@@ -85,10 +87,14 @@ int main(int argc, char** argv) {
     compose::FrameSize size{640, 480};
     bool markdown = true, masks = false;  // --masks: also the material masks (for inspection)
     for (int i = 2; i < argc; ++i) {
-      if (std::strcmp(argv[i], "--size") == 0 && i + 1 < argc) size = compose::parseSize(argv[++i]);
-      else if (std::strcmp(argv[i], "--no-markdown") == 0) markdown = false;
-      else if (std::strcmp(argv[i], "--masks") == 0) masks = true;
-      else throw std::runtime_error(std::string("unknown argument ") + argv[i]);
+      if (std::strcmp(argv[i], "--size") == 0 && i + 1 < argc)
+        size = compose::parseSize(argv[++i]);
+      else if (std::strcmp(argv[i], "--no-markdown") == 0)
+        markdown = false;
+      else if (std::strcmp(argv[i], "--masks") == 0)
+        masks = true;
+      else
+        throw std::runtime_error(std::string("unknown argument ") + argv[i]);
     }
     const fs::path docs = argv[1], images = docs / "images" / "atlas";
     fs::create_directories(images);
@@ -116,9 +122,10 @@ int main(int argc, char** argv) {
       std::snprintf(m, sizeof m, "%d/%d | %d | %.2f", front.upperToothPixels, front.lowerToothPixels,
                     front.tonguePixels, front.heightOverWidth());
       table += "| " + v.name + " | " + phones + " | " + cells[0] + " | " + cells[1] + " | " + m + " |\n";
-      std::printf("%-5s teeth %3d/%3d tongue %3d opening %4d px  %3.0f x %3.0f px  h/w %.2f\n", v.name.c_str(),
-                  front.upperToothPixels, front.lowerToothPixels, front.tonguePixels, front.openingPixels,
-                  front.openingHeight_px, front.openingWidth_px, front.heightOverWidth());
+      std::printf("%-5s teeth %3d/%3d tongue %3d opening %4d px  %3.0f x %3.0f px  h/w %.2f\n",
+                  v.name.c_str(), front.upperToothPixels, front.lowerToothPixels, front.tonguePixels,
+                  front.openingPixels, front.openingHeight_px, front.openingWidth_px,
+                  front.heightOverWidth());
     }
     render::writePng(images / "sheet-front.png", sheet(sheets[0], 6));
     render::writePng(images / "sheet-three-quarter.png", sheet(sheets[1], 6));

@@ -9,8 +9,6 @@
 // at the û minimising Σ dev_resid + ‖u‖² (PIRLS), W = μ(1 − μ) at û.
 #include "fala/analysis/glmm.h"
 
-#include <nlopt.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +17,7 @@
 #include <Eigen/Dense>
 #include <boost/math/distributions/chi_squared.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <nlopt.h>
 
 #include "fala/core/error.h"
 

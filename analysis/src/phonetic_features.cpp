@@ -33,7 +33,8 @@ const std::map<std::string, std::string>& consonantGroups() {
       const std::string key = "groups." + std::string(name.str());
       const toml::table& g = r.table(node, key);
       if (r.string(r.require(g, key, "kind", "a string"), key + ".kind") != "consonantal") continue;
-      for (const std::string& phone : r.strings(r.require(g, key, "phones", "an array of strings"), key + ".phones"))
+      for (const std::string& phone :
+           r.strings(r.require(g, key, "phones", "an array of strings"), key + ".phones"))
         out.emplace(phone, std::string(name.str()));
     }
     return out;
@@ -46,10 +47,10 @@ const std::map<std::string, std::string>& consonantGroups() {
 const std::vector<ConsonantFeatures>& consonantFeatures() {
   static const std::vector<ConsonantFeatures> table = [] {
     std::vector<ConsonantFeatures> t = {
-        {"p", "bilabial", "plosive", "voiceless", ""},    {"t", "alveolar", "plosive", "voiceless", ""},
-        {"k", "velar", "plosive", "voiceless", ""},       {"f", "labiodental", "fricative", "voiceless", ""},
-        {"s", "alveolar", "fricative", "voiceless", ""},  {"ʃ", "postalveolar", "fricative", "voiceless", ""},
-        {"l", "alveolar", "lateral", "voiced", ""},       {"ʎ", "palatal", "lateral", "voiced", ""},
+        {"p", "bilabial", "plosive", "voiceless", ""},   {"t", "alveolar", "plosive", "voiceless", ""},
+        {"k", "velar", "plosive", "voiceless", ""},      {"f", "labiodental", "fricative", "voiceless", ""},
+        {"s", "alveolar", "fricative", "voiceless", ""}, {"ʃ", "postalveolar", "fricative", "voiceless", ""},
+        {"l", "alveolar", "lateral", "voiced", ""},      {"ʎ", "palatal", "lateral", "voiced", ""},
         {"ʁ", "uvular", "fricative", "voiced", ""},
     };
     const auto& groups = consonantGroups();

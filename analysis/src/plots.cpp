@@ -1,10 +1,10 @@
 #include "fala/analysis/plots.h"
 
-#include <plstream.h>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
+
+#include <plstream.h>
 
 #include "fala/analysis/logatomes.h"
 #include "fala/analysis/report.h"

@@ -1,11 +1,11 @@
 #include "fala/analysis/psychometric.h"
 
-#include <nlopt.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+
+#include <nlopt.h>
 
 #include "fala/analysis/random.h"
 #include "fala/analysis/tables.h"

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fala/core/csv.h"
 #include "fala/analysis/logatomes.h"
 #include "fala/analysis/plots.h"
+#include "fala/core/csv.h"
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/core/text.h"

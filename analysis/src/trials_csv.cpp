@@ -5,8 +5,8 @@
 #include <map>
 #include <string>
 
-#include "fala/core/csv.h"
 #include "fala/analysis/trials.h"
+#include "fala/core/csv.h"
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/core/text.h"

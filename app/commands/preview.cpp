@@ -3,13 +3,13 @@
 // playback position, fala::media::AudioPlayer), so the face stays locked to
 // what is heard however fast the machine draws. Left-drag orbits, the scroll
 // wheel zooms, space replays from the start, Esc (or closing the window) quits.
-#include <GLFW/glfw3.h>
-
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <optional>
+
+#include <GLFW/glfw3.h>
 
 #include "fala/compose/talking_head.h"
 #include "fala/face/head_animator.h"

@@ -13,7 +13,8 @@ namespace fala::cli {
 
 class ProgressBar {
  public:
-  explicit ProgressBar(std::string label) : label_(std::move(label)), tty_(::isatty(2) != 0), start_(Clock::now()) {}
+  explicit ProgressBar(std::string label)
+      : label_(std::move(label)), tty_(::isatty(2) != 0), start_(Clock::now()) {}
 
   void update(int64_t done, int64_t total) {
     if (total <= 0) return;
@@ -24,10 +25,11 @@ class ProgressBar {
       lastDraw_ = now;
       const int width = 30, filled = width * percent / 100;
       const double elapsed = std::chrono::duration<double>(now - start_).count();
-      const double eta = done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0;
-      std::fprintf(stderr, "\r%s [%s%s] %3d%% %lld/%lld  %.0f s left ", label_.c_str(), std::string(filled, '#').c_str(),
-                   std::string(width - filled, '.').c_str(), percent, static_cast<long long>(done),
-                   static_cast<long long>(total), eta);
+      const double eta =
+          done > 0 ? elapsed * static_cast<double>(total - done) / static_cast<double>(done) : 0;
+      std::fprintf(stderr, "\r%s [%s%s] %3d%% %lld/%lld  %.0f s left ", label_.c_str(),
+                   std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), percent,
+                   static_cast<long long>(done), static_cast<long long>(total), eta);
     } else if (percent / 10 != lastDecile_) {
       lastDecile_ = percent / 10;
       std::fprintf(stderr, "%s: %3d%% (%lld/%lld)\n", label_.c_str(), percent, static_cast<long long>(done),

@@ -106,7 +106,8 @@ void setup(CLI::App& app) {
   s->add_option("--subjects", sim->subjects, "Number of simulated subjects")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
-  s->add_option("--db", sim->db, "Study database (default: <stimulus-dir>/simulated.db, never the real subjects' study.db)");
+  s->add_option("--db", sim->db,
+                "Study database (default: <stimulus-dir>/simulated.db, never the real subjects' study.db)");
   s->add_option("--seed", sim->seed, "Seed of the observers")->capture_default_str();
   s->add_option("--prefix", sim->prefix, "Subject code prefix")->capture_default_str();
   s->callback([sim] { runSimulate(*sim); });

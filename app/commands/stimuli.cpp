@@ -104,7 +104,8 @@ void runMerge(const std::string& dir) {
                 shardManifestPath(dir, s).filename().string().c_str());
   std::fflush(stdout);
   if (!merge.merged)
-    throw CheckFailed(std::to_string(merge.missing.size()) + " shard(s) not built yet: nothing merged in " + dir);
+    throw CheckFailed(std::to_string(merge.missing.size()) + " shard(s) not built yet: nothing merged in " +
+                      dir);
   std::printf("manifest.csv and manifest.json written in %s\n", dir.c_str());
 }
 

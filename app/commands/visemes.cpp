@@ -1,11 +1,12 @@
 // `fala visemes <transcription>`: the viseme of every phone, as TSV.
 #include <cstdio>
 
+#include "fala/phonetics/transcription_io.h"
+#include "fala/visemes/viseme.h"
+
 #include "commands/options.h"
 #include "commands/registry.h"
 #include "commands/tables.h"
-#include "fala/phonetics/transcription_io.h"
-#include "fala/visemes/viseme.h"
 
 namespace fala::cli {
 namespace {
@@ -37,7 +38,8 @@ void setup(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("-m,--model", o->model, "Viseme model: cdv, civ, or a model file")->capture_default_str();
-  cmd->add_option("--phone-tier", o->phoneTier, "TextGrid tier with the phones (default: phones/phone/segments)");
+  cmd->add_option("--phone-tier", o->phoneTier,
+                  "TextGrid tier with the phones (default: phones/phone/segments)");
   cmd->add_flag("--explain", o->explain, "Add a 'rule' column saying why each viseme was chosen");
   cmd->callback([o] { run(*o); });
 }

@@ -20,7 +20,8 @@ static std::string compose(const SourceLocation& where, const std::string& messa
 
 ErrorReport reportError(const std::exception& e) {
   if (dynamic_cast<const InputError*>(&e)) return {kExitInputError, std::string("error: ") + e.what()};
-  if (dynamic_cast<const CheckFailed*>(&e)) return {kExitCheckFailed, std::string("check failed: ") + e.what()};
+  if (dynamic_cast<const CheckFailed*>(&e))
+    return {kExitCheckFailed, std::string("check failed: ") + e.what()};
   if (dynamic_cast<const SystemError*>(&e) || dynamic_cast<const std::system_error*>(&e))
     return {kExitSystemError, std::string("system error: ") + e.what()};  // filesystem_error among them
   if (dynamic_cast<const std::bad_alloc*>(&e)) return {kExitSystemError, "system error: out of memory"};

@@ -1,7 +1,6 @@
 #include "fala/core/files.h"
 
 #include <fcntl.h>
-#include <openssl/evp.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -12,6 +11,8 @@
 #include <cstring>
 #include <memory>
 #include <vector>
+
+#include <openssl/evp.h>
 
 #include "fala/core/error.h"
 
@@ -53,7 +54,8 @@ AtomicOutput::~AtomicOutput() {
 }
 
 void AtomicOutput::commit(Sync sync) {
-  if (!fs::exists(temp_)) throw InternalError("AtomicOutput::commit: nothing was written to " + temp_.string());
+  if (!fs::exists(temp_))
+    throw InternalError("AtomicOutput::commit: nothing was written to " + temp_.string());
   if (sync == Sync::Now) fsyncPath(temp_, false);
   std::error_code ec;
   fs::rename(temp_, target_, ec);
@@ -134,8 +136,9 @@ fs::path findDataFile(std::string_view relative) {
     if (fs::is_regular_file(candidate, ec)) return candidate;
     searched += "\n  " + candidate.string();
   }
-  throw SystemError(std::string(relative) + ": bundled data file not found (an incomplete installation); searched:" +
-                    searched + "\n(set FALA_DATA_DIR to the folder holding fala's data/)");
+  throw SystemError(std::string(relative) +
+                    ": bundled data file not found (an incomplete installation); searched:" + searched +
+                    "\n(set FALA_DATA_DIR to the folder holding fala's data/)");
 }
 
 std::string sha256Hex(std::string_view bytes) {

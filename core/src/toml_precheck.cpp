@@ -91,9 +91,9 @@ void checkTomlText(std::string_view text, const std::string& file) {
       const size_t end = skipString(text, i, badLineEnd);
       if (badLineEnd != std::string_view::npos) {
         fail(badLineEnd,
-            "a backslash in a multi-line string is followed by a non-ASCII character (directly: not an "
-            "escape; or on the next line, after a line-ending backslash), which toml++ 3.3.0 cannot read "
-            "safely: remove the backslash or put that character on its line");
+             "a backslash in a multi-line string is followed by a non-ASCII character (directly: not an "
+             "escape; or on the next line, after a line-ending backslash), which toml++ 3.3.0 cannot read "
+             "safely: remove the backslash or put that character on its line");
       }
       i = end;
       lineStart = false;
@@ -114,8 +114,8 @@ void checkTomlText(std::string_view text, const std::string& file) {
       lineStart = false;
     } else if (static_cast<unsigned char>(c) >= 0x80) {
       fail(i,
-          "not valid TOML: a non-ASCII character outside a string or a comment (keys with such characters "
-          "must be quoted)");
+           "not valid TOML: a non-ASCII character outside a string or a comment (keys with such characters "
+           "must be quoted)");
     } else if (expectValue && c == '[') {
       open += '[';
       ++i;

@@ -15,8 +15,9 @@ toml::table parseToml(std::string_view text, const std::string& file) {
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw InputError({file, static_cast<int>(e.source().begin.line), "", static_cast<int>(e.source().begin.column)},
-                     "not valid TOML: " + std::string(e.description()));
+    throw InputError(
+        {file, static_cast<int>(e.source().begin.line), "", static_cast<int>(e.source().begin.column)},
+        "not valid TOML: " + std::string(e.description()));
   }
 }
 
@@ -56,7 +57,9 @@ void rejectUnknownTomlKeys(const toml::table& table, const std::string& file, st
                            const std::vector<std::string>& known) {
   // toml++ iterates keys sorted; the error names the first unknown one in the file.
   const toml::key* first = nullptr;
-  auto position = [](const toml::key& k) { return std::tuple(k.source().begin.line, k.source().begin.column); };
+  auto position = [](const toml::key& k) {
+    return std::tuple(k.source().begin.line, k.source().begin.column);
+  };
   for (auto&& [key, node] : table)
     if (std::find(known.begin(), known.end(), key.str()) == known.end() &&
         (!first || position(key) < position(*first)))
@@ -88,8 +91,7 @@ const toml::node& TomlReader::require(const toml::table& table, std::string_view
                                       std::string_view expected) const {
   const toml::node* node = table.get(key);
   if (!node)
-    fail(&table, tomlKeyPath(path, key),
-         "missing required key (expected " + std::string(expected) + ")");
+    fail(&table, tomlKeyPath(path, key), "missing required key (expected " + std::string(expected) + ")");
   return *node;
 }
 
@@ -101,7 +103,8 @@ std::string TomlReader::string(const toml::node& node, const std::string& key) c
 
 double TomlReader::number(const toml::node& node, const std::string& key) const {
   if (!node.is_number()) fail(&node, key, "expected a number, found " + tomlTypeName(node));
-  const double v = node.is_integer() ? static_cast<double>(node.as_integer()->get()) : node.as_floating_point()->get();
+  const double v =
+      node.is_integer() ? static_cast<double>(node.as_integer()->get()) : node.as_floating_point()->get();
   if (!std::isfinite(v)) fail(&node, key, "expected a finite number");
   return v;
 }
@@ -128,7 +131,8 @@ std::vector<std::string> TomlReader::strings(const toml::node& node, const std::
   const auto* a = node.as_array();
   if (!a) fail(&node, key, "expected an array of strings, found " + tomlTypeName(node));
   std::vector<std::string> out;
-  for (size_t i = 0; i < a->size(); ++i) out.push_back(string(*a->get(i), key + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < a->size(); ++i)
+    out.push_back(string(*a->get(i), key + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -143,7 +147,8 @@ TomlTableReader::TomlTableReader(const toml::table& table, std::string file, std
     : table_(table), file_(std::move(file)), path_(std::move(path)) {}
 
 SourceLocation TomlTableReader::where(std::string_view key) const {
-  if (const toml::node* node = table_.get(key)) return {file_, tomlLine(*node), keyPath(key), tomlColumn(*node)};
+  if (const toml::node* node = table_.get(key))
+    return {file_, tomlLine(*node), keyPath(key), tomlColumn(*node)};
   // A key missing from the root belongs to the whole file: line 0.
   if (path_.empty()) return {file_, 0, keyPath(key)};
   return {file_, line(), keyPath(key), tomlColumn(table_)};
@@ -161,8 +166,8 @@ void TomlTableReader::missing(std::string_view key, const std::string& expected)
     if (!read_.count(k.str())) others.emplace_back(k.str());
   const std::vector<std::string> close = text::closeMatches(key, others, 1, 2);
   if (!close.empty())
-    message += "; is \"" + close.front() + "\" (line " + std::to_string(tomlLine(*table_.get(close.front()))) +
-               ") a misspelling of it?";
+    message += "; is \"" + close.front() + "\" (line " +
+               std::to_string(tomlLine(*table_.get(close.front()))) + ") a misspelling of it?";
   fail(key, message);
 }
 

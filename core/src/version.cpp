@@ -4,8 +4,14 @@
 
 namespace fala {
 
-std::string versionString() { return FALA_VERSION_STRING; }
-std::string gitCommit() { return FALA_GIT_COMMIT; }
-std::string versionLine() { return "fala " + versionString() + " (commit " + gitCommit() + ")"; }
+std::string versionString() {
+  return FALA_VERSION_STRING;
+}
+std::string gitCommit() {
+  return FALA_GIT_COMMIT;
+}
+std::string versionLine() {
+  return "fala " + versionString() + " (commit " + gitCommit() + ")";
+}
 
 }  // namespace fala

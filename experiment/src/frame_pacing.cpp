@@ -20,7 +20,8 @@ double RecentMedian::get() const {
   return v[v.size() / 2];
 }
 
-PacingStep nextPacedFrame(int64_t next, int64_t frameCount, double now_s, double lead_s, media::FrameRate fps) {
+PacingStep nextPacedFrame(int64_t next, int64_t frameCount, double now_s, double lead_s,
+                          media::FrameRate fps) {
   PacingStep step;
   if (next >= frameCount) return step;  // AudioTail
   int64_t k = next;

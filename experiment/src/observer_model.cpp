@@ -4,13 +4,18 @@
 #include <numbers>
 
 #include "fala/core/error.h"
+
 #include "random.h"
 
 namespace fala::experiment {
 namespace {
 
-double logistic(double z) { return 1.0 / (1.0 + std::exp(-z)); }
-double logit(double p) { return std::log(p / (1.0 - p)); }
+double logistic(double z) {
+  return 1.0 / (1.0 + std::exp(-z));
+}
+double logit(double p) {
+  return std::log(p / (1.0 - p));
+}
 
 // Standard normal from two uniforms (Box–Muller), portable.
 double normal(detail::SplitMix64& rng) {
@@ -60,7 +65,8 @@ double SimulatedObserver::pCorrect(const Stimulus& s) const {
     if (i.id == s.item) cls = i.visemeClass;
   double inClass = 0;
   for (const ItemInfo& i : items_) inClass += i.visemeClass == cls;
-  const double guessRight = params_.classConfusion / std::max(inClass, 1.0) + (1 - params_.classConfusion) / n;
+  const double guessRight =
+      params_.classConfusion / std::max(inClass, 1.0) + (1 - params_.classConfusion) / n;
   const double p = pIdentified(s);
   const double answered = p + (1 - p) * (1 - params_.noneRate) * guessRight;
   return (1 - params_.lapse) * answered + params_.lapse / (n + 1);
@@ -85,7 +91,8 @@ std::string SimulatedObserver::answer(const Stimulus& s, uint64_t trialKey) {
       if (i.visemeClass == cls) pool.push_back(&i);
   if (pool.empty())
     for (const ItemInfo& i : items_) pool.push_back(&i);
-  const size_t k = std::min(pool.size() - 1, static_cast<size_t>(uniform() * static_cast<double>(pool.size())));
+  const size_t k =
+      std::min(pool.size() - 1, static_cast<size_t>(uniform() * static_cast<double>(pool.size())));
   return pool[k]->id;
 }
 

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "fala/core/error.h"
+
 #include "random.h"
 
 namespace fala::experiment {
@@ -72,7 +73,8 @@ class Search {
     if (out.empty()) return true;
     if (c_.item[out.back()] == c_.item[s]) return false;
     if (o_.maxRunSnr > 0 && runLength(out, c_.snr, c_.snr[s]) >= o_.maxRunSnr) return false;
-    if (capConditions_ && o_.maxRunCondition > 0 && runLength(out, c_.condition, c_.condition[s]) >= o_.maxRunCondition)
+    if (capConditions_ && o_.maxRunCondition > 0 &&
+        runLength(out, c_.condition, c_.condition[s]) >= o_.maxRunCondition)
       return false;
     return true;
   }
@@ -140,9 +142,12 @@ class Search {
 // An input error of the protocol: its stimuli and its [session.schedule]
 // constraints contradict each other.
 InputError infeasible(const ScheduleOptions& o) {
-  return InputError({"", 0, "session.schedule"}, "the stimuli cannot be ordered under the schedule constraints (no item twice in a row, at most " +
-         std::to_string(o.maxRunCondition) + " trials of one condition and " + std::to_string(o.maxRunSnr) +
-         " of one SNR in a row): relax max_run_condition / max_run_snr in the protocol's [session.schedule]");
+  return InputError(
+      {"", 0, "session.schedule"},
+      "the stimuli cannot be ordered under the schedule constraints (no item twice in a row, at most " +
+          std::to_string(o.maxRunCondition) + " trials of one condition and " + std::to_string(o.maxRunSnr) +
+          " of one SNR in a row): relax max_run_condition / max_run_snr in the protocol's "
+          "[session.schedule]");
 }
 
 }  // namespace
@@ -152,9 +157,12 @@ std::vector<int> williamsRow(int n, int row) {
   // mirrored rows r ≥ n complete the carry-over balance.
   std::vector<int> first;
   for (int j = 0, lo = 1, hi = n - 1; j < n; ++j) {
-    if (j == 0) first.push_back(0);
-    else if (j % 2 == 1) first.push_back(lo++);
-    else first.push_back(hi--);
+    if (j == 0)
+      first.push_back(0);
+    else if (j % 2 == 1)
+      first.push_back(lo++);
+    else
+      first.push_back(hi--);
   }
   const int rows = n % 2 == 0 ? n : 2 * n;
   const int r = ((row % rows) + rows) % rows;
@@ -185,9 +193,12 @@ Schedule makeSchedule(const std::vector<Stimulus>& stimuli, const ScheduleOption
   if (options.blockByCondition) {
     std::vector<std::string> conditionNames(coded.conditions);
     for (size_t s = 0; s < stimuli.size(); ++s) conditionNames[coded.condition[s]] = stimuli[s].condition;
-    const std::vector<int> blocks = options.latinSquare ? williamsRow(coded.conditions, subjectOrdinal)
-                                                        : [&] { std::vector<int> v(coded.conditions);
-                                                                std::iota(v.begin(), v.end(), 0); return v; }();
+    const std::vector<int> blocks =
+        options.latinSquare ? williamsRow(coded.conditions, subjectOrdinal) : [&] {
+          std::vector<int> v(coded.conditions);
+          std::iota(v.begin(), v.end(), 0);
+          return v;
+        }();
     for (size_t b = 0; b < blocks.size(); ++b) {
       std::vector<int> pool;
       for (size_t s = 0; s < stimuli.size(); ++s)
@@ -221,10 +232,11 @@ std::string checkSchedule(const Schedule& schedule, const ScheduleOptions& o) {
       condRun = snrRun = 1;
     }
     if (!o.blockByCondition && o.maxRunCondition > 0 && condRun > o.maxRunCondition)
-      return "trial " + std::to_string(i) + ": more than " + std::to_string(o.maxRunCondition) + " of condition " +
-             s.condition + " in a row";
+      return "trial " + std::to_string(i) + ": more than " + std::to_string(o.maxRunCondition) +
+             " of condition " + s.condition + " in a row";
     if (o.maxRunSnr > 0 && snrRun > o.maxRunSnr)
-      return "trial " + std::to_string(i) + ": more than " + std::to_string(o.maxRunSnr) + " of one SNR in a row";
+      return "trial " + std::to_string(i) + ": more than " + std::to_string(o.maxRunSnr) +
+             " of one SNR in a row";
     if (o.blockByCondition && i > 0 && schedule.trials[i].block == schedule.trials[i - 1].block &&
         schedule.trials[i - 1].stimulus.condition != s.condition)
       return "trial " + std::to_string(i) + ": two conditions in one block";

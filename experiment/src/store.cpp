@@ -1,7 +1,6 @@
 #include "fala/experiment/store.h"
 
 #include <signal.h>
-#include <sqlite3.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,6 +17,8 @@
 #include <set>
 #include <sstream>
 #include <thread>
+
+#include <sqlite3.h>
 
 #include "fala/core/csv.h"
 #include "fala/core/error.h"
@@ -396,7 +397,8 @@ void Store::migrate() {
     any.step();
     if (any.integer(0) != 0) throw InputError({path_}, "an SQLite database, but not a fala study database");
     exec("BEGIN IMMEDIATE");
-    for (int version = 1; version <= kSchemaVersion; ++version) exec(std::string(study::schemaSql(version)).c_str());
+    for (int version = 1; version <= kSchemaVersion; ++version)
+      exec(std::string(study::schemaSql(version)).c_str());
     Statement(db_, "INSERT INTO meta VALUES ('schema_version', ?)", path_)
         .bind(1, std::to_string(kSchemaVersion))
         .run();

@@ -4,13 +4,12 @@
 // limit — phone boundaries dashed, contact segments shaded.
 #include "fala/plots/articulation_plot.h"
 
-#include <plplot/plplot.h>
-
 #include <algorithm>
 #include <array>
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <plplot/plplot.h>
 
 #include "fala/core/error.h"
 #include "fala/motion/articulation_limits.h"

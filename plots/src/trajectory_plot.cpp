@@ -1,10 +1,10 @@
 #include "fala/plots/trajectory_plot.h"
 
-#include <plplot/plplot.h>
-
 #include <algorithm>
 #include <array>
 #include <vector>
+
+#include <plplot/plplot.h>
 
 #include "fala/core/error.h"
 #include "fala/plots/plot_file.h"

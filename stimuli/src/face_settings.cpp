@@ -1,8 +1,7 @@
 // The face-life options of an item (protocol.h, docs/face-life.md). Apart from
 // protocol.cpp so that the protocol reader does not need the noise code.
-#include "fala/stimuli/protocol.h"
-
 #include "fala/stimuli/noise.h"
+#include "fala/stimuli/protocol.h"
 
 namespace fala::stimuli {
 

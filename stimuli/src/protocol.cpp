@@ -1,13 +1,13 @@
 // Loading and validating study protocols (protocols/README.md documents every key).
 #include "fala/stimuli/protocol.h"
 
-#include <toml++/toml.h>
-
 #include <cmath>
 #include <map>
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include <toml++/toml.h>
 
 #include "fala/core/files.h"
 #include "fala/core/text.h"

@@ -46,8 +46,8 @@ media::EncodedVideo renderTalkingHeadVideo(compose::TalkingHead& head,
   compose::FrameCounts counts;
   {
     StageTimer timer(times, Stage::Rendering);  // the loop's wall time, encoding overlapped
-    counts = head.renderFrames([&](int64_t k) { return trajectory.at(format.fps.frameTime_s(k)); }, count, sink,
-                               lifeAt);
+    counts = head.renderFrames([&](int64_t k) { return trajectory.at(format.fps.frameTime_s(k)); }, count,
+                               sink, lifeAt);
   }
   if (times) times->add(Stage::Encoding, encoding_s);
   tally(times, Tally::FramesRendered, counts.rendered);

@@ -1,12 +1,12 @@
 // espeak-ng pt-br through its C API, with phoneme input and phoneme events
 // (tts.h). One process-wide mutex serialises every call into espeak-ng,
 // whose synthesiser is global state.
-#include <espeak-ng/speak_lib.h>
-
 #include <algorithm>
 #include <cstring>
 #include <map>
 #include <mutex>
+
+#include <espeak-ng/speak_lib.h>
 
 #include "fala/core/error.h"
 #include "fala/core/text.h"

@@ -106,7 +106,8 @@ int checkStudySchema(const Connection& db, const std::vector<TableColumns>& need
                                                  : "an SQLite database, but not a fala study database "
                                                    "(no meta table; see docs/database.md)");
   Statement v(db, "SELECT value FROM meta WHERE key = 'schema_version'");
-  if (!v.step()) throw InputError({db.path(), 0, "meta.schema_version"}, "missing: not a fala study database");
+  if (!v.step())
+    throw InputError({db.path(), 0, "meta.schema_version"}, "missing: not a fala study database");
   const std::string text = v.text(0);
   int version = 0;
   if (std::sscanf(text.c_str(), "%d", &version) != 1 || std::to_string(version) != text)
@@ -114,11 +115,12 @@ int checkStudySchema(const Connection& db, const std::vector<TableColumns>& need
   if (version < kOldestSchemaVersion || version > kSchemaVersion)
     throw InputError({db.path(), 0, "meta.schema_version"},
                      "schema version " + text + " is not one this fala reads (versions " +
-                         std::to_string(kOldestSchemaVersion) + " to " + std::to_string(kSchemaVersion) + ")" +
-                         (version > kSchemaVersion ? ": use a newer fala" : ""));
+                         std::to_string(kOldestSchemaVersion) + " to " + std::to_string(kSchemaVersion) +
+                         ")" + (version > kSchemaVersion ? ": use a newer fala" : ""));
   for (const TableColumns& t : needed) {
     if (!tables.count(t.table))
-      throw InputError({db.path(), 0, t.table}, "table missing from a fala study database of schema version " + text);
+      throw InputError({db.path(), 0, t.table},
+                       "table missing from a fala study database of schema version " + text);
     std::set<std::string> columns;
     Statement q(db, ("SELECT name FROM pragma_table_info('" + t.table + "')").c_str());
     while (q.step()) columns.insert(q.text(0));

@@ -3,8 +3,9 @@
 namespace fala::study {
 
 Connection::Connection(const std::string& path, Mode mode, int busyTimeout_ms) : path_(path) {
-  const int flags = mode == Mode::ReadOnly ? SQLITE_OPEN_READONLY
-                                           : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
+  const int flags = mode == Mode::ReadOnly
+                        ? SQLITE_OPEN_READONLY
+                        : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX;
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string why = db_ ? sqlite3_errmsg(db_) : "out of memory";
     const int code = db_ ? sqlite3_errcode(db_) & 0xff : SQLITE_NOMEM;
@@ -46,12 +47,14 @@ bool Statement::step() {
 
 std::string Statement::text(int col) const {
   const auto* p = sqlite3_column_text(stmt_, col);
-  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
+  return p ? std::string(reinterpret_cast<const char*>(p),
+                         static_cast<size_t>(sqlite3_column_bytes(stmt_, col)))
            : std::string();
 }
 
 void Statement::fail(const char* what) const {
-  throw SqliteError(path_ + ": SQLite " + what + " failed: " + sqlite3_errmsg(db_), sqlite3_errcode(db_) & 0xff);
+  throw SqliteError(path_ + ": SQLite " + what + " failed: " + sqlite3_errmsg(db_),
+                    sqlite3_errcode(db_) & 0xff);
 }
 
 }  // namespace fala::study

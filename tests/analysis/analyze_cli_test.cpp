@@ -1,8 +1,7 @@
 // `fala analyze` through the binary: a complete report, and located errors.
-#include <gtest/gtest.h>
-
 #include <filesystem>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/analysis/psychometric.h"

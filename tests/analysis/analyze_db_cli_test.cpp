@@ -2,13 +2,12 @@
 // `fala session simulate` (the experiment's own schedule, observers and store):
 // the same results as its `fala session export` CSV, the protocol's audio-only
 // condition as the default reference, and located errors for other databases.
-#include <gtest/gtest.h>
-#include <sqlite3.h>
-
 #include <filesystem>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sqlite3.h>
 
 #include "fala/core/files.h"
 

@@ -1,9 +1,9 @@
 #include "fala/analysis/confusions.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/analysis/logatomes.h"
 #include "fala/analysis/simulate.h"

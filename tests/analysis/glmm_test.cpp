@@ -2,11 +2,11 @@
 // of 20 subjects × 3 conditions × 5 SNRs × 27 items. One Rscript run.
 #include "fala/analysis/glmm.h"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+
+#include <gtest/gtest.h>
 
 #include "fala/analysis/simulate.h"
 #include "fala/core/error.h"

@@ -1,9 +1,9 @@
 // fala's tables and paired tests against R on seeded simulated studies
 // (20 subjects × 3 conditions × 5 SNRs × 27 items). One Rscript run per dataset.
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <map>
+
+#include <gtest/gtest.h>
 
 #include "fala/analysis/design.h"
 #include "fala/analysis/psychometric.h"

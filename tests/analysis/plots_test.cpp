@@ -2,13 +2,13 @@
 // colour (the geometry and colour ramp come from the library, not copied here); condition styles.
 #include "fala/analysis/plots.h"
 
-#include <OpenImageIO/imageio.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <set>
 #include <string>
 #include <vector>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
 
 #include "fala/analysis/confusions.h"
 

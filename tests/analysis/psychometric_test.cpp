@@ -1,12 +1,12 @@
 // The speech reception threshold of a psychometric fit and the sign of the visual benefit.
 #include "fala/analysis/psychometric.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/analysis/design.h"
 #include "fala/analysis/random.h"

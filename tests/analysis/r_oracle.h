@@ -4,7 +4,6 @@
 // regenerate them; without it a regeneration FAILS, never skips.
 #pragma once
 
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -14,6 +13,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 

@@ -1,10 +1,10 @@
 // The analysis's portable generator and samplers (fala/analysis/random.h).
 #include "fala/analysis/random.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace fala::analysis {
 namespace {

@@ -1,11 +1,10 @@
 // The whole analysis on small simulated studies, and what it does with bad input.
 #include "fala/analysis/report.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <functional>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/analysis/simulate.h"

@@ -1,14 +1,14 @@
 // The study-database reader against the documented schema (docs/database.md,
 // version 1), on databases written here with sqlite3: rows, order, undone
 // answers, and the errors for files that are not fala studies.
-#include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/stat.h>
 
 #include <algorithm>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <sqlite3.h>
 
 #include "fala/analysis/report.h"
 #include "fala/analysis/trials.h"

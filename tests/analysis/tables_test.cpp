@@ -1,8 +1,8 @@
 #include "fala/analysis/tables.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "fala/analysis/design.h"
 #include "fala/analysis/simulate.h"

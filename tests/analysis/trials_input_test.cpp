@@ -2,7 +2,6 @@
 // item 6): repeated (subject, trial) rows and text that is not UTF-8 are input
 // errors naming the file and the lines; and a killed `analyze` leaves no
 // temporaries after the next successful run.
-#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +9,8 @@
 #include <chrono>
 #include <filesystem>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "fala/analysis/simulate.h"
 #include "fala/analysis/trials.h"

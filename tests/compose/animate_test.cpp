@@ -1,12 +1,11 @@
 // `fala animate` (docs/animate.md): every format written by the binary and
 // parsed back here, checked against the library's own viseme track and ARKit
 // solve. The ARKit formats use facecap (../shared/heads; skipped when absent).
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/face/arkit_rig.h"

@@ -2,10 +2,10 @@
 // "model by Face Cap"; skipped when absent) picks the ArkitRig by itself, and
 // at the cdv targets its jaw is open at [a] and its lips closed at [p], as the
 // default head's pixel tests require (mouth_posture_test.cpp).
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "fala/compose/face_view.h"
 #include "fala/compose/talking_head.h"

@@ -3,11 +3,11 @@
 // of every [p b m] shows closed lips on the pixels — no more dark inner mouth
 // than at rest — and no frame of any sentence has the lips passing through
 // each other in the deformed mesh.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "fala/compose/face_view.h"
 #include "fala/compose/talking_head.h"

@@ -1,10 +1,10 @@
 // `fala render` refuses bad input with exit code 2 and a message naming the
 // file, and leaves no clip (nor a temporary of one) behind.
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "compose_test_util.h"
 #include "support/float_wav.h"

@@ -1,9 +1,9 @@
 // `fala render` end to end, checked by decoding the clip with libavformat
 // directly: frame count, frame times, lossless video, bit-identical audio for
 // 16-bit, 24-bit and float inputs, mono and stereo, 22.05/44.1/48 kHz.
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"

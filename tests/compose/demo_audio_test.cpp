@@ -1,10 +1,10 @@
 // The committed demo audio (data/demo/eu-falo-papa.wav) is what
 // tools/make_demo_audio writes from the demo TextGrid: fala's synthetic
 // speech-like signal, 1.6 s at 22050 Hz mono 16-bit, silent in the pauses.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "fala/compose/speech_like.h"
 

@@ -1,10 +1,10 @@
 // The same inputs give byte-identical frames: two renderers in one process,
 // and two `fala render` runs of the same utterance (decoded frame by frame).
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+
+#include <gtest/gtest.h>
 
 #include "fala/compose/talking_head.h"
 #include "fala/render/image_measures.h"

@@ -1,10 +1,10 @@
 #include "fala/compose/frame_pipeline.h"
 
-#include <gtest/gtest.h>
-
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace fala::compose {
 namespace {

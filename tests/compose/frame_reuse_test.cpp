@@ -2,11 +2,11 @@
 // clip whose held postures were not rendered nor encoded again decodes, frame
 // by frame, to each posture rendered on its own; and MSAA changes pixels
 // at edges (beyond the resolve's rounding).
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <array>
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "fala/compose/talking_head.h"
 #include "fala/media/clip_reader.h"

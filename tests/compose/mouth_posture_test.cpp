@@ -2,10 +2,10 @@
 // targets (paper Fig. 12): the dark inner mouth at [a] against the [p]
 // closure, the lip width at [u] against [i]. The mouth is located by
 // projecting the head's landmarks through the clip camera.
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "fala/compose/face_view.h"
 #include "fala/compose/talking_head.h"

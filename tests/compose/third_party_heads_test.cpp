@@ -2,11 +2,10 @@
 // PROVENANCE.md; never copied into the repository), rendered under the demo
 // utterance through `fala render` and through the library. facecap.glb:
 // "model by Face Cap" (bannaflak.com). Skipped, saying so, without ../shared.
-#include <gtest/gtest.h>
-
 #include <cstring>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/compose/face_view.h"
 #include "fala/compose/talking_head.h"

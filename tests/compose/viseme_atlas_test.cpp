@@ -2,13 +2,14 @@
 // default head at each cdv target, 640x480 (what a subject sees), front view,
 // mouth crop. Pixel measures: compose::differingShare (grey levels, 20) and
 // the material mask of compose::VisemeAtlas (what each pixel shows).
-#include <gtest/gtest.h>
+#include "fala/compose/viseme_atlas.h"
 
 #include <cstdio>
 #include <map>
 #include <memory>
 
-#include "fala/compose/viseme_atlas.h"
+#include <gtest/gtest.h>
+
 #include "fala/visemes/viseme.h"
 
 namespace fala::test {
@@ -53,8 +54,8 @@ TEST_F(VisemeAtlasFigures, PrintsTheTable) {
                 m.lowerToothPixels, m.tonguePixels, m.openingPixels, m.heightOverWidth());
   }
   std::printf("differing share: f1/p1 %.3f f2/p2 %.3f f1/p2 %.3f f2/p1 %.3f s2/sh2 %.3f u/I %.3f\n",
-              differ("f1", "p1"), differ("f2", "p2"), differ("f1", "p2"), differ("f2", "p1"), differ("s2", "ʃ2"),
-              differ("u", "ɪ"));
+              differ("f1", "p1"), differ("f2", "p2"), differ("f1", "p2"), differ("f2", "p1"),
+              differ("s2", "ʃ2"), differ("u", "ɪ"));
 }
 
 TEST_F(VisemeAtlasFigures, LabiodentalsAreNotBilabials) {

@@ -2,12 +2,12 @@
 // front end maps to its own exit code and message prefix.
 #include "fala/core/error.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <new>
 #include <stdexcept>
 #include <system_error>
+
+#include <gtest/gtest.h>
 
 namespace fala {
 namespace {

@@ -1,8 +1,9 @@
 #include "fala/core/files.h"
 
-#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 

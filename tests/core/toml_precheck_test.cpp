@@ -4,10 +4,10 @@
 // arrays and strings, and IPA in strings, keys and comments.
 #include "fala/core/toml_precheck.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

@@ -4,10 +4,10 @@
 // pre-check run before toml++.
 #include "fala/core/toml_reader.h"
 
-#include <gtest/gtest.h>
-
 #include <functional>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 
@@ -58,9 +58,8 @@ TEST(TomlReader, SyntaxErrorsAndPrecheckErrorsUseTheSameFormat) {
   const InputError syntax = errorOf([] { parseToml("a = 1\nb = \"open\n", "s.toml"); });
   EXPECT_EQ(syntax.where().line, 2);
   EXPECT_GT(syntax.where().column, 0);
-  EXPECT_EQ(std::string(syntax.what()).rfind("s.toml:2:" + std::to_string(syntax.where().column) +
-                                                 ": not valid TOML: ",
-                                             0),
+  EXPECT_EQ(std::string(syntax.what())
+                .rfind("s.toml:2:" + std::to_string(syntax.where().column) + ": not valid TOML: ", 0),
             0u)
       << syntax.what();
   // Found by the pre-check (toml++ 3.3.0 would assert): the column of the character after "[[".
@@ -109,7 +108,9 @@ TEST(TomlReader, RangeAndChoiceErrorsSayWhatWasExpected) {
   EXPECT_NE(std::string(errorOf([&] { t.requiredNumber("gain", -10, 10); }).what())
                 .find("expected a number in [-10, 10], found 20"),
             std::string::npos);
-  EXPECT_NE(std::string(errorOf([&] { t.requiredChoice("mode", {"audio-only", "video"}); }).what())
+  EXPECT_NE(std::string(errorOf([&] {
+                          t.requiredChoice("mode", {"audio-only", "video"});
+                        }).what())
                 .find("did you mean \"audio-only\"?"),
             std::string::npos);
 }

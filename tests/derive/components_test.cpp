@@ -1,10 +1,10 @@
 // The parts of `fala derive`: rigid fit, gap filling, K-means and the
 // Davies-Bouldin index, the TMJ circle, the OpenFace reader.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/random.h"

@@ -11,11 +11,11 @@
 // 0.2 mm noise the stop instants are off by up to ~50 ms (docs/derive.md
 // "Proof, figures and limits"); the instants are checked on noise-free tracks
 // at 250 Hz, where they are within 5 ms.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/derive/derive.h"
 #include "fala/visemes/viseme.h"

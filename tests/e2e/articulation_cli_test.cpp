@@ -1,6 +1,5 @@
 // End-to-end: `fala articulation` and `fala trajectory --timing` through the binary.
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 #include "fala/core/files.h"

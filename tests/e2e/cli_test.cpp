@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "fala/core/version.h"
+
 #include "support/test_support.h"
 
 namespace fala {

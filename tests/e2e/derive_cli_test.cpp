@@ -1,10 +1,9 @@
 // End-to-end: `fala derive` through the binary: a model that --model loads, the
 // report, and bad input (each a clear error naming the file, exit 2).
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/core/files.h"

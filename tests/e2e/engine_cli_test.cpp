@@ -1,10 +1,11 @@
 // End-to-end: `fala visemes`, `fala trajectory` and `fala demo` through the binary.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <sstream>
 
+#include <gtest/gtest.h>
+
 #include "fala/core/files.h"
+
 #include "support/test_support.h"
 
 namespace fala {
@@ -40,7 +41,8 @@ TEST(VisemesCommand, PrintsTheDocumentedTsv) {
     phones.push_back(rows[i][2]);
     visemes.push_back(rows[i][3]);
   }
-  EXPECT_EQ(phones, (std::vector<std::string>{"sil", "e", "w", "f", "a", "l", "ʊ", "p", "a", "p", "ɐ", "sil"}));
+  EXPECT_EQ(phones,
+            (std::vector<std::string>{"sil", "e", "w", "f", "a", "l", "ʊ", "p", "a", "p", "ɐ", "sil"}));
   EXPECT_EQ(visemes[0], "rest");
   EXPECT_EQ(visemes[7], "p1");
   EXPECT_EQ(visemes[9], "p1");

@@ -2,9 +2,9 @@
 // for the inputs of issue 17 items 4, 6 and 7 that need no stimulus set; the
 // ones that do are in tests/experiment (SessionCli.*, LiveSession.*: a
 // read-only database and a live session give 3, a damaged one 2).
-#include <gtest/gtest.h>
-
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "support/test_support.h"
 

@@ -3,10 +3,10 @@
 // rules, the models or the trajectory timing shows here as a named cell.
 // Regenerate after an intended change with FALA_REGENERATE_REFERENCES=1, then
 // review the diff and commit it.
-#include <gtest/gtest.h>
-
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "support/reference.h"
 #include "support/test_support.h"
@@ -31,7 +31,9 @@ TEST(ReferenceOutputs, TheDemoVisemesAndTrajectoriesMatchTheCommittedOnes) {
       {{"visemes", kDemo}, "demo/visemes-cdv.tsv", '\t'},
       {{"visemes", kDemo, "--model", "civ", "--explain"}, "demo/visemes-civ-explain.tsv", '\t'},
       {{"trajectory", kDemo}, "demo/trajectory-cdv-30fps.csv", ','},
-      {{"trajectory", kDemo, "--model", "civ", "--fps", "30000/1001"}, "demo/trajectory-civ-29.97fps.csv", ','},
+      {{"trajectory", kDemo, "--model", "civ", "--fps", "30000/1001"},
+       "demo/trajectory-civ-29.97fps.csv",
+       ','},
   };
   for (const Case& c : cases) {
     const auto r = test::runFala(c.args);

@@ -2,7 +2,6 @@
 // committed answer is there exactly once, the schedule never changes, and the
 // finished study equals one that was never interrupted (issue 5, "Proof").
 #include <fcntl.h>
-#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +11,8 @@
 #include <random>
 #include <set>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 #include "fala/experiment/store.h"

@@ -3,9 +3,9 @@
 // budget and the swap target, for given audio times and lead times.
 #include "fala/experiment/frame_pacing.h"
 
-#include <gtest/gtest.h>
-
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace fala::experiment {
 namespace {

@@ -1,6 +1,5 @@
 // The A/V log of a play (summarizePlayback) and the voting window's layout.
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 #include "fala/experiment/playback.h"

@@ -1,9 +1,9 @@
 // The voting window's state machine (TrialFlow) with a fake clock and a fake
 // player: no window, no sound card, no real waiting.
+#include <optional>
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
-
-#include <optional>
 
 #include "fala/experiment/trial_flow.h"
 

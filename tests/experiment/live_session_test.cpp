@@ -3,12 +3,13 @@
 // `fala session simulate` on the same database and subject; once the holder
 // is killed with SIGKILL, the next run takes its session over as crashed and
 // finishes the subject with every answer once.
-#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/experiment/session.h"
 #include "fala/experiment/store.h"
@@ -21,7 +22,9 @@ namespace fala::experiment {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path smallSet(const fs::path& dir) { return test::writeSmallSyntheticSet(dir); }
+fs::path smallSet(const fs::path& dir) {
+  return test::writeSmallSyntheticSet(dir);
+}
 
 /// A child process that opens a session for `subject`, answers `answers`
 /// trials, tells the parent through a pipe, then waits to be killed.

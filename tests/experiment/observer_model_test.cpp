@@ -1,8 +1,8 @@
 #include "fala/experiment/observer_model.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 namespace fala::experiment {
 namespace {
@@ -14,7 +14,8 @@ std::vector<ItemInfo> items() {
   return out;
 }
 
-const std::map<std::string, std::string> kKinds = {{"A", "audio-only"}, {"AV", "video"}, {"TH", "talking-head"}};
+const std::map<std::string, std::string> kKinds = {
+    {"A", "audio-only"}, {"AV", "video"}, {"TH", "talking-head"}};
 
 double empirical(SimulatedObserver& o, const Stimulus& s, int n) {
   int right = 0;
@@ -30,7 +31,8 @@ TEST(SimulatedObserver, AnswersFollowTheModelsProbability) {
       const Stimulus s{"x", "papa", cond, snr, ""};
       const double p = o.pCorrect(s);
       const double sd = std::sqrt(p * (1 - p) / n);
-      EXPECT_NEAR(empirical(o, s, n), p, 4.5 * sd + 1e-3) << cond << " " << snr;  // 4.5 SD: ~1e-5 false alarms
+      EXPECT_NEAR(empirical(o, s, n), p, 4.5 * sd + 1e-3)
+          << cond << " " << snr;  // 4.5 SD: ~1e-5 false alarms
     }
 }
 

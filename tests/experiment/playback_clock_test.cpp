@@ -4,12 +4,11 @@
 // the audio clock never steps back and ends exactly at the clip's duration;
 // a replay starts over. No timing is asserted: the decoder is waited for as
 // long as it takes, and presentation times are whatever the clock says.
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <thread>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/experiment/playback.h"

@@ -1,10 +1,10 @@
 #include "fala/experiment/schedule.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <map>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 
@@ -47,7 +47,8 @@ TEST(Schedule, TightCapsStillMet) {
   ScheduleOptions o;
   o.maxRunCondition = 1;
   o.maxRunSnr = 1;
-  for (uint64_t seed = 1; seed <= 50; ++seed) ASSERT_EQ(checkSchedule(makeSchedule(paperSet(), o, seed, 0), o), "");
+  for (uint64_t seed = 1; seed <= 50; ++seed)
+    ASSERT_EQ(checkSchedule(makeSchedule(paperSet(), o, seed, 0), o), "");
 }
 
 TEST(Schedule, SameSeedSameScheduleOtherSeedOtherSchedule) {
@@ -118,8 +119,8 @@ TEST(Williams, BalancedForCarryOver) {
 
 TEST(Schedule, InfeasibleConstraintsAreReported) {
   // Three trials of one item and one of another cannot avoid repeats.
-  std::vector<Stimulus> s = {{"a1", "a", "A", 0, ""}, {"a2", "a", "A", -6, ""}, {"a3", "a", "A", -12, ""},
-                             {"b1", "b", "A", 0, ""}};
+  std::vector<Stimulus> s = {
+      {"a1", "a", "A", 0, ""}, {"a2", "a", "A", -6, ""}, {"a3", "a", "A", -12, ""}, {"b1", "b", "A", 0, ""}};
   // An input error of the protocol (exit 2), naming its [session.schedule].
   try {
     makeSchedule(s, {}, 1, 0);

@@ -1,14 +1,15 @@
 // `fala session` on damaged, read-only and misused databases (issue 17,
 // item 7), with the README's exit codes: 2 input error, 3 environment.
 #include <fcntl.h>
-#include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "fala/core/files.h"
 #include "fala/experiment/store.h"

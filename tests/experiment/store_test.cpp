@@ -1,13 +1,14 @@
 #include "fala/experiment/store.h"
 
-#include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <thread>
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "fala/core/error.h"
 
@@ -163,9 +164,10 @@ TEST(Store, TidyCsvHasTheDocumentedColumns) {
   const int64_t session = store.beginSession(subject, "test");
   store.recordResponse(answer(subject, session, schedule.trials[0], schedule.trials[0].stimulus.item));
   const std::string csv = trialsCsv(store.trials());
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
-            "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode");
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
+      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode");
   EXPECT_NE(csv.find("S09,1,0," + schedule.trials[0].stimulus.file), std::string::npos) << csv;
   EXPECT_NE(csv.find(",1,850.5,2450.5,"), std::string::npos) << csv;
   EXPECT_EQ(csv.substr(csv.size() - 6), ",test\n") << csv;  // the session's mode, last

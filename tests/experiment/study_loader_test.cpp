@@ -2,10 +2,10 @@
 // never another exception (regressions found by fuzz/manifest_fuzzer).
 #include "fala/experiment/study_loader.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

@@ -3,13 +3,12 @@
 // synthetic ARKit rig, and facecap (../shared/heads, skipped when absent).
 #include "fala/face/arkit_rig.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 #include "fala/face/blendshape_solver.h"

@@ -2,8 +2,6 @@
 // separable mouth cleft, the vermilion, the cavity, determinism.
 #include "fala/face/default_head.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <set>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/face/face_rig.h"
 
@@ -156,7 +155,8 @@ TEST(DefaultHead, MouthIsClosedAtRestButLipsAreNotConnected) {
   for (const Primitive& prim : skin.primitives)
     for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) {
       const float centroidY = (skin.positions[prim.indices[t]].y + skin.positions[prim.indices[t + 1]].y +
-                               skin.positions[prim.indices[t + 2]].y) / 3.0f;
+                               skin.positions[prim.indices[t + 2]].y) /
+                              3.0f;
       for (int k = 0; k < 3; ++k)
         if (auto it = height.find(prim.indices[t + k]); it != height.end()) it->second += centroidY;
     }

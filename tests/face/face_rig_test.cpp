@@ -2,11 +2,10 @@
 // jaw parts, untouched far vertices, eq. 7–8 limits, zero posture = rest.
 #include "fala/face/face_rig.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 

@@ -3,12 +3,11 @@
 // loads through the rig's loader.
 #include "fala/face/gltf_export.h"
 
-#include <gtest/gtest.h>
-#include <tiny_gltf.h>
-
 #include <filesystem>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
 
 #include "fala/core/error.h"
 #include "fala/face/default_head.h"

@@ -2,11 +2,10 @@
 // materials and textures; malformed files give InputError naming the file.
 #include "fala/face/gltf_loader.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/core/error.h"

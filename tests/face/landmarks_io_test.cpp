@@ -2,10 +2,9 @@
 // landmark, bad references, and the writer's round trip.
 #include "fala/face/landmarks_io.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/core/files.h"

@@ -2,17 +2,17 @@
 // default head the opening at the cdv [u] target: a small orifice in the
 // middle with the lateral lips closed, the fiducials still exact, and
 // unrounded postures unchanged.
-#include <gtest/gtest.h>
+#include "fala/face/lip_shape.h"
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/face/default_head.h"
 #include "fala/face/face_rig.h"
-#include "fala/face/lip_shape.h"
 #include "fala/visemes/viseme.h"
 
 namespace fala::face {
@@ -32,7 +32,7 @@ TEST(LipShape, ProfileKeepsTheMiddleAndClosesTheSides) {
   EXPECT_NEAR(roundedGap_mm(10.0, 25.0, 6.0, 3.0, 4.0, 1.0), 0.0, 1e-12);  // 10 mm -> 7.6 mm now > 5
   EXPECT_LT(roundedGap_mm(4.0, 25.0, 6.0, 3.8, 4.0, 1.0), 3.8);
   EXPECT_DOUBLE_EQ(roundedGap_mm(10.0, 25.0, 6.0, 3.0, 4.0, 0.0), 3.0);  // no rounding: the lens
-  EXPECT_LE(roundedGap_mm(1.0, 25.0, 0.0, 1.0, 4.0, 1.0), 1.0);         // never opens beyond the lens
+  EXPECT_LE(roundedGap_mm(1.0, 25.0, 0.0, 1.0, 4.0, 1.0), 1.0);          // never opens beyond the lens
 }
 
 struct Profile {
@@ -76,7 +76,8 @@ TEST(LipShape, DefaultHeadUHasARoundOrifice) {
   const Profile pr = profile(rounded, a), pp = profile(paper, b);
   std::printf("[u] opening: paper %.1f mm wide, rounded %.1f mm wide; middle %.2f / %.2f mm\n", pp.width_mm,
               pr.width_mm, pp.middle_mm, pr.middle_mm);
-  EXPECT_NEAR(pr.middle_mm, pp.middle_mm, 0.1);  // the aperture: the profile's bins are centred 0.5 mm off the middle
+  EXPECT_NEAR(pr.middle_mm, pp.middle_mm,
+              0.1);  // the aperture: the profile's bins are centred 0.5 mm off the middle
   EXPECT_GE(pr.middle_mm / pr.width_mm, 0.3);
   EXPECT_LT(pr.width_mm, 0.5 * pp.width_mm);
   for (RigFiducial f : {kP1, kP2, kP2Mirror, kP3, kP4}) {
@@ -141,8 +142,10 @@ TEST(LipShape, OpenUnroundedPosturesKeepTheirShape) {
     double moved = 0;
     for (size_t p = 0; p < a.parts.size(); ++p)
       for (size_t v = 0; v < a.parts[p].positions.size(); ++v) {
-        if (rounded.weights({static_cast<int>(p), static_cast<int>(v)}).inner > 0) continue;  // behind the lips
-        moved = std::max(moved, static_cast<double>(glm::length(a.parts[p].positions[v] - b.parts[p].positions[v])));
+        if (rounded.weights({static_cast<int>(p), static_cast<int>(v)}).inner > 0)
+          continue;  // behind the lips
+        moved = std::max(moved,
+                         static_cast<double>(glm::length(a.parts[p].positions[v] - b.parts[p].positions[v])));
       }
     EXPECT_LT(moved, 0.5) << name << ": an open, unrounded mouth is the paper's lens within 0.5 mm";
     const Profile pa = profile(rounded, a), pb = profile(paper, b);

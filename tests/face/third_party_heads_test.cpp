@@ -1,9 +1,8 @@
 // The rig drives heads nobody on the project modelled (../shared/heads, see
 // its PROVENANCE.md; not copied into the repository). The landmark sidecars
 // are ours: tests/fixtures/heads/*.landmarks.json.
-#include <gtest/gtest.h>
-
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/face/face_rig.h"
 #include "fala/face/landmarks_io.h"

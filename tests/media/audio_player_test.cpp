@@ -4,11 +4,11 @@
 // clock: recent_max_test.cpp); waits are bounded only to end a hung test.
 #include "fala/media/audio_player.h"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "fala/media/audio.h"
 
@@ -60,7 +60,8 @@ TEST_F(AudioPlayerTest, StopFreezesAndStartRestarts) {
   AudioPlayer player(silence(2.0, 16000, 1, SampleEncoding::Float32));
   player.start();
   const Clock::time_point t0 = Clock::now();
-  while (player.clock_s() < 0.5 && secondsSince(t0) < 30.0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  while (player.clock_s() < 0.5 && secondsSince(t0) < 30.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   player.stop();
   EXPECT_FALSE(player.isPlaying());
   const double frozen = player.clock_s();

@@ -2,14 +2,14 @@
 // and the documented behaviour on odd inputs (tests/fixtures/audio/README.md).
 #include "fala/media/audio.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
 #include <random>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

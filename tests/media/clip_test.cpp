@@ -3,8 +3,6 @@
 // through fala's ClipReader.
 #include "fala/media/clip.h"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -12,6 +10,8 @@
 #include <random>
 #include <string>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

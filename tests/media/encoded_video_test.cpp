@@ -5,11 +5,11 @@
 // Read with the FFmpeg libraries directly, and through fala's ClipReader.
 #include "fala/media/encoded_video.h"
 
-#include <gtest/gtest.h>
-
 #include <string>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/media/clip.h"
 #include "fala/media/clip_reader.h"

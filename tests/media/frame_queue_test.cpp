@@ -4,12 +4,12 @@
 // driver. No sleeps: the tests wait on the queue's own conditions.
 #include "fala/media/frame_queue.h"
 
-#include <gtest/gtest.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <thread>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/media/audio_player.h"

@@ -2,12 +2,12 @@
 // fixtures (tests/fixtures/articulation: 12 BP sentences at 11-15 phones/s and
 // the 27 carrier logatomes, make_fixtures.py), with the bundled cdv model.
 // Printed as a table, then asserted (docs/articulation.md).
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/motion/articulation_report.h"
 #include "fala/phonetics/transcription_io.h"

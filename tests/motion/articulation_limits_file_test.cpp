@@ -2,10 +2,10 @@
 // (core/toml_reader.h): the bundled file loads, and a misspelt or unknown key,
 // a value out of range or a wrong format are InputErrors at file:line:col: key,
 // unknown keys with the same "did you mean" as protocols and viseme models.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
@@ -55,20 +55,23 @@ TEST(ArticulationLimitsFile, AMisspeltRequiredKeyIsMissingAndTheMisspellingNamed
   const InputError e = loadError(text);
   EXPECT_EQ(e.where().key, "speed_mm_s.aperture");
   EXPECT_EQ(e.where().line, lineOf(text, "[speed_mm_s]"));
-  EXPECT_NE(std::string(e.what()).find("missing required key (expected a number in [1, 5000]); is \"apperture\" "
-                                       "(line " + std::to_string(lineOf(text, "apperture")) +
-                                       ") a misspelling of it?"),
-            std::string::npos)
+  EXPECT_NE(
+      std::string(e.what()).find("missing required key (expected a number in [1, 5000]); is \"apperture\" "
+                                 "(line " +
+                                 std::to_string(lineOf(text, "apperture")) + ") a misspelling of it?"),
+      std::string::npos)
       << e.what();
 }
 
 TEST(ArticulationLimitsFile, AnUnknownKeyBesideTheKnownOnesIsRejected) {
-  const std::string text = replaced(bundled(), "release_offset_s = ", "release_ofset_s = 0.0\nrelease_offset_s = ");
+  const std::string text =
+      replaced(bundled(), "release_offset_s = ", "release_ofset_s = 0.0\nrelease_offset_s = ");
   const InputError e = loadError(text);
   EXPECT_EQ(e.where().key, "contact.release_ofset_s");
   EXPECT_EQ(e.where().line, lineOf(text, "release_ofset_s"));
-  EXPECT_NE(std::string(e.what()).find("unknown key \"release_ofset_s\" (did you mean \"release_offset_s\"?)"),
-            std::string::npos)
+  EXPECT_NE(
+      std::string(e.what()).find("unknown key \"release_ofset_s\" (did you mean \"release_offset_s\"?)"),
+      std::string::npos)
       << e.what();
 }
 

@@ -3,9 +3,9 @@
 // head motion, each feature independent of the others.
 #include "fala/motion/face_life.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 namespace fala::motion {
 namespace {

@@ -4,9 +4,9 @@
 // (tests/fixtures/articulation/paper_reference/sha256.txt). The e2e test
 // PaperTiming.ReproducesTheDemoTableThroughTheBinary checks the same through
 // the command for the demo.
-#include <gtest/gtest.h>
-
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 #include "fala/motion/trajectory.h"

@@ -1,11 +1,10 @@
 // The physiological timing (docs/trajectories.md): contacts held through their
 // acoustic interval, undershoot only where a speed limit binds, exact targets
 // when time allows, C¹ curves, per-point instants.
-#include <gtest/gtest.h>
-
 #include <cmath>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/motion/articulation_report.h"

@@ -2,10 +2,10 @@
 // continuity, no overshoot, exact frame times, and the knot-placement rules.
 #include "fala/motion/trajectory.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 

@@ -2,10 +2,10 @@
 // per scheme, espeak-ng pt-br mnemonics, stress/length stripping, errors.
 #include "fala/phonetics/inventory.h"
 
-#include <gtest/gtest.h>
-
 #include <map>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/phonetics/phone.h"

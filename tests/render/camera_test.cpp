@@ -1,11 +1,10 @@
 // Framing rules, measured on rendered frames (the projection must fill the
 // stated fraction of the image) and on the orbit controls.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 
 #include <glm/trigonometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/render/image_measures.h"

@@ -1,12 +1,13 @@
 // The same inputs give byte-identical frames: in one renderer, across two
 // renderers in one process, and across processes (the test binary re-runs
 // itself and compares the SHA-256 of a frame).
-#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 #include "fala/render/offscreen_renderer.h"

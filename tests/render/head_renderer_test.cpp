@@ -1,10 +1,9 @@
 // What the renderer draws, measured on the pixels: lit sphere over the
 // backdrop, depth order, a dark cavity through a hole, per-frame updates.
-#include <gtest/gtest.h>
-
 #include <cmath>
 
 #include <glm/trigonometric.hpp>
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/render/image_measures.h"

@@ -1,10 +1,10 @@
 // PNG output (atomic, round-trips exactly) and the image measures the face tests rely on.
 #include "fala/render/image.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <stdexcept>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/render/image_measures.h"

@@ -1,8 +1,8 @@
 // The EGL surfaceless context and the FBO: they must work with no display and no GPU.
-#include <gtest/gtest.h>
-
 #include <iostream>
 #include <memory>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/render/egl_context.h"

@@ -1,9 +1,9 @@
 // Without a display the window must fail with a clear SystemError, not crash.
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <optional>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/render/window.h"

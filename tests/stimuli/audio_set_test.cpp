@@ -2,9 +2,9 @@
 // SNRs measured on the masters, and the recordings path giving the same audio.
 #include "fala/stimuli/audio_set.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 #include "fala/phonetics/transcription_io.h"

@@ -3,13 +3,13 @@
 // statistic's standard deviation for N samples.
 #include "fala/stimuli/noise.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <complex>
 #include <numbers>
 #include <random>
 #include <set>
+
+#include <gtest/gtest.h>
 
 namespace fala::stimuli {
 namespace {

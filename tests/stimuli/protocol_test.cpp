@@ -2,10 +2,10 @@
 // error checking the file:line:key of the message.
 #include "fala/stimuli/protocol.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <sstream>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
@@ -251,8 +251,8 @@ TEST(ProtocolErrors, UnknownVisemeModel) {
 }
 
 TEST(ProtocolErrors, UnknownTiming) {
-  EXPECT_ERROR_AT(loadError(withLine(44, "model = \"cdv\"\ntiming = \"physiologic\"")), 45, "conditions[1].timing",
-                  "did you mean \"physiological\"");
+  EXPECT_ERROR_AT(loadError(withLine(44, "model = \"cdv\"\ntiming = \"physiologic\"")), 45,
+                  "conditions[1].timing", "did you mean \"physiological\"");
 }
 
 TEST(Protocol, TalkingHeadTimingDefaultsToPhysiologicalAndTakesPaper) {

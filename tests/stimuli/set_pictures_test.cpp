@@ -3,9 +3,9 @@
 // cover every unit exactly once.
 #include "fala/stimuli/set_pictures.h"
 
-#include <gtest/gtest.h>
-
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/media/clip_reader.h"

@@ -1,7 +1,7 @@
 // The two protocols shipped in protocols/: the paper's experiment (§VI) and the demo.
-#include <gtest/gtest.h>
-
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

@@ -2,10 +2,10 @@
 // and the logatome segment from a words tier.
 #include "fala/stimuli/snr_mixer.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <numbers>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/stimuli/level_policy.h"

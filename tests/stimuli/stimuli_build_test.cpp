@@ -1,7 +1,6 @@
 // `fala stimuli build` / `verify` end to end on a small TTS protocol: 2 items ×
 // 2 SNRs × (audio-only + talking-head at 160×120). The SNR is measured here
 // from the decoded clips and the clean speech, independently of the manifest.
-#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,6 +13,7 @@
 #include <map>
 #include <thread>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "fala/core/files.h"

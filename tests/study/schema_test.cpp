@@ -2,11 +2,11 @@
 // its own SQL; the check every reader runs; the SQLite wrapper's errors.
 #include "fala/study/schema.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/study/sqlite.h"
@@ -26,7 +26,8 @@ fs::path database(const std::string& label, int version, const std::string& extr
   const fs::path path = test::scratchDir(label) / "study.db";
   const Connection db(path.string(), Connection::Mode::ReadWriteCreate);
   for (int v = 1; v <= version; ++v) db.exec(std::string(schemaSql(v)).c_str());
-  db.exec(("INSERT INTO meta VALUES ('schema_version', '" + std::to_string(version) + "');" + extraSql).c_str());
+  db.exec(
+      ("INSERT INTO meta VALUES ('schema_version', '" + std::to_string(version) + "');" + extraSql).c_str());
   return path;
 }
 
@@ -55,7 +56,8 @@ TEST(StudySchema, ColumnsComeFromTheSchemaSql) {
 }
 
 TEST(StudySchema, EveryReadableVersionPassesTheCheck) {
-  const std::vector<TableColumns> needed = {{"responses", {"item", "answer", "undone"}}, {"subjects", {"code"}}};
+  const std::vector<TableColumns> needed = {{"responses", {"item", "answer", "undone"}},
+                                            {"subjects", {"code"}}};
   for (int version = kOldestSchemaVersion; version <= kSchemaVersion; ++version) {
     const fs::path path = database("study-v" + std::to_string(version), version);
     const Connection db(path.string(), Connection::Mode::ReadOnly);
@@ -70,9 +72,10 @@ TEST(StudySchema, WhatIsNotAStudyOfAReadableVersionIsAnInputErrorNamingIt) {
     db.exec("UPDATE meta SET value = '9' WHERE key = 'schema_version'");
   }
   std::string e = inputErrorOf(newer, {});
-  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 9 is not one this fala reads (versions 1 to 2)"
-                   ": use a newer fala"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("study.db: meta.schema_version: schema version 9 is not one this fala reads (versions 1 to 2)"
+             ": use a newer fala"),
+      std::string::npos)
       << e;
   const fs::path other = test::scratchDir("study-foreign") / "notes.db";
   Connection(other.string(), Connection::Mode::ReadWriteCreate).exec("CREATE TABLE notes (t TEXT)");
@@ -80,8 +83,9 @@ TEST(StudySchema, WhatIsNotAStudyOfAReadableVersionIsAnInputErrorNamingIt) {
   EXPECT_NE(e.find("not a fala study database (no meta table"), std::string::npos) << e;
   const fs::path dropped = database("study-dropped", 2, "ALTER TABLE responses DROP COLUMN replays;");
   e = inputErrorOf(dropped, {{"responses", {"item", "replays"}}});
-  EXPECT_NE(e.find("study.db: responses.replays: column missing from a fala study database of schema version 2"),
-            std::string::npos)
+  EXPECT_NE(
+      e.find("study.db: responses.replays: column missing from a fala study database of schema version 2"),
+      std::string::npos)
       << e;
 }
 
@@ -107,7 +111,8 @@ TEST(StudySqlite, ReadOnlyNeverCreatesAndErrorsKeepTheCode) {
     FAIL() << "wrote through a read-only connection";
   } catch (const SqliteError& e) {
     EXPECT_EQ(e.code(), SQLITE_READONLY) << e.what();
-    EXPECT_NE(std::string(e.what()).find(path.string() + ": SQLite step failed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path.string() + ": SQLite step failed"), std::string::npos)
+        << e.what();
   }
   Statement q(db, "SELECT value FROM meta WHERE key = ?");
   q.bind(1, std::string("schema_version"));

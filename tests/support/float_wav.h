@@ -2,11 +2,11 @@
 // writer, which refuses non-finite samples), for the tests of NaN and Inf input.
 #pragma once
 
-#include <sndfile.h>
-
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
+
+#include <sndfile.h>
 
 namespace fala::test {
 

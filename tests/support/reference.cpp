@@ -39,7 +39,8 @@ bool number(const std::string& s, double& v) {
 }
 
 // Writes the reference when regenerating; else reads it (failing when absent).
-::testing::AssertionResult reference(const std::string& actual, const std::string& relative, std::string& out) {
+::testing::AssertionResult reference(const std::string& actual, const std::string& relative,
+                                     std::string& out) {
   const std::filesystem::path path = referenceFile(relative);
   if (regeneratingReferences()) {
     writeText(path, actual);
@@ -47,8 +48,8 @@ bool number(const std::string& s, double& v) {
     return ::testing::AssertionSuccess() << "regenerated " << path;
   }
   if (!std::filesystem::exists(path))
-    return ::testing::AssertionFailure() << "no reference " << path
-                                         << " (FALA_REGENERATE_REFERENCES=1 writes it; review and commit it)";
+    return ::testing::AssertionFailure()
+           << "no reference " << path << " (FALA_REGENERATE_REFERENCES=1 writes it; review and commit it)";
   out = readFile(path);
   return ::testing::AssertionSuccess();
 }
@@ -66,7 +67,8 @@ std::string compareJson(const json& a, const json& r, const std::string& where, 
     for (const auto& [key, value] : r.items()) {
       if (std::find(ignored.begin(), ignored.end(), key) != ignored.end()) continue;
       if (!a.contains(key)) return where + "." + key + ": missing";
-      if (std::string d = compareJson(a[key], value, where + "." + key, tolerance, ignored); !d.empty()) return d;
+      if (std::string d = compareJson(a[key], value, where + "." + key, tolerance, ignored); !d.empty())
+        return d;
     }
     for (const auto& [key, value] : a.items())
       if (!r.contains(key) && std::find(ignored.begin(), ignored.end(), key) == ignored.end())
@@ -75,7 +77,8 @@ std::string compareJson(const json& a, const json& r, const std::string& where, 
   }
   if (r.is_array()) {
     if (a.size() != r.size())
-      return where + ": " + std::to_string(a.size()) + " elements vs " + std::to_string(r.size()) + " in the reference";
+      return where + ": " + std::to_string(a.size()) + " elements vs " + std::to_string(r.size()) +
+             " in the reference";
     for (size_t i = 0; i < r.size(); ++i)
       if (std::string d = compareJson(a[i], r[i], where + "[" + std::to_string(i) + "]", tolerance, ignored);
           !d.empty())
@@ -113,8 +116,8 @@ bool regeneratingReferences() {
   if (auto r = reference(actual, relative, expected); !r) return r;
   const auto a = cells(actual, separator), e = cells(expected, separator);
   if (a.size() != e.size())
-    return ::testing::AssertionFailure() << relative << ": " << a.size() << " lines vs " << e.size()
-                                         << " in the reference";
+    return ::testing::AssertionFailure()
+           << relative << ": " << a.size() << " lines vs " << e.size() << " in the reference";
   for (size_t i = 0; i < e.size(); ++i) {
     if (a[i].size() != e[i].size())
       return ::testing::AssertionFailure() << relative << ":" << i + 1 << ": " << a[i].size() << " cells vs "
@@ -123,9 +126,9 @@ bool regeneratingReferences() {
       double x = 0, y = 0;
       const bool numeric = number(a[i][j], x) && number(e[i][j], y);
       if (numeric ? std::fabs(x - y) <= tolerance : a[i][j] == e[i][j]) continue;
-      return ::testing::AssertionFailure() << relative << ":" << i + 1 << ": column " << j + 1 << ": \""
-                                           << a[i][j] << "\" vs reference \"" << e[i][j] << "\""
-                                           << (numeric ? " (beyond the tolerance)" : "");
+      return ::testing::AssertionFailure()
+             << relative << ":" << i + 1 << ": column " << j + 1 << ": \"" << a[i][j] << "\" vs reference \""
+             << e[i][j] << "\"" << (numeric ? " (beyond the tolerance)" : "");
     }
   }
   return ::testing::AssertionSuccess();

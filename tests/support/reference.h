@@ -5,11 +5,11 @@
 // instead (then review the diff and commit it).
 #pragma once
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace fala::test {
 

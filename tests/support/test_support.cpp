@@ -13,9 +13,13 @@
 namespace fala::test {
 namespace fs = std::filesystem;
 
-fs::path fixture(const std::string& relative) { return fs::path(FALA_TEST_FIXTURES) / relative; }
+fs::path fixture(const std::string& relative) {
+  return fs::path(FALA_TEST_FIXTURES) / relative;
+}
 
-fs::path sourceDir() { return fs::path(FALA_SOURCE_DIR); }
+fs::path sourceDir() {
+  return fs::path(FALA_SOURCE_DIR);
+}
 
 namespace {
 struct ScratchRegistry {
@@ -46,7 +50,8 @@ fs::path scratchDir(const std::string& label) {
 }
 
 std::optional<fs::path> sharedDir() {
-  if (const char* env = std::getenv("FALA_SHARED_DIR"); env && *env && fs::is_directory(env)) return fs::path(env);
+  if (const char* env = std::getenv("FALA_SHARED_DIR"); env && *env && fs::is_directory(env))
+    return fs::path(env);
   const fs::path candidate = sourceDir().parent_path() / "shared";
   if (fs::is_directory(candidate)) return candidate;
   return std::nullopt;

@@ -2,11 +2,11 @@
 // data/visemes/cdv.toml: every one of the 9 × 12 corpus contexts must give the
 // paper's viseme (as reconstructed in docs/visemes.md), and the vowels of the
 // corpus logatomes their Table II viseme.
-#include <gtest/gtest.h>
-
 #include <array>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/visemes/viseme.h"
 

@@ -1,9 +1,9 @@
 // The generalisation rules (docs/visemes.md): phone sequences beyond the
 // corpus, each case with the reason it must give its viseme.
-#include <gtest/gtest.h>
-
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/visemes/viseme.h"

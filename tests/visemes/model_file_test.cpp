@@ -1,10 +1,10 @@
 // Loading viseme model files: the bundled models, and malformed files that
 // must give an InputError naming the file, the line and the key.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/phonetics/inventory.h"

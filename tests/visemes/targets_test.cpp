@@ -1,12 +1,12 @@
 // Articulatory targets and instants: the properties the provisional values
 // must have (docs/visemes.md, "Targets"), the civ baseline's consistency
 // with cdv, and the timing of assignVisemes.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <set>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/error.h"
 #include "fala/visemes/viseme.h"

@@ -7,12 +7,6 @@
 #include <sys/prctl.h>
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/glcorearb.h>
-#include <GLFW/glfw3.h>
-#include <backends/imgui_impl_glfw.h>
-#include <backends/imgui_impl_opengl3.h>
-#include <imgui.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -23,6 +17,12 @@
 #include <filesystem>
 #include <thread>
 #include <utility>
+
+#include <GL/glcorearb.h>
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
 
 #include "fala/core/error.h"
 #include "fala/experiment/frame_pacing.h"
@@ -578,8 +578,8 @@ class FramePacer {
       finishDrawing(draw, ft);
       player_.startAudio();
     } else {
-      const PacingStep step = nextPacedFrame(player_.lastHanded() + 1, player_.frameCount(), player_.clock_s(),
-                                             prepare_.get() + swap_.get(), player_.fps());
+      const PacingStep step = nextPacedFrame(player_.lastHanded() + 1, player_.frameCount(),
+                                             player_.clock_s(), prepare_.get() + swap_.get(), player_.fps());
       if (step.action == PacingStep::Action::AudioTail) {  // every frame handed out: the audio's tail plays
         std::this_thread::sleep_for(std::chrono::milliseconds(2));
         return;

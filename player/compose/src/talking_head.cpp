@@ -117,9 +117,10 @@ FrameCounts TalkingHead::renderFrames(const PostureAt& postureAt, int64_t count,
     const std::array<double, 12> flat = posture.flat();
     std::vector<double> state(flat.begin(), flat.end());
     state.insert(state.end(), posture.tongue.begin(), posture.tongue.end());
-    state.insert(state.end(), {life.eyelidClosure, life.gazeYaw_rad, life.gazePitch_rad, life.headRotation_rad.x,
-                               life.headRotation_rad.y, life.headRotation_rad.z, life.headTranslation_mm.x,
-                               life.headTranslation_mm.y, life.headTranslation_mm.z});
+    state.insert(state.end(),
+                 {life.eyelidClosure, life.gazeYaw_rad, life.gazePitch_rad, life.headRotation_rad.x,
+                  life.headRotation_rad.y, life.headRotation_rad.z, life.headTranslation_mm.x,
+                  life.headTranslation_mm.y, life.headTranslation_mm.z});
     if (mayRepeat && previous == state) {
       pipeline.pushRepeat();
       ++counts.reused;
@@ -172,7 +173,8 @@ void TalkingHead::renderClip(const media::AudioBuffer& audio, const std::string&
   const auto life = motion::FaceLifeSchedule::build(o.faceLife, o.fps.frameTime_s(frames));
   TalkingHead::LifeAt lifeAt;
   if (o.faceLife.any()) lifeAt = [&](int64_t k) { return life.at(o.fps.frameTime_s(k)); };
-  counts_ = renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, sink, lifeAt);
+  counts_ =
+      renderFrames([&](int64_t k) { return trajectory.at(o.fps.frameTime_s(k)); }, frames, sink, lifeAt);
   writer.finish();
 }
 

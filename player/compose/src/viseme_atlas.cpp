@@ -44,7 +44,8 @@ Head maskHead(const Head& head, std::vector<MaskClass>& classes) {
   for (face::MeshPart& part : m.mesh.parts) {
     for (face::Primitive& prim : part.primitives) {
       const bool known = prim.material >= 0 && prim.material < static_cast<int>(head.mesh.materials.size());
-      const std::string material = known ? head.mesh.materials[static_cast<size_t>(prim.material)].name : "skin";
+      const std::string material =
+          known ? head.mesh.materials[static_cast<size_t>(prim.material)].name : "skin";
       const int id = static_cast<int>(m.mesh.materials.size());
       if (kMaskStep * (id + 1) > 255)
         throw InputError({head.name, 0, "materials"}, "too many primitives for a material mask (at most 21)");
@@ -165,9 +166,9 @@ render::PixelRect VisemeAtlas::mouthRect(AtlasView view) const {
   const glm::vec3 up(0.0f, lm.unitsPerMm, 0.0f), fwd(0.0f, 0.0f, lm.unitsPerMm);
   const glm::vec3 sto = 0.5f * (lm.p1.position + lm.p3.position);
   std::vector<glm::dvec2> pts;
-  for (const glm::vec3& p : {lm.p2.position, lm.p2Mirror.position, lm.p1.position + 8.0f * up,
-                             lm.p3.position - 16.0f * up, sto + 12.0f * fwd + 6.0f * up,
-                             sto + 12.0f * fwd - 12.0f * up}) {
+  for (const glm::vec3& p :
+       {lm.p2.position, lm.p2Mirror.position, lm.p1.position + 8.0f * up, lm.p3.position - 16.0f * up,
+        sto + 12.0f * fwd + 6.0f * up, sto + 12.0f * fwd - 12.0f * up}) {
     pts.push_back(projectToImage(cam, w, h, p));
   }
   render::PixelRect r = boundsOf(pts, w, h);
@@ -178,8 +179,7 @@ render::PixelRect VisemeAtlas::mouthRect(AtlasView view) const {
 int VisemeAtlas::stomionRow(AtlasView view) const {
   const face::Landmarks& lm = shaded_.head().landmarks;
   const glm::vec3 sto = 0.5f * (lm.p1.position + lm.p3.position);
-  const glm::dvec2 p =
-      projectToImage(camera(view), size_.width, size_.height, sto);
+  const glm::dvec2 p = projectToImage(camera(view), size_.width, size_.height, sto);
   return static_cast<int>(std::lround(p.y)) - mouthRect(view).y;
 }
 
@@ -197,7 +197,8 @@ AtlasShot VisemeAtlas::shoot(const std::string& name, const visemes::Posture& po
     const uint8_t* p = &mask.rgba[i * 4];
     if (p[2] > 128) continue;  // backdrop
     const int m = (p[0] + kMaskStep / 2) / kMaskStep - 1;
-    shot.mask[i] = m >= 0 && m < static_cast<int>(classOfColour_.size()) ? classOfColour_[m] : MaskClass::Other;
+    shot.mask[i] =
+        m >= 0 && m < static_cast<int>(classOfColour_.size()) ? classOfColour_[m] : MaskClass::Other;
   }
   return shot;
 }

@@ -1,8 +1,8 @@
 #include "base_model.h"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
+
+#include <toml++/toml.h>
 
 #include "fala/core/files.h"
 

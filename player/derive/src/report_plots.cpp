@@ -1,13 +1,13 @@
 // The report's figures (PNG and SVG, PLplot as in player/motion): trajectories
 // with the detected instants and phone boundaries (as Figs. 3–5), the
 // Davies-Bouldin index against K, per-viseme target scatter, the TMJ (Figs. 6, 8).
-#include <plplot/plplot.h>
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <map>
 #include <numbers>
+
+#include <plplot/plplot.h>
 
 #include "fala/core/files.h"
 #include "fala/derive/derive.h"

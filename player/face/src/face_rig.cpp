@@ -417,7 +417,10 @@ void FaceRig::buildEdgeBins() {
       });
       w.edge = isFiducial ? 0.0 : lipEdgeWeight(y / mm, options_.lipShape);
       if (std::abs(x) >= a || std::abs(y) > options_.lipShape.edgeBandFull_mm * mm) continue;
-      Best& best = (w.region == 1 ? upper : lower)[static_cast<size_t>(std::min(bins - 1, static_cast<int>((x + a) / (2 * a) * bins)))];
+      Best& best =
+          (w.region == 1
+               ? upper
+               : lower)[static_cast<size_t>(std::min(bins - 1, static_cast<int>((x + a) / (2 * a) * bins)))];
       const bool better = best.v.part < 0 || (w.region == 1 ? y < best.y - 1e-9 : y > best.y + 1e-9) ||
                           (std::abs(y - best.y) <= 1e-9 && z > best.z);
       if (better) best = {{static_cast<int>(p), static_cast<int>(v)}, y, z};
@@ -557,11 +560,13 @@ void FaceRig::edgeCorrections(const DeformState& st, const visemes::Posture& pos
   for (size_t b = 0; b < edgeBins_.size(); ++b) {
     const EdgeBin& bin = edgeBins_[b];
     gap[b] = (height(bin.upper) - height(bin.lower)) / mm;
-    target[b] = std::min(std::max(gap[b], std::min(0.0, bin.restGap_mm)), std::max(0.0, bin.restGap_mm + opened));
+    target[b] =
+        std::min(std::max(gap[b], std::min(0.0, bin.restGap_mm)), std::max(0.0, bin.restGap_mm + opened));
     if (std::abs(bin.x) < nearest) nearest = std::abs(bin.x), targetMid = target[b];
   }
   const double cornersIn = -posture.p[visemes::P2].x;
-  const double pressed = std::clamp(compression_mm / options_.lipShape.fullFlatteningCompression_mm, 0.0, 1.0);
+  const double pressed =
+      std::clamp(compression_mm / options_.lipShape.fullFlatteningCompression_mm, 0.0, 1.0);
   for (size_t b = 0; b < edgeBins_.size(); ++b) {
     if (rho > 0)
       target[b] = std::min(target[b], roundedGap_mm(edgeBins_[b].x / mm, upper_.a / mm, cornersIn, target[b],

@@ -2,14 +2,13 @@
 // only the header's declarations are used here, no TINYGLTF_IMPLEMENTATION).
 #include "fala/face/gltf_export.h"
 
-#include <tiny_gltf.h>
-
 #include <algorithm>
 #include <cstring>
 #include <limits>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

@@ -1,7 +1,5 @@
 #include "fala/face/gltf_loader.h"
 
-#include <tiny_gltf.h>  // prebuilt libtinygltf: no TINYGLTF_IMPLEMENTATION here
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -14,6 +12,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
+#include <tiny_gltf.h>  // prebuilt libtinygltf: no TINYGLTF_IMPLEMENTATION here
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

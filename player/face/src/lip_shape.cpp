@@ -17,8 +17,11 @@ double roundingIndex(const visemes::Posture& posture, const LipShapeOptions& o) 
 }
 
 double labiodentalTuck(const visemes::Posture& posture, const LipShapeOptions& o) {
-  auto ramp = [](double v, double onset, double full) { return std::clamp((v - onset) / (full - onset), 0.0, 1.0); };
-  const double retraction = ramp(-posture.p[visemes::P3].z, o.tuckRetractionOnset_mm, o.tuckRetractionFull_mm);
+  auto ramp = [](double v, double onset, double full) {
+    return std::clamp((v - onset) / (full - onset), 0.0, 1.0);
+  };
+  const double retraction =
+      ramp(-posture.p[visemes::P3].z, o.tuckRetractionOnset_mm, o.tuckRetractionFull_mm);
   const double rise =
       ramp(posture.p[visemes::P3].y - posture.p[visemes::P4].y, o.tuckRiseOnset_mm, o.tuckRiseFull_mm);
   return retraction * rise;

@@ -7,8 +7,6 @@
 // unscaled), stored in `fp` as doubles, which hold float32 values exactly.
 #include "fala/media/audio.h"
 
-#include <sndfile.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +15,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include <sndfile.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

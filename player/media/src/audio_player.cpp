@@ -2,10 +2,6 @@
 // output device and context shared by every player of the process.
 #include "fala/media/audio_player.h"
 
-#include <AL/al.h>
-#include <AL/alc.h>
-#include <AL/alext.h>
-
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -16,6 +12,10 @@
 #include <stdexcept>
 #include <thread>
 #include <vector>
+
+#include <AL/al.h>
+#include <AL/alc.h>
+#include <AL/alext.h>
 
 #include "fala/core/error.h"
 #include "fala/media/recent_max.h"

@@ -5,9 +5,13 @@
 namespace fala::motion::detail {
 
 /// Blend weight of R: −2s³ + 3s² (the weight of L is its complement).
-inline double hermiteWeight(double s) { return s * s * (3.0 - 2.0 * s); }
+inline double hermiteWeight(double s) {
+  return s * s * (3.0 - 2.0 * s);
+}
 
 /// d(weight)/ds = 6s(1 − s).
-inline double hermiteWeightSlope(double s) { return 6.0 * s * (1.0 - s); }
+inline double hermiteWeightSlope(double s) {
+  return 6.0 * s * (1.0 - s);
+}
 
 }  // namespace fala::motion::detail

@@ -1,10 +1,10 @@
 // The tongue's track (tongue.h) and the reader of data/articulation/tongue.toml.
 #include "fala/motion/tongue.h"
 
-#include <toml++/toml.h>
-
 #include <algorithm>
 #include <cmath>
+
+#include <toml++/toml.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"
@@ -19,7 +19,8 @@ int lineOf(const toml::node& n) {
 TonguePose readPose(const toml::node& node, const std::string& file, const std::string& key) {
   const toml::array* a = node.as_array();
   if (!a || a->size() != 4)
-    throw InputError({file, lineOf(node), key}, "expected 4 numbers [tip_up, tip_forward, body_up, body_forward]");
+    throw InputError({file, lineOf(node), key},
+                     "expected 4 numbers [tip_up, tip_forward, body_up, body_forward]");
   TonguePose pose{};
   for (size_t i = 0; i < 4; ++i) {
     const std::optional<double> v = (*a)[i].value<double>();
@@ -51,7 +52,8 @@ TongueTargets TongueTargets::load(const std::filesystem::path& path) {
   }
   const toml::table* targets = root["targets"].as_table();
   if (!targets) throw InputError({file, 0, "targets"}, "missing table [targets]");
-  for (auto&& [k, v] : *targets) t.targets_[std::string(k.str())] = readPose(v, file, "targets." + std::string(k.str()));
+  for (auto&& [k, v] : *targets)
+    t.targets_[std::string(k.str())] = readPose(v, file, "targets." + std::string(k.str()));
   if (!t.targets_.count("rest")) throw InputError({file, 0, "targets.rest"}, "missing the rest target");
   return t;
 }
@@ -86,7 +88,8 @@ TonguePose tongueAt(const std::vector<TongueKnot>& knots, double t_s) {
   if (knots.empty()) return {};
   if (t_s <= knots.front().t_s) return knots.front().pose;
   if (t_s >= knots.back().t_s) return knots.back().pose;
-  auto hi = std::upper_bound(knots.begin(), knots.end(), t_s, [](double t, const TongueKnot& k) { return t < k.t_s; });
+  auto hi = std::upper_bound(knots.begin(), knots.end(), t_s,
+                             [](double t, const TongueKnot& k) { return t < k.t_s; });
   const TongueKnot& b = *hi;
   const TongueKnot& a = *(hi - 1);
   const double u = (t_s - a.t_s) / (b.t_s - a.t_s);

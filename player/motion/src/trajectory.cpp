@@ -1,12 +1,11 @@
 #include "fala/motion/trajectory.h"
 
-#include "fala/motion/tongue.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "fala/core/error.h"
+#include "fala/motion/tongue.h"
 
 #include "hermite.h"
 #include "timing_internal.h"
@@ -19,7 +18,7 @@ void checkIncreasing(const std::vector<PointKnot>& knots, int point) {
   for (size_t i = 1; i < knots.size(); ++i)
     if (!(knots[i].t_s > knots[i - 1].t_s))
       throw InternalError("P" + std::to_string(point + 1) + " knots not strictly increasing at " +
-                  std::to_string(knots[i].t_s) + " s (" + knots[i].viseme + ")");
+                          std::to_string(knots[i].t_s) + " s (" + knots[i].viseme + ")");
 }
 
 }  // namespace
@@ -40,7 +39,7 @@ FiducialTrajectory::FiducialTrajectory(std::vector<Knot> knots) : knots_(std::mo
   for (size_t i = 1; i < knots_.size(); ++i) {
     if (!(knots_[i].t_s > knots_[i - 1].t_s)) {
       throw InternalError("trajectory knots not strictly increasing at " + std::to_string(knots_[i].t_s) +
-                  " s (" + knots_[i].viseme + ")");
+                          " s (" + knots_[i].viseme + ")");
     }
   }
   for (int p = 0; p < visemes::kFiducialCount; ++p) {

@@ -1,13 +1,13 @@
 #include "fala/render/egl_context.h"
 
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-
 #include <cstdio>
 #include <cstring>
 #include <mutex>
 #include <string>
 #include <vector>
+
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
 
 #include "fala/core/error.h"
 

@@ -4,9 +4,9 @@
 #pragma once
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/glcorearb.h>
-
 #include <string_view>
+
+#include <GL/glcorearb.h>
 
 namespace fala::render::detail {
 

@@ -1,7 +1,7 @@
 // PNG output and image input through OpenImageIO.
-#include <OpenImageIO/imageio.h>
-
 #include <string>
+
+#include <OpenImageIO/imageio.h>
 
 #include "fala/core/error.h"
 #include "fala/core/files.h"

@@ -1,11 +1,11 @@
 #include "fala/render/window.h"
 
 #define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include <cmath>
 #include <cstring>
 #include <string>
+
+#include <GLFW/glfw3.h>
 
 #include "fala/core/error.h"
 

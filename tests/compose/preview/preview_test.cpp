@@ -2,10 +2,10 @@
 // compose.preview runs this binary through xvfb-run): it opens its window,
 // plays the demo utterance once, draws frames locked to the audio clock, and
 // its last frame shows the head.
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <regex>
+
+#include <gtest/gtest.h>
 
 #include "fala/render/image.h"
 #include "fala/render/image_measures.h"

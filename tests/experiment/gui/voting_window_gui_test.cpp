@@ -5,7 +5,6 @@
 // database holding exactly the clicked answers. Run by CTest under
 // `xvfb-run -a -s "-screen 0 1280x800x24"` (tests/experiment/gui/CMakeLists.txt).
 #include <fcntl.h>
-#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -18,6 +17,8 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+
+#include <gtest/gtest.h>
 
 #include "fala/core/files.h"
 #include "fala/render/image.h"

@@ -3,14 +3,14 @@
 #include <gtest/gtest.h>
 
 #define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
 #include <string>
 #include <thread>
+
+#include <GLFW/glfw3.h>
 
 #include "fala/render/image_measures.h"
 #include "fala/render/offscreen_renderer.h"

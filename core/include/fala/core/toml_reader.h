@@ -12,14 +12,14 @@
 // One location format for all: SourceLocation::str(), "file:line:col: key".
 #pragma once
 
-#include <toml++/toml.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <toml++/toml.h>
 
 #include "fala/core/error.h"
 

@@ -45,7 +45,8 @@ struct PacingStep {
 /// before its successor is due, k = the largest with now + lead ≥ (k) / fps
 /// among those whose successor is already due, i.e. every frame j ≥ next
 /// with now + lead ≥ (j + 1) / fps is dropped.
-PacingStep nextPacedFrame(int64_t next, int64_t frameCount, double now_s, double lead_s, media::FrameRate fps);
+PacingStep nextPacedFrame(int64_t next, int64_t frameCount, double now_s, double lead_s,
+                          media::FrameRate fps);
 
 /// The audio time at which to call the swap so that it returns when frame k
 /// is due (k / fps): one median swap duration before.

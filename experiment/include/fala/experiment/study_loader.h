@@ -16,7 +16,8 @@ struct StimulusSetInfo {
   std::filesystem::path dir;
   stimuli::Protocol protocol;
   StudySpec spec;
-  std::map<std::string, std::string> conditionKinds;  ///< condition id → "audio-only" | "video" | "talking-head"
+  std::map<std::string, std::string>
+      conditionKinds;  ///< condition id → "audio-only" | "video" | "talking-head"
 };
 
 /// Reads <dir>/manifest.json and <dir>/protocol.toml. With `verifyFiles`,

@@ -5,11 +5,11 @@
 // PlotFile owns its own plstream, so two threads may plot at once.
 #pragma once
 
-#include <plplot/plstream.h>
-
 #include <filesystem>
 #include <functional>
 #include <memory>
+
+#include <plplot/plstream.h>
 
 #include "fala/core/files.h"
 

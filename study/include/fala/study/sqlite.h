@@ -3,10 +3,10 @@
 // database and keep SQLite's result code.
 #pragma once
 
-#include <sqlite3.h>
-
 #include <cstdint>
 #include <string>
+
+#include <sqlite3.h>
 
 #include "fala/core/error.h"
 

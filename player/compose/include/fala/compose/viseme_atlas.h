@@ -21,8 +21,8 @@
 namespace fala::compose {
 
 enum class AtlasView {
-  Front,          ///< the clip camera (Fig. 13 framing)
-  ThreeQuarter,   ///< 40 degrees toward the speaker's left, where protrusion shows
+  Front,         ///< the clip camera (Fig. 13 framing)
+  ThreeQuarter,  ///< 40 degrees toward the speaker's left, where protrusion shows
 };
 const char* atlasViewName(AtlasView view);  ///< "front", "three-quarter"
 
@@ -32,9 +32,9 @@ enum class MaskClass : uint8_t { Background, Skin, Eye, Tooth, Gum, Tongue, Cavi
 struct AtlasShot {
   std::string viseme;
   AtlasView view = AtlasView::Front;
-  render::Image crop;               ///< the shaded mouth crop
-  std::vector<MaskClass> mask;      ///< per crop pixel, row-major: what it shows
-  int countOf(MaskClass c) const;   ///< pixels of the mask showing c
+  render::Image crop;              ///< the shaded mouth crop
+  std::vector<MaskClass> mask;     ///< per crop pixel, row-major: what it shows
+  int countOf(MaskClass c) const;  ///< pixels of the mask showing c
 };
 
 /// The measures of one shot.
@@ -43,7 +43,7 @@ struct MouthMeasures {
   int upperToothPixels = 0;  ///< upper teeth (Tooth)
   int lowerToothPixels = 0;  ///< lower teeth (LowerTooth: a tooth material on a part named "lower…")
   int tonguePixels = 0;
-  int openingPixels = 0;     ///< anything seen through the lips (teeth, gum, tongue, cavity)
+  int openingPixels = 0;          ///< anything seen through the lips (teeth, gum, tongue, cavity)
   double openingWidth_px = 0.0;   ///< horizontal extent of the opening
   double openingHeight_px = 0.0;  ///< vertical extent at the opening's widest... its tallest column
   double heightOverWidth() const { return openingWidth_px > 0 ? openingHeight_px / openingWidth_px : 0.0; }

@@ -25,7 +25,12 @@ inline constexpr int kFiducialCount = 4;
 /// Tongue parameters (after Baldi's: Cohen, Beskow & Massaro 1998): tip
 /// height and advancement, body (dorsum) height and advancement, mm, up and
 /// forward positive.
-enum TongueParameter : int { kTongueTipUp = 0, kTongueTipForward = 1, kTongueBodyUp = 2, kTongueBodyForward = 3 };
+enum TongueParameter : int {
+  kTongueTipUp = 0,
+  kTongueTipForward = 1,
+  kTongueBodyUp = 2,
+  kTongueBodyForward = 3
+};
 
 /// A 12-D posture: P1 upper-lip middle, P2 left mouth corner, P3 lower-lip
 /// middle, P4 chin tip; each (x, y, z) in millimetres as a displacement from
