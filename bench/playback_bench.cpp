@@ -38,11 +38,11 @@ namespace {
 /// Passes every screen and answers the right item as soon as the panel
 /// opens; after `stopAfter` test answers (0: never) it closes the window,
 /// as an abort.
-class RightAnswers : public experiment::AnswerDriver {
+class RightAnswers : public fala::experiment::AnswerDriver {
  public:
   explicit RightAnswers(int stopAfter) : stopAfter_(stopAfter) {}
-  void tick(experiment::TrialFlow& flow) override {
-    using experiment::Screen;
+  void tick(fala::experiment::TrialFlow& flow) override {
+    using fala::experiment::Screen;
     const Screen s = flow.screen();
     if (s == Screen::Instructions || s == Screen::PracticeDone || s == Screen::Break || s == Screen::End) {
       flow.proceed();
