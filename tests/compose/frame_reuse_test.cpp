@@ -49,8 +49,10 @@ TEST(FrameReuse, RenderedClipWithRepeatedFramesIsEveryPostureRenderedOnItsOwn) {
   int64_t held = 0;
   for (size_t k = 0; k < frames.size(); ++k) {
     const visemes::Posture posture = trajectory.at(options.fps.frameTime_s(static_cast<int64_t>(k)));
-    if (k > 0)
-      held += posture.flat() == trajectory.at(options.fps.frameTime_s(static_cast<int64_t>(k) - 1)).flat();
+    if (k > 0) {  // held: lips, jaw and tongue all unchanged (the tongue may move while the lips hold)
+      const visemes::Posture before = trajectory.at(options.fps.frameTime_s(static_cast<int64_t>(k) - 1));
+      held += posture.flat() == before.flat() && posture.tongue == before.tongue;
+    }
     ASSERT_TRUE(sameRgb(frames[k], head.renderPosture(posture).rgba))
         << "frame " << k << " is not its posture rendered on its own";
   }
