@@ -109,6 +109,8 @@ TEST(PhoneticsMalformed, LabAndPhoneDurations) {
       {"three_fields.txt", "a 100 200\n", 1, "two fields"},
       {"unknown.txt", "# header\nsil 100\nxx 50\n", 3, "unknown phone"},
       {"comments_only.txt", "# nothing\n# here\n", 0, "no phones"},
+      // fuzz.phone_durations: 100 ms after 9.99e17 ms vanished in the running sum's rounding.
+      {"huge_duration.txt", "sil 999000000048107076\noI~ 100\n", 1, "exceeds 24 hours"},
   };
   for (const auto& c : cases) expectError(c);
 }

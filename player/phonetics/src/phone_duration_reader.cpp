@@ -40,8 +40,12 @@ Transcription readPhoneDurations(const std::string& utf8, const std::string& nam
                                            "\": expected a positive duration");
     const double start_ms = clock_ms;
     clock_ms += *duration_ms;
-    if (!std::isfinite(clock_ms))
-      throw InputError({name, lineNo}, "the running time overflows: durations too large");
+    // A day of speech at most: beyond it the durations are not milliseconds of
+    // an utterance, and a short phone after a huge one would vanish in the
+    // running sum's rounding (found by fuzz.phone_durations).
+    constexpr double kMaxRunningTime_ms = 24.0 * 3600.0 * 1000.0;
+    if (!std::isfinite(clock_ms) || clock_ms > kMaxRunningTime_ms || !(clock_ms / 1000.0 > start_ms / 1000.0))
+      throw InputError({name, lineNo}, "the running time exceeds 24 hours: durations too large");
     tier.intervals.push_back(RawInterval{std::string(f[0]), start_ms / 1000.0, clock_ms / 1000.0, lineNo});
   }
   if (tier.intervals.empty())
