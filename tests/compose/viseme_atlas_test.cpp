@@ -4,6 +4,8 @@
 // the material mask of compose::VisemeAtlas (what each pixel shows).
 #include "fala/compose/viseme_atlas.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -21,6 +23,7 @@ class VisemeAtlasFigures : public ::testing::Test {
     model_ = std::make_unique<visemes::VisemeModel>(visemes::VisemeModel::builtin("cdv"));
     compose::VisemeAtlas atlas(compose::loadHead("default"), compose::FrameSize{640, 480});
     stomion_ = atlas.stomionRow(compose::AtlasView::Front);
+    midline_ = atlas.midlineColumn(compose::AtlasView::Front);
     for (const visemes::Viseme& v : model_->visemes()) {
       shots_[v.name] = atlas.shoot(v.name, compose::atlasPosture(v), compose::AtlasView::Front);
     }
@@ -40,11 +43,36 @@ class VisemeAtlasFigures : public ::testing::Test {
   static std::unique_ptr<visemes::VisemeModel> model_;
   static std::map<std::string, compose::AtlasShot> shots_;
   static int stomion_;
+  static double midline_;
 };
 
 std::unique_ptr<visemes::VisemeModel> VisemeAtlasFigures::model_;
 std::map<std::string, compose::AtlasShot> VisemeAtlasFigures::shots_;
 int VisemeAtlasFigures::stomion_ = 0;
+double VisemeAtlasFigures::midline_ = 0;
+
+double luma(const render::Image& im, int x, int y) {
+  const uint8_t* p = &im.rgba[(static_cast<size_t>(y) * im.width + x) * 4];
+  return 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+}
+
+/// The largest luminance step across the midline in the skin below the lower
+/// lip (code values): per row, the change between neighbouring columns at the
+/// midline (it falls between columns `left` and `left` + 1) less the row's
+/// mean gradient over the 10 columns around it, so that the light's slope
+/// across the chin is not counted; a crease or a seam at x = 0 is.
+double chinMidlineStep(const render::Image& im, double midline, int stomion) {
+  const int left = static_cast<int>(std::floor(midline - 0.5));
+  double worst = 0;
+  for (int y = stomion + 2; y < im.height; ++y) {
+    const uint8_t* c = &im.rgba[(static_cast<size_t>(y) * im.width + left) * 4];
+    if (c[1] < 140) continue;  // lips (green well below the skin's) or the opening
+    const double mean = (luma(im, left + 5, y) - luma(im, left - 4, y)) / 9.0;
+    for (int x = left - 1; x <= left + 1; ++x)
+      worst = std::max(worst, std::abs(luma(im, x + 1, y) - luma(im, x, y) - mean));
+  }
+  return worst;
+}
 
 TEST_F(VisemeAtlasFigures, PrintsTheTable) {
   std::printf("viseme  teeth(up/low) tongue  opening h/w\n");
@@ -99,6 +127,26 @@ TEST_F(VisemeAtlasFigures, PairsOfDifferentGroups) {
     }
   std::printf("pairs of different groups: %d, below 5 %%: %d\n", pairs, below);
   EXPECT_GT(pairs, 300);
+}
+
+TEST_F(VisemeAtlasFigures, NoSeamAcrossTheChinMidline) {
+  // Issue figure: a luminance step <= 5 code values across the chin's midline.
+  double worst = 0;
+  for (const auto& [name, s] : shots_) {
+    const double step = chinMidlineStep(s.crop, midline_, stomion_);
+    EXPECT_LE(step, 5.0) << name;
+    worst = std::max(worst, step);
+  }
+  std::printf("largest luminance step across the chin midline: %.1f code values\n", worst);
+  // The measure sees the crease eq. 6 as printed leaves under a rounded lip.
+  face::RigOptions printed;
+  printed.midlineRamp_mm = 0;
+  compose::VisemeAtlas paper(compose::loadHead("default"), compose::FrameSize{640, 480}, printed);
+  const compose::AtlasShot u =
+      paper.shoot("u", compose::atlasPosture(model_->viseme("u")), compose::AtlasView::Front);
+  const double creased = chinMidlineStep(u.crop, midline_, stomion_);
+  std::printf("[u] with eq. 6 as printed at the midline: %.1f\n", creased);
+  EXPECT_GT(creased, 5.0);
 }
 
 TEST_F(VisemeAtlasFigures, URoundedOrifice) {

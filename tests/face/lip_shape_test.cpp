@@ -67,9 +67,10 @@ TEST(LipShape, DefaultHeadUHasARoundOrifice) {
   const DefaultHead h = makeDefaultHead();
   const visemes::VisemeModel m = visemes::VisemeModel::builtin("cdv");
   const visemes::Posture u = m.viseme("u").target;
-  RigOptions paperOptions;
+  RigOptions paperOptions, unevertedOptions;
   paperOptions.lipRounding = false;
-  const FaceRig rounded(h.mesh, h.landmarks), paper(h.mesh, h.landmarks, paperOptions);
+  unevertedOptions.lipShape.evertGain = 0;  // the orifice's edges; eversion turns them out (below)
+  const FaceRig rounded(h.mesh, h.landmarks, unevertedOptions), paper(h.mesh, h.landmarks, paperOptions);
   HeadMesh a, b;
   rounded.deform(u, a);
   paper.deform(u, b);
@@ -127,6 +128,46 @@ TEST(LipShape, ClosedLipsTouchAllAlongAndNeverCross) {
   }
   std::printf("bilabial closures: the paper's lens leaves the edges up to %.2f mm apart, shaped <= 0.1 mm\n",
               paperSlit);
+}
+
+TEST(LipShape, ProtrudedLipsEvertWhereTheyAreApart) {
+  const DefaultHead h = makeDefaultHead();
+  const visemes::VisemeModel m = visemes::VisemeModel::builtin("cdv");
+  RigOptions plain;
+  plain.lipShape.evertGain = 0;
+  const FaceRig everted(h.mesh, h.landmarks), uneverted(h.mesh, h.landmarks, plain);
+  const LipShapeOptions o;
+  // The middle edge vertices' vertical turn-out (mm) and the largest change of
+  // any inner-lip vertex (which stays), everted against not.
+  struct Turn {
+    double upper = 0, lower = 0, innerMoved = 0, anyMoved = 0;
+  };
+  auto turn = [&](const char* name) {
+    HeadMesh a, b;
+    everted.deform(m.viseme(name).target, a);
+    uneverted.deform(m.viseme(name).target, b);
+    const auto& rest = everted.rest().parts[0].positions;
+    Turn t;
+    for (size_t v = 0; v < rest.size(); ++v) {
+      const VertexWeights w = everted.weights({0, static_cast<int>(v)});
+      const glm::dvec3 d(a.parts[0].positions[v] - b.parts[0].positions[v]);
+      t.anyMoved = std::max(t.anyMoved, glm::length(d));
+      if (w.inner > 0) t.innerMoved = std::max(t.innerMoved, glm::length(d));
+      if (w.region == 0 || std::abs(rest[v].x) > 0.3 || std::abs(rest[v].y) > 1e-4 || w.inner > 0) continue;
+      (w.region == 1 ? t.upper : t.lower) = w.region == 1 ? d.y : -d.y;
+    }
+    return t;
+  };
+  const visemes::Posture& u = m.viseme("u").target;
+  const Turn tu = turn("u");
+  std::printf("[u] edges turned out: upper %.2f mm, lower %.2f mm\n", tu.upper, tu.lower);
+  EXPECT_NEAR(tu.upper, lipEversion_mm(u.p[visemes::P1].z, o), 0.05);  // the middle is 1.5 mm+ apart
+  EXPECT_GT(tu.lower, 0.3);
+  EXPECT_LT(tu.innerMoved, 1e-6);                       // the inner lip stays: it shows as the orifice's rim
+  EXPECT_GT(turn("ʃ2").upper, turn("s2").upper + 0.5);  // 5 mm against 3 mm of protrusion
+  // Closed (the honest edges leave <= 0.1 mm, lip_shape.h): at most a trace.
+  for (const char* closed : {"p1", "p2"}) EXPECT_LT(turn(closed).anyMoved, 0.02) << closed << " is closed";
+  EXPECT_LT(turn("i1").anyMoved, 1e-6);  // spread, not protruded
 }
 
 TEST(LipShape, OpenUnroundedPosturesKeepTheirShape) {

@@ -183,6 +183,12 @@ int VisemeAtlas::stomionRow(AtlasView view) const {
   return static_cast<int>(std::lround(p.y)) - mouthRect(view).y;
 }
 
+double VisemeAtlas::midlineColumn(AtlasView view) const {
+  const glm::dvec2 p =
+      projectToImage(camera(view), size_.width, size_.height, shaded_.head().landmarks.p3.position);
+  return p.x - mouthRect(view).x;
+}
+
 AtlasShot VisemeAtlas::shoot(const std::string& name, const visemes::Posture& posture, AtlasView view) {
   AtlasShot shot;
   shot.viseme = name;

@@ -152,8 +152,10 @@ float vermilionMask(const vec3& p) {
   const float upperBorder = (7.6f + bow) * taper;
   const float lowerBorder = -9.5f * taper;
   const float y = p.y - cleftY(p.x);
-  return y >= 0.0f ? smoothstep(upperBorder + 0.5f, upperBorder - 0.5f, y)
-                   : smoothstep(lowerBorder - 0.5f, lowerBorder + 0.5f, y);
+  // The transition spans about two grid rows (≈ 1 mm apart here): narrower,
+  // it falls inside one triangle and the border shows the mesh's saw teeth.
+  return y >= 0.0f ? smoothstep(upperBorder + 1.1f, upperBorder - 1.1f, y)
+                   : smoothstep(lowerBorder - 1.1f, lowerBorder + 1.1f, y);
 }
 
 float gaussian3(const vec3& p, const vec3& c, const vec3& r) {

@@ -332,6 +332,13 @@ double FaceRig::cornerBlendShare(const glm::dvec3& pos, bool lowerSide) const {
   return lowerSide ? 1.0 - lowerShare : lowerShare;
 }
 
+double FaceRig::midlineRamp(double x) const {
+  const double width = options_.midlineRamp_mm * unitsPerMm_;
+  if (!(width > 0)) return 1.0;
+  const double t = std::min(1.0, std::abs(x) / width);
+  return t * (2.0 - t);  // slope 2/width at the midline, 0 at the band's edge
+}
+
 void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bool>& reachable) {
   const glm::dvec3 corners[2] = {restPosition(fiducials_[kP2]), restPosition(fiducials_[kP2Mirror])};
   const glm::dvec3 p1 = restPosition(fiducials_[kP1]), p3 = restPosition(fiducials_[kP3]);
@@ -358,6 +365,7 @@ void FaceRig::buildLipWeights(const std::vector<int>& side, const std::vector<bo
         const LipSpheroid& other = lowerSide ? upper_ : lower_;
         const double x = glm::dot(pos - own.centre, own.ex);
         w.corner = x >= 0 ? 0 : 1;
+        w.lateral = midlineRamp(x);
         const glm::dvec3 ownP = lowerSide ? p3 : p1, otherP = lowerSide ? p1 : p3;
         const double d2 = glm::length(pos - corners[w.corner]);
         w.r = lipFalloffR(own.s(pos), own.f, options_.innerFalloff);
@@ -519,7 +527,8 @@ glm::dvec3 FaceRig::skinDisplacement(const DeformState& st, const glm::dvec3& re
   glm::dvec3 disp = w.jaw * st.jawDisp(rest);
   if (w.region == 0) return disp;
   // Eq. 6 on the voluntary components.
-  const glm::dvec3 corner = st.cornerTarget[w.corner] - w.jaw * st.cornerJaw[w.corner];
+  glm::dvec3 corner = st.cornerTarget[w.corner] - w.jaw * st.cornerJaw[w.corner];
+  corner -= (1.0 - w.lateral) * glm::dot(corner, upper_.ex) * upper_.ex;  // none across the midline
   const glm::dvec3 middle = st.middleTarget[w.region] - w.jaw * st.middleJaw[w.region];
   glm::dvec3 lip = w.r * (w.d * corner + (1.0 - w.d) * middle);
   if (w.otherShare > 0) {  // beyond a corner, in the band across the corners' line
@@ -546,6 +555,8 @@ void FaceRig::edgeCorrections(const DeformState& st, const visemes::Posture& pos
   contact.assign(edgeBins_.size(), 0.0);
   out.tuckDown.assign(edgeBins_.size(), 0.0);
   out.tuckBack.assign(edgeBins_.size(), 0.0);
+  out.evertUpper.assign(edgeBins_.size(), 0.0);
+  out.evertLower.assign(edgeBins_.size(), 0.0);
   if (!options_.lipRounding || edgeBins_.empty()) return;
   const double rho = roundingIndex(posture, options_.lipShape);
   auto height = [&](VertexRef v) {
@@ -575,6 +586,7 @@ void FaceRig::edgeCorrections(const DeformState& st, const visemes::Posture& pos
     // Pressed flat: in contact (1, fading to 0 at 1 mm apart) and as far as the lips aim beyond it.
     contact[b] = std::clamp(1.0 - target[b], 0.0, 1.0) * pressed;
   }
+  evert(st, posture, target, out);
   // Labiodental tuck: the lower edge under the upper incisors' edge, rolled back.
   const LipShapeOptions& o = options_.lipShape;
   const double tau = incisalEdge_ ? labiodentalTuck(posture, o) : 0.0;
@@ -587,6 +599,31 @@ void FaceRig::edgeCorrections(const DeformState& st, const visemes::Posture& pos
     const double lowerNow = height(edgeBins_[b].lower) + closeBy[b];
     out.tuckDown[b] = tau * fade * std::max(0.0, lowerNow - under);
     out.tuckBack[b] = tau * fade * o.tuckRollBack_mm * mm;
+  }
+}
+
+// Eversion (lip_shape.h): each lip's voluntary protrusion (less what the jaw
+// does at its fiducial) turns its edge out where the lips are apart.
+void FaceRig::evert(const DeformState& st, const visemes::Posture& posture, const std::vector<double>& gap_mm,
+                    EdgeShape& out) const {
+  const LipShapeOptions& o = options_.lipShape;
+  const double mm = unitsPerMm_;
+  // P1 does not ride on the jaw ("P1 alone", §V.B): its protrusion is its own.
+  const double up = lipEversion_mm(glm::dot(st.middleTarget[1], upper_.ez) / mm, o);
+  const double low = lipEversion_mm(glm::dot(st.middleTarget[3] - st.middleJaw[3], upper_.ez) / mm, o);
+  if (up <= 0 && low <= 0) return;
+  auto apartBy = [&](double g) {
+    const double t = std::clamp(g / o.evertFullGap_mm, 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+  };
+  // Lips closed at the middle (a bilabial, however protruded) do not evert;
+  // beside the middle, only as far as that bin is open.
+  const double middle = apartBy(options_.restLipGap_mm + posture.p[visemes::P1].y - posture.p[visemes::P3].y);
+  for (size_t b = 0; b < edgeBins_.size(); ++b) {
+    const double t = std::clamp(gap_mm[b] / o.evertFullGap_mm, 0.0, 1.0) * middle;
+    const double apart = t * t * (3.0 - 2.0 * t);
+    out.evertUpper[b] = apart * up * mm;
+    out.evertLower[b] = apart * low * mm;
   }
 }
 
@@ -664,6 +701,10 @@ void FaceRig::deform(const visemes::Posture& aimed, HeadMesh& out) const {
         if (w.region == 3 && w.edge > 0) {  // labiodental tuck
           disp -= w.edge * binValue(shape.tuckDown, w.axisX) * upper_.ey;
           disp -= w.edge * binValue(shape.tuckBack, w.axisX) * upper_.ez;
+        }
+        if (w.inner == 0) {  // eversion: the front of the lip turns out, the inner lip stays
+          const double turn = w.edge * binValue(w.region == 3 ? shape.evertLower : shape.evertUpper, w.axisX);
+          disp += turn * (-sign * upper_.ey + 0.5 * upper_.ez);
         }
       }
       if (disp != glm::dvec3(0.0)) {

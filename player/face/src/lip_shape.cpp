@@ -50,4 +50,8 @@ double lipEdgeWeight(double y_mm, const LipShapeOptions& o) {
   return t * t * (3.0 - 2.0 * t);
 }
 
+double lipEversion_mm(double protrusion_mm, const LipShapeOptions& options) {
+  return options.evertGain * std::max(0.0, protrusion_mm - options.evertOnset_mm);
+}
+
 }  // namespace fala::face

@@ -70,6 +70,9 @@ class VisemeAtlas {
   render::PixelRect mouthRect(AtlasView view) const;
   /// The stomion's row inside the crop of `view`.
   int stomionRow(AtlasView view) const;
+  /// Where the head's midline (x = 0 through the lower-lip point P3) falls in
+  /// the crop of `view`, in pixels from the crop's left edge (sub-pixel).
+  double midlineColumn(AtlasView view) const;
   render::Camera camera(AtlasView view) const;
 
  private:

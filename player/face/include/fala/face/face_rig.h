@@ -115,6 +115,14 @@ struct RigOptions {
   /// eq. 5–8 lens only.
   bool lipRounding = true;
   LipShapeOptions lipShape;
+  /// Width, in mm, of the band either side of the midline over which a lip
+  /// vertex takes its corner's lateral displacement gradually: 0 on the
+  /// midline, all of it from this distance on (ramp t(2 − t), t = |x|/width).
+  /// Eq. 6 as printed gives each half the displacement of its own corner, so
+  /// the two halves jump apart or through each other at x = 0 (rounding moved
+  /// the lower lip's midline vertices up to 1 mm across: a vertical crease
+  /// under the lip). 0: eq. 6 as printed.
+  double midlineRamp_mm = 5.0;
 };
 
 /// A vertex of the head: part and index.
@@ -151,6 +159,8 @@ struct VertexWeights {
   /// compression, the inner lips are pressed flat onto the contact plane.
   double inner = 0;
   double innerRise = 0;
+  /// Share (0..1) of the corner's lateral displacement (RigOptions::midlineRamp_mm).
+  double lateral = 1;
 };
 
 class FaceRig {
@@ -186,6 +196,7 @@ class FaceRig {
   void buildLipWeights(const std::vector<int>& side, const std::vector<bool>& reachable);
   /// Share of the other lip region's displacement at a rest position (VertexWeights::otherShare).
   double cornerBlendShare(const glm::dvec3& pos, bool lowerSide) const;
+  double midlineRamp(double lateralFromCentre) const;
   glm::dvec3 displacementModel(RigFiducial f, const visemes::Posture& posture) const;
   double jawWeightAt(const glm::dvec3& p, bool lowerSide) const;
   glm::dvec3 restPosition(VertexRef v) const;
@@ -202,9 +213,12 @@ class FaceRig {
   /// `tuckDown`, `tuckBack`: the labiodental tuck of the lower edge per bin (head units).
   struct EdgeShape {
     std::vector<double> closeBy, contact, tuckDown, tuckBack;
+    std::vector<double> evertUpper, evertLower;  ///< eversion per bin, head units
   };
   void edgeCorrections(const DeformState& st, const visemes::Posture& posture, double compression_mm,
                        EdgeShape& out) const;
+  void evert(const DeformState& st, const visemes::Posture& posture, const std::vector<double>& gap_mm,
+             EdgeShape& out) const;
 
   HeadMesh rest_;
   RigOptions options_;

@@ -63,6 +63,15 @@ struct LipShapeOptions {
   /// toward the corners over tuckFade_mm.
   double tuckBelowEdge_mm = 0.4, tuckRollBack_mm = 2.0;
   double tuckHalfWidth_mm = 9.0, tuckFade_mm = 8.0;
+  /// Eversion: a lip protruded beyond evertOnset_mm (its own voluntary
+  /// forward displacement, P1z for the upper lip, P3z less the jaw's share for
+  /// the lower) rolls outward: its free edge turns out by evertGain times the
+  /// excess (upper up, lower down, and half that forward) while the inner lip
+  /// behind it stays, so the moist inner lip shows as a darker band round the
+  /// orifice. Only where the lips are apart: scaled by the edge gap over
+  /// evertFullGap_mm. A visual model, not a measured one (no kinematic data
+  /// on eversion were found); 0 gain turns it off.
+  double evertOnset_mm = 1.5, evertGain = 0.4, evertFullGap_mm = 1.5;
 };
 
 /// Labiodental tuck τ in [0, 1] ([f v]): the lower lip retracted (−P3z) and
@@ -80,6 +89,10 @@ double roundingIndex(const visemes::Posture& posture, const LipShapeOptions& opt
 /// height there, `gapMid_mm` the middle aperture.
 double roundedGap_mm(double x_mm, double halfWidthRest_mm, double cornersIn_mm, double gapPaper_mm,
                      double gapMid_mm, double rho, const LipShapeOptions& options = {});
+
+/// Eversion of one lip (mm the free edge turns out) for its voluntary
+/// protrusion `protrusion_mm`, before the gap scaling (options above).
+double lipEversion_mm(double protrusion_mm, const LipShapeOptions& options = {});
 
 /// Share (0..1) of the correction a vertex at height `y_mm` over the corners'
 /// line (at rest) takes: 1 within edgeBandFull_mm, smoothstep to 0 at edgeBandEnd_mm.
