@@ -83,13 +83,13 @@ struct ChildResult {
 
 /// Renders the clip in a child process (no GL context exists in the parent yet).
 ChildResult renderInChild(const phonetics::Transcription& t, const media::AudioBuffer& audio,
-                          const fs::path& out) {
+                          const fs::path& out, const face::RigOptions& rig = {}, int samples = 0) {
   std::fflush(stdout);  // the child must not print the parent's buffered lines again
   const auto t0 = Clock::now();
   const pid_t pid = ::fork();
   if (pid == 0) {
     try {
-      compose::TalkingHead head(compose::loadHead("default"), {640, 480});
+      compose::TalkingHead head(compose::loadHead("default"), {640, 480}, rig, samples);
       head.renderClip(audio, "synthetic.wav", t, visemes::VisemeModel::builtin("cdv"), out);
       std::printf("frames rendered %lld, repeated (held posture, not rendered nor encoded) %lld\n",
                   static_cast<long long>(head.lastCounts().rendered),
@@ -177,6 +177,31 @@ double breakdown(const phonetics::Transcription& t, int frames, int samples, boo
   return draw.cpu_s / n;
 }
 
+/// The whole clip again, side by side: the mouth of issue 11 (lip shape,
+/// eversion, midline ramp: the default) against the paper's eq. 5-8 rig, and
+/// with MSAA. CPU time of the child (all threads), the fairer figure under load.
+void compareMouths(const phonetics::Transcription& t, const media::AudioBuffer& audio, const fs::path& dir) {
+  const fs::path clip = dir / "fala-render-clip-bench-compare.mkv";
+  face::RigOptions paper;
+  paper.lipRounding = false;
+  paper.midlineRamp_mm = 0;
+  const ChildResult base = renderInChild(t, audio, clip, paper);
+  const ChildResult now = renderInChild(t, audio, clip);
+  const ChildResult msaa2 = renderInChild(t, audio, clip, {}, 2);
+  const ChildResult msaa4 = renderInChild(t, audio, clip, {}, 4);
+  fs::remove(clip);
+  const double video_s = audio.duration_s();
+  std::printf("\nrender + encode, whole clip (CPU s, x real time on wall):\n");
+  auto row = [&](const char* name, const ChildResult& r) {
+    std::printf("  %-40s %6.2f s CPU  %5.2f x real time  %.2f of the paper's rig (CPU)\n", name, r.cpu_s,
+                video_s / r.wall_s, r.cpu_s / base.cpu_s);
+  };
+  row("paper's rig (eq. 5-8 only), no MSAA", base);
+  row("shaped mouth (the default), no MSAA", now);
+  row("shaped mouth, MSAA 2x", msaa2);
+  row("shaped mouth, MSAA 4x", msaa4);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -210,6 +235,7 @@ int main(int argc, char** argv) {
               r.cpu_s / decodeCpu_s);
   std::printf("peak resident memory of the render process: %.1f MB (ru_maxrss)\n", r.maxRss_kB / 1024.0);
   std::printf("clip: %s (%.1f MB)\n", clip.c_str(), static_cast<double>(fs::file_size(clip)) / 1e6);
+  compareMouths(t, audio, dir);
   const double full1 = breakdown(t, 60, 1, false);
   const double draw1 = breakdown(t, 60, 1);
   std::printf("\nincremental / full redraw, draw + readback CPU per frame: %.2f / %.2f ms = %.2f\n",

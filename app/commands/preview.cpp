@@ -137,6 +137,7 @@ void setup(CLI::App& app) {
       ->check(CLI::ExistingFile);
   addHeadOptions(*cmd, *o);
   addLifeOptions(*cmd, *o);
+  o->samples = 4;  // a live window is watched: smooth edges (docs/render.md "Anti-aliasing")
   addSamplesOption(*cmd, o->samples);
   cmd->add_option("--size", o->size, "Window size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_flag("--exit-after-playback", o->exitAfterPlayback,

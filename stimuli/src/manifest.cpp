@@ -49,6 +49,7 @@ json rowJson(const Protocol& p, const ManifestFile& f) {
           {"model", th ? json(cond.model) : json(nullptr)},
           {"head", th ? json(cond.head) : json(nullptr)},
           {"timing", th ? json(cond.timing) : json(nullptr)},
+          {"msaa_samples", th ? json(cond.msaa) : json(nullptr)},
           {"video_frames", f.videoFrames},
           {"face_life", th ? json(faceLifeJson(p, f)) : json(nullptr)},
           {"camera", th ? json(p.face.camera) : json(nullptr)},

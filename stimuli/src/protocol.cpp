@@ -270,6 +270,7 @@ Condition readCondition(TableReader& t, const std::filesystem::path& baseDir) {
     c.head = t.optionalString("head", "default");
     if (c.head != "default") c.headPath = baseDir / c.head;
     c.fps = t.optionalNumber("fps", c.fps, 1, 240);
+    c.msaa = static_cast<int>(t.optionalInteger("msaa", c.msaa, 1, 16));
     readFrameSize(t, c);
   }
   t.rejectUnknownKeys();

@@ -68,13 +68,15 @@ std::string BuildContext::masterName(size_t i, size_t j) const {
 }
 
 compose::TalkingHead& HeadCache::get(const Condition& c, StageTimes* times) {
-  const std::string key = c.head + "@" + std::to_string(c.width) + "x" + std::to_string(c.height);
+  const std::string key =
+      c.head + "@" + std::to_string(c.width) + "x" + std::to_string(c.height) + "/" + std::to_string(c.msaa);
   auto it = heads_.find(key);
   if (it == heads_.end()) {
     StageTimer timer(times, Stage::Heads);
     const bool isDefault = c.head == "default";
     compose::Head head = compose::loadHead(isDefault ? "default" : c.headPath.string());
-    auto th = std::make_unique<compose::TalkingHead>(std::move(head), compose::FrameSize{c.width, c.height});
+    auto th = std::make_unique<compose::TalkingHead>(std::move(head), compose::FrameSize{c.width, c.height},
+                                                     face::RigOptions{}, c.msaa);
     th->setCullBackFaces(isDefault);
     it = heads_.emplace(key, std::move(th)).first;
   }

@@ -262,6 +262,19 @@ TEST(Protocol, TalkingHeadTimingDefaultsToPhysiologicalAndTakesPaper) {
   EXPECT_EQ(loadProtocol(path).conditions[1].timing, "paper");
 }
 
+TEST(Protocol, TalkingHeadMsaaDefaultsToFourAndTakesOne) {
+  EXPECT_EQ(loadProtocol(test::fixture("protocols/minimal.toml")).conditions[1].msaa, 4);
+  const auto path = test::scratchDir("protocol-msaa") / "off.toml";
+  test::writeText(path, withLine(44, "model = \"cdv\"\nmsaa = 1"));
+  EXPECT_EQ(loadProtocol(path).conditions[1].msaa, 1);
+}
+
+TEST(ProtocolErrors, BadMsaa) {
+  EXPECT_ERROR_AT(loadError(withLine(44, "model = \"cdv\"\nmsaa = 0")), 45, "conditions[1].msaa", "1");
+  EXPECT_ERROR_AT(loadError(withLine(44, "model = \"cdv\"\nmsaa = 2.5")), 45, "conditions[1].msaa",
+                  "integer");
+}
+
 TEST(ProtocolErrors, DuplicateConditionId) {
   EXPECT_ERROR_AT(loadError(withLine(42, "id = \"audio\"")), 42, "conditions[1].id",
                   "duplicate condition id");

@@ -21,7 +21,8 @@ std::vector<Material> makeMaterials() {
   m[detail::kToothMaterial] = {"tooth", srgb(238, 232, 214), -1, 0.3f, 0.5f};
   m[detail::kGumMaterial] = {"gum", srgb(196, 104, 110), -1, 0.5f, 0.3f};
   m[detail::kTongueMaterial] = {"tongue", srgb(186, 88, 92), -1, 0.5f, 0.3f};
-  m[detail::kCavityMaterial] = {"mouth_cavity", srgb(48, 10, 12), -1, 0.9f, 0.02f};  // dark inner mouth
+  // Inner mouth: mucosa red at the opening, shaded darker with depth (buildMouthCavity).
+  m[detail::kCavityMaterial] = {"mouth_cavity", srgb(120, 42, 44), -1, 0.9f, 0.02f};
   return m;
 }
 

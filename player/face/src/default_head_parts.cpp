@@ -243,6 +243,14 @@ MeshPart buildMouthCavity() {
   }
   part.primitives.push_back(std::move(prim));
   recomputeNormals(part);
+  // Darker toward the back: the light through the lips falls off with depth
+  // (vertex colour times the material's mucosa red: 1 at the opening, 0.15 at
+  // the pharynx wall), so the opening does not read as a flat brown plate.
+  for (const vec3& p : part.positions) {
+    const float depth = std::clamp((-11.0f - p.z) / 50.0f, 0.0f, 1.0f);
+    const float shade = 1.0f - 0.85f * std::sqrt(depth);
+    part.colors.emplace_back(shade, shade, shade, 1.0f);
+  }
   return part;
 }
 

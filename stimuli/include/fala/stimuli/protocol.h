@@ -129,6 +129,10 @@ struct Condition {
   std::filesystem::path headPath;  ///< head resolved against the protocol's folder (empty for "default")
   double fps = 30;                 ///< video and talking-head
   int width = 640, height = 480;   ///< video and talking-head frame size
+  /// talking-head: MSAA samples per pixel (`msaa`, 1 = off). 4 by default: the
+  /// lips' edges otherwise step and shimmer from frame to frame, which the
+  /// real-video condition (a camera's optics) never shows; cost in docs/render.md.
+  int msaa = 4;
   int line = 0;
 };
 
