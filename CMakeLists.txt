@@ -27,12 +27,13 @@ if(FALA_BUILD_TESTS)
 endif()
 
 # Library dependency order (see docs/ARCHITECTURE.md):
-#   core <- player/* <- stimuli <- experiment ;  core <- study <- experiment, analysis
+#   core <- player/* <- stimuli <- experiment, recordings ;  core <- study <- experiment, analysis
 add_subdirectory(core)
 add_subdirectory(study)
 add_subdirectory(player)
 add_subdirectory(plots)
 add_subdirectory(stimuli)
+add_subdirectory(recordings)
 add_subdirectory(experiment)
 add_subdirectory(analysis)
 add_subdirectory(app)

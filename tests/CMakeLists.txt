@@ -8,7 +8,7 @@ target_compile_definitions(fala_test_support PUBLIC
   FALA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FALA_BINARY="$<TARGET_FILE:fala>")
 
-foreach(module core study phonetics visemes motion face render media compose derive stimuli experiment analysis e2e)
+foreach(module core study phonetics visemes motion face render media compose derive stimuli recordings experiment analysis e2e)
   add_subdirectory(${module})
 endforeach()
 

@@ -3,7 +3,7 @@
 # clang-format 14, is the reference). Lists the files to reformat with
 #   clang-format -i <file>
 # Usage: cmake -DCLANG_FORMAT=<exe> -DSOURCE_DIR=<tree> -P format_check.cmake
-set(_dirs app analysis bench core experiment fuzz player plots stimuli study tests tools)
+set(_dirs app analysis bench core experiment fuzz player plots recordings stimuli study tests tools)
 set(_files "")
 foreach(_d IN LISTS _dirs)
   file(GLOB_RECURSE _found ${SOURCE_DIR}/${_d}/*.cpp ${SOURCE_DIR}/${_d}/*.h)

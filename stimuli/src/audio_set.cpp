@@ -37,7 +37,10 @@ CleanSpeech spoken(const Protocol& protocol, size_t index, const std::filesystem
 CleanSpeech recorded(const Protocol& protocol, size_t index) {
   const RecordingFiles files = recordingFiles(protocol, protocol.items[index]);
   const media::AudioBuffer audio = media::readAudio(files.audio);
-  CleanSpeech s = fromAudio(protocol, index, audio, phonetics::readTranscription(files.textgrid));
+  phonetics::ReadOptions read;
+  read.phoneTier = protocol.speech.recordings.phoneTier;
+  read.wordTier = protocol.speech.recordings.wordTier;
+  CleanSpeech s = fromAudio(protocol, index, audio, phonetics::readTranscription(files.textgrid, read));
   s.wav = files.audio;
   s.textgrid = files.textgrid;
   return s;

@@ -186,6 +186,8 @@ SpeechSettings readSpeech(TableReader& root, const std::filesystem::path& baseDi
     s.recordings.audio = r.optionalString("audio", s.recordings.audio);
     s.recordings.textgrid = r.optionalString("textgrid", s.recordings.textgrid);
     s.recordings.video = r.optionalString("video", s.recordings.video);
+    s.recordings.phoneTier = r.optionalString("phone_tier", "");
+    s.recordings.wordTier = r.optionalString("word_tier", "");
     requireItemPattern(r, "audio", s.recordings.audio);
     requireItemPattern(r, "textgrid", s.recordings.textgrid);
     requireItemPattern(r, "video", s.recordings.video);

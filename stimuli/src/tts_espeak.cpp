@@ -202,9 +202,20 @@ EspeakOutput synthesizeEspeak(std::string_view text, const TtsSettings& settings
   EspeakOutput out;
   out.sampleRate = initialiseOnce();
   checkVoiceLocked(settings.voice, {"", 0, "speech.tts.voice"});
-  if (espeak_SetVoiceByName(settings.voice.c_str()) != EE_OK)
+  std::string voice = settings.voice;
+  if (!settings.variant.empty()) {
+    const bool plain = std::all_of(settings.variant.begin(), settings.variant.end(), [](char c) {
+      return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
+    });
+    if (!plain || settings.variant.size() > 32)
+      throw InputError({"", 0, "speech.tts.variant"},
+                       "\"" + text::excerpt(settings.variant, 40) +
+                           "\" is not an espeak-ng variant name: expected letters and digits such as \"f3\"");
+    voice += "+" + settings.variant;
+  }
+  if (espeak_SetVoiceByName(voice.c_str()) != EE_OK)
     throw InputError({"", 0, "speech.tts.voice"},
-                     "espeak-ng has no voice \"" + settings.voice + "\" (expected e.g. \"pt-br\")");
+                     "espeak-ng has no voice \"" + voice + "\" (expected e.g. \"pt-br\")");
   espeak_SetParameter(espeakRATE, settings.rate_wpm, 0);
   espeak_SetParameter(espeakPITCH, settings.pitch, 0);
   Collector collector;

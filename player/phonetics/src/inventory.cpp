@@ -161,6 +161,9 @@ std::optional<std::vector<const PhoneInfo*>> Inventory::expand(std::string_view 
   const StrippedLabel s = strip(symbol);
   const bool multiAllowed = scheme == AliasScheme::Any || scheme == AliasScheme::Espeak;
   auto it = tables_->multi.find(s.core);
+  if (it == tables_->multi.end() && !s.core.empty() &&
+      (scheme == AliasScheme::Any || scheme == AliasScheme::Ipa))
+    return splitIpaDiphthong(s.core);
   if (!multiAllowed || it == tables_->multi.end() || s.core.empty()) return std::nullopt;
   std::vector<const PhoneInfo*> out;
   for (const auto& ipa : multi_[it->second].phones) {
@@ -168,6 +171,23 @@ std::optional<std::vector<const PhoneInfo*>> Inventory::expand(std::string_view 
     if (p) out.push_back(p);
   }
   return out;
+}
+
+// An IPA label written as one diphthong, as MFA's dictionaries do ("ew",
+// "aj", "ɐ̃w̃"): exactly two IPA phones of the inventory, a vowel and a glide
+// in either order. Anything else is not split.
+std::optional<std::vector<const PhoneInfo*>> Inventory::splitIpaDiphthong(std::string_view core) const {
+  for (size_t cut = 1; cut < core.size(); ++cut) {
+    const auto first = tables_->ipa.find(std::string(core.substr(0, cut)));
+    const auto second = tables_->ipa.find(std::string(core.substr(cut)));
+    if (first == tables_->ipa.end() || second == tables_->ipa.end()) continue;
+    const PhoneInfo* a = &phones_[first->second];
+    const PhoneInfo* b = &phones_[second->second];
+    const bool vowelGlide = a->cls == PhoneClass::Vowel && b->cls == PhoneClass::Glide;
+    const bool glideVowel = a->cls == PhoneClass::Glide && b->cls == PhoneClass::Vowel;
+    if (vowelGlide || glideVowel) return std::vector<const PhoneInfo*>{a, b};
+  }
+  return std::nullopt;
 }
 
 std::vector<std::string> Inventory::spellings() const {

@@ -253,6 +253,18 @@ const Tier* findByName(const std::vector<Tier>& tiers, std::initializer_list<std
   return nullptr;
 }
 
+// MFA's multi-speaker TextGrids name their tiers "<speaker> - phones" and
+// "<speaker> - words": the only tier whose name ends so, when there is one.
+const Tier* findSpeakerTier(const std::vector<Tier>& tiers, std::string_view suffix) {
+  const Tier* found = nullptr;
+  for (const auto& t : tiers) {
+    if (t.cls != "IntervalTier" || !lower(text::trim(t.name)).ends_with(suffix)) continue;
+    if (found) return nullptr;
+    found = &t;
+  }
+  return found;
+}
+
 const Tier& choosePhoneTier(const std::vector<Tier>& tiers, const ReadOptions& options,
                             const std::string& name) {
   const Tier* chosen = nullptr;
@@ -265,7 +277,8 @@ const Tier& choosePhoneTier(const std::vector<Tier>& tiers, const ReadOptions& o
     if (!chosen)
       throw InputError(
           {name, 0}, "no tier named \"" + options.phoneTier + "\" for the phones; tiers: " + tierList(tiers));
-  } else if (!(chosen = findByName(tiers, {"phones", "phone", "segments"}))) {
+  } else if (!(chosen = findByName(tiers, {"phones", "phone", "segments"})) &&
+             !(chosen = findSpeakerTier(tiers, " - phones"))) {
     std::vector<const Tier*> intervalTiers;
     for (const auto& t : tiers)
       if (t.cls == "IntervalTier") intervalTiers.push_back(&t);
@@ -299,6 +312,7 @@ const Tier* chooseWordTier(const std::vector<Tier>& tiers, const ReadOptions& op
                      "no tier named \"" + options.wordTier + "\" for the words; tiers: " + tierList(tiers));
   }
   const Tier* t = findByName(tiers, {"words", "word", "orthography"});
+  if (!t) t = findSpeakerTier(tiers, " - words");
   return t && t->cls == "IntervalTier" ? t : nullptr;
 }
 

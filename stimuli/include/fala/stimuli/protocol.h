@@ -76,6 +76,10 @@ struct TtsSettings {
   std::string voice = "pt-br";
   int rate_wpm = 175;  ///< espeak-ng's default speaking rate
   int pitch = 50;      ///< espeak-ng 0–100, default 50
+  /// espeak-ng voice variant ("f3", "m2", "klatt" …: espeak-ng-data/voices/!v),
+  /// empty for none. Not a protocol key: the aligner's accuracy tests speak with
+  /// other variants than the reference (docs/recordings.md).
+  std::string variant;
 };
 
 struct RecordingsSettings {
@@ -84,7 +88,11 @@ struct RecordingsSettings {
   std::string audio = "{item}.wav";
   std::string textgrid = "{item}.TextGrid";
   std::string video = "{item}.mkv";  ///< used by `video` conditions only
-  int line = 0;                      ///< line of [speech.recordings]
+  /// TextGrid tier names, exactly (MFA multi-speaker: "S1 - phones"); empty:
+  /// the readers' defaults (phones/phone/segments, words/word/orthography).
+  std::string phoneTier;
+  std::string wordTier;
+  int line = 0;  ///< line of [speech.recordings]
 };
 
 struct SpeechSettings {

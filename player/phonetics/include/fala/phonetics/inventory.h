@@ -121,6 +121,7 @@ class Inventory {
  private:
   struct Tables;  // spelling → phone index, one map per scheme
   const PhoneInfo* find(std::string_view core, AliasScheme scheme) const;
+  std::optional<std::vector<const PhoneInfo*>> splitIpaDiphthong(std::string_view core) const;
   std::vector<PhoneInfo> phones_;
   std::vector<MultiPhoneAlias> multi_;
   std::shared_ptr<const Tables> tables_;

@@ -1,0 +1,1 @@
+fala_test(recordings DEPS fala_recordings fala_stimuli)
