@@ -177,6 +177,9 @@ std::optional<std::vector<const PhoneInfo*>> Inventory::expand(std::string_view 
 // "aj", "ɐ̃w̃"): exactly two IPA phones of the inventory, a vowel and a glide
 // in either order. Anything else is not split.
 std::optional<std::vector<const PhoneInfo*>> Inventory::splitIpaDiphthong(std::string_view core) const {
+  // Two IPA phones are at most a few bytes each (ɐ̃ is 4, j̃ 3): a longer label
+  // is no diphthong, and is not searched (labels may be megabytes long: issue 17).
+  if (core.size() > 16) return std::nullopt;
   for (size_t cut = 1; cut < core.size(); ++cut) {
     const auto first = tables_->ipa.find(std::string(core.substr(0, cut)));
     const auto second = tables_->ipa.find(std::string(core.substr(cut)));
