@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fala/core/error.h"
 #include "fala/recordings/align_dtw.h"
 #include "fala/recordings/onset.h"
 #include "fala/stimuli/protocol.h"
@@ -114,6 +115,24 @@ TEST(AlignAccuracy, OtherVoicesRatesAndPitchesWithinTwentyAndFortyMs) {
   std::printf("all: median %.1f ms, 90 %% %.1f ms over %zu boundaries\n", median, p90, errors_ms.size());
   EXPECT_LE(median, 20.0);
   EXPECT_LE(p90, 40.0);
+}
+
+}  // namespace
+}  // namespace fala::recordings
+
+namespace fala::recordings {
+namespace {
+
+// The variant reaches espeak-ng as "<voice>+<variant>": anything but a plain name is refused first.
+TEST(TtsVariant, OnlyPlainVariantNamesReachEspeak) {
+  stimuli::TtsSettings s;
+  s.variant = "../../etc/passwd";
+  EXPECT_THROW(stimuli::synthesizeEspeak("[[a]]", s), InputError);
+  s.variant = "f3";
+  const stimuli::EspeakOutput female = stimuli::synthesizeEspeak("[[a]]", s);
+  s.variant.clear();
+  const stimuli::EspeakOutput plain = stimuli::synthesizeEspeak("[[a]]", s);
+  EXPECT_NE(female.samples, plain.samples);  // the variant is heard
 }
 
 }  // namespace

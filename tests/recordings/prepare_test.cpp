@@ -275,6 +275,13 @@ TEST(RecordingsPrepare, CommandPrintsWhatItDidAndExitsTwoOnBadInput) {
   EXPECT_NE(ok.out.find("cropped to 240x180 at (40, 0), scaled x0.667 to 160x120"), std::string::npos)
       << ok.out;
   EXPECT_NE(ok.out.find("30.000 fps to 25.000 fps"), std::string::npos) << ok.out;
+  // The stimulus set builds from the folder as prepared, video condition included, and verifies.
+  const auto built =
+      test::runFala({"stimuli", "build", (dir / "study.toml").string(), "-o", (dir / "set").string()});
+  ASSERT_EQ(built.exitCode, 0) << built.err;
+  EXPECT_TRUE(fs::exists(dir / "set" / "papa_0_video.mkv"));
+  const auto verified = test::runFala({"stimuli", "verify", (dir / "set").string()});
+  EXPECT_EQ(verified.exitCode, 0) << verified.out;
   test::writeText(dir / "raw" / "papa.mkv", "garbage");
   const auto bad = test::runFala({"recordings", "prepare", (dir / "raw").string(), "-o",
                                   (dir / "rec2").string(), "--protocol", (dir / "study.toml").string()});
