@@ -17,6 +17,11 @@
 namespace fala::recordings {
 namespace {
 
+// The features reach 6000 Hz × the largest warp (1.25): 7.5 kHz needs 15 kHz; 16 kHz is the usual rate above.
+constexpr int kMinSampleRate = 16000;
+// One carrier phrase per take: longer speech is several takes, or talk before the phrase.
+constexpr double kMaxSpeech_s = 15.0;
+
 bool isSoundFile(const std::filesystem::path& p) {
   std::string ext = p.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -194,8 +199,18 @@ std::vector<TakeReport> prepareRecordings(const stimuli::Protocol& protocol,
         raw.audio ? media::readAudio(*raw.audio)
                   : soundTrack(*raw.video, "record the take with sound, or put its sound beside it as " +
                                                raw.itemId + ".wav (with a clap in both)");
+    if (audio.sampleRate < kMinSampleRate)
+      throw InputError({speechFile.string(), 0, ""},
+                       "the sound is sampled at " + std::to_string(audio.sampleRate) +
+                           " Hz; the aligner needs at least " + std::to_string(kMinSampleRate) +
+                           " Hz (record at 44.1 or 48 kHz)");
     const std::vector<double> mono = audio.mono();
     r.timing = findTakeTiming(mono, audio.sampleRate, speechFile.string(), o.onset);
+    if (r.timing.speechEnd_s - r.timing.speechStart_s > kMaxSpeech_s)
+      throw InputError({speechFile.string(), 0, ""},
+                       "the speech lasts from " + seconds(r.timing.speechStart_s) + " to " +
+                           seconds(r.timing.speechEnd_s) +
+                           ": one carrier phrase (a few seconds) expected per take");
     if (raw.audio && raw.video && cond) {
       const std::string why = "a separate sound file is synchronised to the video by a clap in both";
       const media::AudioBuffer camera = soundTrack(*raw.video, why);

@@ -250,6 +250,11 @@ TEST(RecordingsPrepare, BadTakesAreRefusedNamingTheFile) {
                   media::fromDouble(std::vector<double>(22050, 0.0), 22050, 1, media::SampleEncoding::Pcm16));
   expectError([&] { prepareRecordings(p, raw, dir / "rec"); }, {"lala.wav", "no speech found"});
   fs::remove(raw / "lala.wav");
+  // A sound file sampled too low for the aligner.
+  media::writeWav(raw / "lala.wav",
+                  media::fromDouble(std::vector<double>(8000, 0.0), 8000, 1, media::SampleEncoding::Pcm16));
+  expectError([&] { prepareRecordings(p, raw, dir / "rec"); }, {"lala.wav", "8000 Hz"});
+  fs::remove(raw / "lala.wav");
   // A video FFmpeg cannot read.
   test::writeText(raw / "lala.mp4", "this is not a video");
   expectError([&] { prepareRecordings(p, raw, dir / "rec"); }, {"lala.mp4"});
