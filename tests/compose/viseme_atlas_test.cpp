@@ -138,10 +138,12 @@ TEST_F(VisemeAtlasFigures, NoSeamAcrossTheChinMidline) {
     worst = std::max(worst, step);
   }
   std::printf("largest luminance step across the chin midline: %.1f code values\n", worst);
-  // The measure sees the crease eq. 6 as printed leaves under a rounded lip.
+  // The measure sees the crease eq. 6 as printed leaves under a rounded lip
+  // (without MSAA, which softens it to 4.6 code values: the fold is in the
+  // geometry whatever the anti-aliasing).
   face::RigOptions printed;
   printed.midlineRamp_mm = 0;
-  compose::VisemeAtlas paper(compose::loadHead("default"), compose::FrameSize{640, 480}, printed);
+  compose::VisemeAtlas paper(compose::loadHead("default"), compose::FrameSize{640, 480}, printed, 1);
   const compose::AtlasShot u =
       paper.shoot("u", compose::atlasPosture(model_->viseme("u")), compose::AtlasView::Front);
   const double creased = chinMidlineStep(u.crop, midline_, stomion_);

@@ -139,8 +139,8 @@ double differingShare(const render::Image& a, const render::Image& b, float thre
   return static_cast<double>(differ) / static_cast<double>(n);
 }
 
-VisemeAtlas::VisemeAtlas(const Head& head, FrameSize size, face::RigOptions rig)
-    : size_(size), shaded_(head, size, rig), masked_(maskHead(head, classOfColour_), size, rig) {
+VisemeAtlas::VisemeAtlas(const Head& head, FrameSize size, face::RigOptions rig, int samples)
+    : size_(size), shaded_(head, size, rig, samples), masked_(maskHead(head, classOfColour_), size, rig) {
   masked_.renderer().renderer().setLighting(maskLighting());
   front_ = shaded_.camera();
 }

@@ -64,7 +64,10 @@ double differingShare(const render::Image& a, const render::Image& b, float thre
 /// same posture through the same camera.
 class VisemeAtlas {
  public:
-  VisemeAtlas(const Head& head, FrameSize size, face::RigOptions rig = {});
+  /// `samples`: MSAA of the shaded pass, 4 as the stimuli's talking-head
+  /// clips (protocol key `msaa`): the atlas shows what a subject sees. The
+  /// mask pass is never multisampled (each pixel one class).
+  VisemeAtlas(const Head& head, FrameSize size, face::RigOptions rig = {}, int samples = 4);
   AtlasShot shoot(const std::string& name, const visemes::Posture& posture, AtlasView view);
   /// The crop rectangle of a view (the same for every posture).
   render::PixelRect mouthRect(AtlasView view) const;
