@@ -1,5 +1,6 @@
 // `fala session …`: run a subject (the voting window), simulate subjects,
 // export the answers.
+#include <algorithm>
 #include <cstdio>
 
 #include "fala/core/error.h"
@@ -39,9 +40,15 @@ void runSimulate(const SimulateOptions& o) {
   const std::string dbPath = defaultDb(o.dir, o.db, "simulated.db");
   experiment::Store store(dbPath);
   ProgressBar bar("simulate");
-  const int perSubject = static_cast<int>(set.spec.stimuli.size());
+  // Adaptive tracks end when the answers say so: the bar counts against the trial limit, or an estimate.
+  const stimuli::ProcedureSettings& procedure = set.protocol.procedure;
+  const int tracks = static_cast<int>(set.protocol.conditions.size());
+  const int perSubject = !procedure.adaptive()    ? static_cast<int>(set.spec.stimuli.size())
+                         : procedure.maxTrials > 0 ? procedure.maxTrials * tracks
+                                                   : 4 * procedure.stopReversals * tracks;
   sim.progress = [&](int s, int done, int) {
-    bar.update(static_cast<int64_t>(s) * perSubject + done, int64_t{o.subjects} * perSubject);
+    bar.update(static_cast<int64_t>(s) * perSubject + std::min(done, perSubject),
+               int64_t{o.subjects} * perSubject);
   };
   const auto summary = experiment::simulateSubjects(set, store, sim);
   bar.finish();

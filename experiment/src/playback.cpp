@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "fala/core/error.h"
+
 namespace fala::experiment {
 namespace fs = std::filesystem;
 
@@ -62,7 +64,17 @@ void AvClipPlayer::load(const Stimulus& stimulus) {
   // and the reader then goes on decoding video ahead in the queue.
   auto reader = std::make_unique<media::ClipReader>(next->path);
   next->info = reader->info();
-  next->player = std::make_unique<media::AudioPlayer>(reader->readAudio());
+  media::AudioBuffer audio = reader->readAudio();
+  if (stimulus.runtimeMix) {
+    if (!audioSource_) throw InternalError("AvClipPlayer: a run-time mix stimulus but no audio source");
+    media::AudioBuffer mixed = audioSource_(stimulus);
+    if (mixed.frames() != audio.frames() || mixed.sampleRate != audio.sampleRate)
+      throw InputError({next->path.string()}, "the clean clip's audio (" + std::to_string(audio.frames()) +
+                                                  " samples) does not match the run-time mix (" +
+                                                  std::to_string(mixed.frames()) + "): rebuild the set");
+    audio = std::move(mixed);
+  }
+  next->player = std::make_unique<media::AudioPlayer>(std::move(audio));
   next->queue = std::make_unique<media::FrameQueue>(std::move(reader), 8);
   impl_ = std::move(next);
   armed_ = false;

@@ -1,13 +1,26 @@
 #include "fala/experiment/session.h"
 
+#include <cmath>
+
 #include "fala/core/error.h"
+#include "fala/stimuli/noise.h"
 
 namespace fala::experiment {
+
+const Stimulus* StudySpec::cleanStimulus(const std::string& item, const std::string& condition) const {
+  for (const Stimulus& s : stimuli)
+    if (s.item == item && s.condition == condition) return &s;
+  return nullptr;
+}
 
 Session::Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode)
     : store_(store), spec_(spec) {
   store_.bindStudy(spec_.info);
   subjectId_ = store_.subject(subjectCode);
+  if (spec_.procedure.adaptive()) {
+    startAdaptive(subjectCode, mode);
+    return;
+  }
   // A subject who has answered everything gets no session row: a rerun must
   // not add an empty "completed" session per finished subject.
   if (store_.hasSchedule(subjectId_)) {
@@ -33,8 +46,74 @@ Session::Session(Store& store, const StudySpec& spec, const std::string& subject
     store_.logEvent(sessionId_, "resume", "resumed at trial " + std::to_string(position_));
 }
 
+void Session::startAdaptive(const std::string& subjectCode, const std::string& mode) {
+  // The schedules row holds the subject's seed (no schedule_trials: the
+  // trials follow the answers); the tracks are replayed from the answers.
+  adaptiveSeed_ = subjectSeed(spec_.seed, subjectCode);
+  if (store_.hasSchedule(subjectId_)) {
+    adaptiveSeed_ = store_.loadSchedule(subjectId_).seed;
+    replayAdaptive();
+    if (done()) {
+      closed_ = true;
+      return;
+    }
+  }
+  sessionId_ = store_.beginSession(subjectId_, mode);
+  if (!store_.hasSchedule(subjectId_)) {
+    Schedule fresh;
+    fresh.seed = adaptiveSeed_;
+    store_.saveSchedule(subjectId_, fresh);
+  }
+  replayAdaptive();
+  if (position_ > 0 && !done())
+    store_.logEvent(sessionId_, "resume", "resumed at trial " + std::to_string(position_));
+}
+
+void Session::replayAdaptive() {
+  std::vector<std::string> items = spec_.itemIds;
+  plan_ = std::make_unique<AdaptivePlan>(spec_.procedure, spec_.conditionIds, items, adaptiveSeed_);
+  const std::vector<AdaptiveHistoryRow> history = store_.adaptiveHistory(subjectId_);
+  for (const AdaptiveHistoryRow& h : history) {
+    // Each stored answer must be the trial the tracks give at its place:
+    // anything else is a database of another protocol or an edited one.
+    const AdaptivePlan::Next n = plan_->done() ? AdaptivePlan::Next{} : plan_->next();
+    if (plan_->done() || h.trial != plan_->answered() || n.condition != h.condition || n.item != h.item ||
+        std::abs(n.snr_db - h.snr_db) > 1e-9 || n.trackTrial != h.record.trackTrial)
+      throw InputError({"", 0, "adaptive_trials"},
+                       "the stored answer to trial " + std::to_string(h.trial) +
+                           " does not follow the protocol's adaptive tracks (expected " +
+                           (plan_->done() ? std::string("none: the tracks had ended")
+                                          : n.condition + "/" + n.item + " at " + std::to_string(n.snr_db) +
+                                                " dB") +
+                           "); the database belongs to another procedure");
+    plan_->answer(h.correct);
+  }
+  position_ = plan_->answered();
+  if (!plan_->done()) {
+    const AdaptivePlan::Next n = plan_->next();
+    const Stimulus* clean = spec_.cleanStimulus(n.item, n.condition);
+    if (!clean)
+      throw InputError({"", 0, "manifest.json"},
+                       "the set has no clean clip of item " + n.item + " in condition " + n.condition);
+    adaptiveCurrent_ = {position_, 0, *clean};
+    adaptiveCurrent_.stimulus.snr_db = n.snr_db;
+    adaptiveCurrent_.stimulus.runtimeMix = true;
+  }
+}
+
+bool Session::done() const {
+  if (plan_) return plan_->done();
+  return position_ >= static_cast<int>(schedule_.trials.size());
+}
+
+int Session::total() const {
+  if (plan_) return plan_->totalEstimate();
+  return static_cast<int>(schedule_.trials.size());
+}
+
 const ScheduledTrial& Session::current() const {
   if (done()) throw InternalError("Session::current: the session has no current trial (all answered)");
+  if (plan_) return adaptiveCurrent_;
   return schedule_.trials[static_cast<size_t>(position_)];
 }
 
@@ -50,6 +129,29 @@ void Session::answer(Response r) {
   r.stimulus = t.stimulus;
   r.correct = r.answer == t.stimulus.item;
   if (r.answeredUtc.empty()) r.answeredUtc = utcNow();
+  if (plan_) {
+    // The step is worked out on a copy: the tracks move only once the answer is stored.
+    AdaptivePlan next = *plan_;
+    const std::string track = next.next().condition;
+    const TrackStep step = next.answer(r.correct);
+    const stimuli::ProcedureSettings& p = spec_.procedure;
+    const auto gridIndex = static_cast<uint64_t>(std::llround((t.stimulus.snr_db - p.min_db) / p.grid_db));
+    uint64_t itemIndex = 0;
+    while (itemIndex < spec_.itemIds.size() && spec_.itemIds[itemIndex] != t.stimulus.item) ++itemIndex;
+    r.adaptive = AdaptiveRecord{track,
+                                step.trackTrial,
+                                step.step_db,
+                                step.reversals,
+                                step.direction,
+                                step.reversal,
+                                stimuli::noiseSeed(spec_.seed, itemIndex, gridIndex),
+                                p.srtReversals,
+                                p.ruleName,
+                                p.targetPercent};
+    store_.recordResponse(r);
+    replayAdaptive();
+    return;
+  }
   store_.recordResponse(r);
   position_ = store_.firstUnanswered(subjectId_);
 }
@@ -58,6 +160,10 @@ bool Session::undo() {
   if (!spec_.allowUndo) return false;
   const int trial = store_.undoLast(subjectId_, sessionId_);
   if (trial < 0) return false;
+  if (plan_) {
+    replayAdaptive();
+    return true;
+  }
   position_ = store_.firstUnanswered(subjectId_);
   return true;
 }

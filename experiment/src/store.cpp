@@ -265,12 +265,17 @@ struct Store::Impl {
             path),
         trialCount(db, "SELECT count(*) FROM schedule_trials WHERE subject_id = ?", path),
         insertEvent(db, "INSERT INTO events(session_id, at_utc, kind, detail) VALUES (?, ?, ?, ?)", path),
+        insertAdaptive(db,
+                       "INSERT INTO adaptive_trials(response_id, track, track_trial, step_db, reversals, "
+                       "direction, reversal, noise_seed, srt_reversals, rule, target_percent) "
+                       "VALUES (?,?,?,?,?,?,?,?,?,?,?)",
+                       path),
         begin(db, "BEGIN IMMEDIATE", path),
         commit(db, "COMMIT", path),
         owner(db, "SELECT pid, process_start FROM session_owners WHERE session_id = ?", path),
         checkpointer(path),
         heartbeat(path) {}
-  Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit, owner;
+  Statement insertResponse, firstOpen, trialCount, insertEvent, insertAdaptive, begin, commit, owner;
   Checkpointer checkpointer;
   Heartbeat heartbeat;  // owns the sessions this Store began and has not ended
   const SessionOwner me = thisProcess();
@@ -414,14 +419,16 @@ void Store::migrate() {
                                   " is newer than this fala (" + std::to_string(kSchemaVersion) +
                                   "): use a newer fala");
   if (version < 1) throw InputError({path_}, "database has no schema version: not a fala study database");
-  if (version == 1) {
-    // 1 → 2 adds a table; no existing row is touched.
+  // Each step (1 → 2, 2 → 3) only adds a table; no existing row is touched.
+  for (int from = version; from < kSchemaVersion; ++from) {
+    const std::string to = std::to_string(from + 1);
     exec("BEGIN IMMEDIATE");
     try {
-      exec(std::string(study::schemaSql(2)).c_str());
-      exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
-      Statement(db_, "INSERT OR REPLACE INTO meta VALUES ('migrated_1_to_2', ?)", path_)
-          .bind(1, utcNow() + " " + versionLine())
+      exec(std::string(study::schemaSql(from + 1)).c_str());
+      Statement(db_, "UPDATE meta SET value = ? WHERE key = 'schema_version'", path_).bind(1, to).run();
+      Statement(db_, "INSERT OR REPLACE INTO meta VALUES (?, ?)", path_)
+          .bind(1, "migrated_" + std::to_string(from) + "_to_" + to)
+          .bind(2, utcNow() + " " + versionLine())
           .run();
       exec("COMMIT");
     } catch (...) {
@@ -707,6 +714,30 @@ void Store::recordResponse(const Response& r) {
     throw;
   }
   ins.reset();
+  if (r.adaptive) {
+    // The track state goes in the same transaction as its answer.
+    const AdaptiveRecord& a = *r.adaptive;
+    Statement& ad = impl_->insertAdaptive;
+    ad.bind(1, static_cast<int64_t>(sqlite3_last_insert_rowid(db_)))
+        .bind(2, a.track)
+        .bind(3, a.trackTrial)
+        .bind(4, a.step_db)
+        .bind(5, a.reversals)
+        .bind(6, a.direction)
+        .bind(7, a.reversal ? 1 : 0)
+        .bind(8, std::to_string(a.noiseSeed))
+        .bind(9, a.srtReversals)
+        .bind(10, a.rule)
+        .bind(11, a.targetPercent);
+    try {
+      ad.run();
+    } catch (...) {
+      ad.reset();
+      exec("ROLLBACK");
+      throw;
+    }
+    ad.reset();
+  }
   try {
     impl_->commit.run();
   } catch (...) {
@@ -794,6 +825,49 @@ std::vector<TrialRow> Store::trials() const {
     out.push_back(std::move(row));
   }
   return out;
+}
+
+std::vector<AdaptiveHistoryRow> Store::adaptiveHistory(int64_t subjectId) const {
+  Statement q(db_,
+              "SELECT r.trial, r.item, r.condition, r.snr_db, r.correct, a.track, a.track_trial, a.step_db, "
+              "a.reversals, a.direction, a.reversal, a.noise_seed, a.srt_reversals, a.rule, a.target_percent "
+              "FROM responses r LEFT JOIN adaptive_trials a ON a.response_id = r.id "
+              "WHERE r.subject_id = ? AND r.undone = 0 ORDER BY r.trial",
+              path_);
+  q.bind(1, subjectId);
+  std::vector<AdaptiveHistoryRow> out;
+  while (q.step()) {
+    AdaptiveHistoryRow h;
+    h.trial = static_cast<int>(q.integer(0));
+    h.item = q.text(1);
+    h.condition = q.text(2);
+    h.snr_db = q.real(3);
+    h.correct = q.integer(4) != 0;
+    if (q.isNull(5))
+      throw InputError({path_, 0, "adaptive_trials"},
+                       "trial " + std::to_string(h.trial) + " of subject " + subjectCode(subjectId) +
+                           " has no adaptive track state: the database holds a constant-stimuli session of "
+                           "this subject; use another --db");
+    AdaptiveRecord& a = h.record;
+    a.track = q.text(5);
+    a.trackTrial = static_cast<int>(q.integer(6));
+    a.step_db = q.real(7);
+    a.reversals = static_cast<int>(q.integer(8));
+    a.direction = static_cast<int>(q.integer(9));
+    a.reversal = q.integer(10) != 0;
+    a.noiseSeed = std::stoull(q.text(11));
+    a.srtReversals = static_cast<int>(q.integer(12));
+    a.rule = q.text(13);
+    a.targetPercent = q.real(14);
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+int Store::countAnswers(int64_t subjectId) const {
+  Statement q(db_, "SELECT count(*) FROM responses WHERE subject_id = ? AND undone = 0", path_);
+  q.bind(1, subjectId).step();
+  return static_cast<int>(q.integer(0));
 }
 
 int Store::countEvents(const std::string& kind) const {

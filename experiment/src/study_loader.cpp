@@ -1,5 +1,7 @@
 #include "fala/experiment/study_loader.h"
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "fala/core/error.h"
@@ -23,15 +25,18 @@ T field(const json& j, const char* key, const std::string& file, size_t index) {
   }
 }
 
-std::vector<Stimulus> readManifest(const json& m, const std::string& file) {
+// `cleanSnr_db`: adaptive sets list clean clips (target_snr_db null); they
+// are mixed at run time, at this SNR until a track sets one (practice).
+std::vector<Stimulus> readManifest(const json& m, const std::string& file, std::optional<double> cleanSnr_db) {
   if (!m.contains("files") || !m["files"].is_array())
     throw InputError({file, 0, "files"}, "expected an array of stimulus files");
   std::vector<Stimulus> out;
   for (size_t i = 0; i < m["files"].size(); ++i) {
     const json& f = m["files"][i];
+    const double snr = cleanSnr_db ? *cleanSnr_db : field<double>(f, "target_snr_db", file, i);
     out.push_back({field<std::string>(f, "file", file, i), field<std::string>(f, "item", file, i),
-                   field<std::string>(f, "condition", file, i), field<double>(f, "target_snr_db", file, i),
-                   field<std::string>(f, "sha256", file, i)});
+                   field<std::string>(f, "condition", file, i), snr, field<std::string>(f, "sha256", file, i),
+                   cleanSnr_db.has_value()});
   }
   return out;
 }
@@ -93,7 +98,17 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   StudySpec& spec = info.spec;
   spec.info = {info.protocol.study.id, info.protocol.hash, sha256Hex(bytes)};
   spec.seed = info.protocol.study.seed;
-  spec.stimuli = readManifest(m, manifestPath.string());
+  const stimuli::ProcedureSettings& procedure = info.protocol.procedure;
+  spec.procedure = procedure;
+  for (const stimuli::Condition& c : info.protocol.conditions) spec.conditionIds.push_back(c.id);
+  if (procedure.adaptive()) {
+    const auto gain = m.find("global_gain");
+    if (gain == m.end() || !gain->is_number())
+      throw InputError({manifestPath.string(), 0, "global_gain"}, "expected the set's global gain (a number)");
+    info.globalGain = gain->get<double>();
+  }
+  spec.stimuli = readManifest(m, manifestPath.string(),
+                              procedure.adaptive() ? std::optional<double>(procedure.max_db) : std::nullopt);
   const stimuli::SessionSettings& ss = info.protocol.session;
   spec.schedule.maxRunCondition = ss.schedule.maxRunCondition;
   spec.schedule.maxRunSnr = ss.schedule.maxRunSnr;

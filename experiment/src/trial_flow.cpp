@@ -8,6 +8,14 @@
 
 namespace fala::experiment {
 
+namespace {
+// What a loaded clip is: its file, and for a run-time mix also its SNR (one
+// clean clip of an adaptive set is heard at many SNRs).
+std::string loadKey(const Stimulus& s) {
+  return s.runtimeMix ? s.file + "@" + std::to_string(s.snr_db) : s.file;
+}
+}  // namespace
+
 const char* screenName(Screen s) {
   switch (s) {
     case Screen::Instructions:
@@ -77,9 +85,9 @@ void TrialFlow::startTrial() {
   current_ = *s;
   replays_ = 0;
   answerPause_ms_ = 0;
-  if (loadedFile_ != current_.file) {
+  if (loadedFile_ != loadKey(current_)) {
     player_.load(current_);
-    loadedFile_ = current_.file;
+    loadedFile_ = loadKey(current_);
   }
   playClip();
 }
@@ -187,9 +195,9 @@ bool TrialFlow::answer(const std::string& item) {
   itiStart_ms_ = now_();
   enter(Screen::InterTrial);
   // Open the next clip now, so the interval hides the decoder's start-up.
-  if (const Stimulus* next = nextStimulus(); next && next->file != loadedFile_) {
+  if (const Stimulus* next = nextStimulus(); next && loadKey(*next) != loadedFile_) {
     player_.load(*next);
-    loadedFile_ = next->file;
+    loadedFile_ = loadKey(*next);
   }
   return true;
 }

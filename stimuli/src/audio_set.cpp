@@ -90,6 +90,14 @@ std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::file
   return out;
 }
 
+CleanSpeech loadCleanSpeech(const Protocol& protocol, size_t index, const std::filesystem::path& wav,
+                            const std::filesystem::path& textgrid) {
+  CleanSpeech s = fromAudio(protocol, index, media::readAudio(wav), phonetics::readTranscription(textgrid));
+  s.wav = wav;
+  s.textgrid = textgrid;
+  return s;
+}
+
 MixInput mixInputFor(const Protocol& protocol, const CleanSpeech& speech, size_t snrIndex) {
   MixInput in;
   in.speech = speech.mono;

@@ -36,11 +36,50 @@ json faceLifeJson(const Protocol& p, const ManifestFile& f) {
   return j;
 }
 
+// A clean clip of an adaptive set (docs/adaptive.md): no SNR, no noise, no
+// master; the session mixes the noise at each trial's SNR.
+json adaptiveRowJson(const Protocol& p, const ManifestFile& f) {
+  const Condition& cond = p.conditions[f.condition];
+  const MixRecord& m = f.record;
+  const bool th = cond.kind == ConditionKind::TalkingHead;
+  return {{"file", f.file},
+          {"order", f.item * p.conditions.size() + f.condition},
+          {"item", p.items[f.item].id},
+          {"condition", cond.id},
+          {"kind", conditionKindName(cond.kind)},
+          {"model", th ? json(cond.model) : json(nullptr)},
+          {"head", th ? json(cond.head) : json(nullptr)},
+          {"timing", th ? json(cond.timing) : json(nullptr)},
+          {"video_frames", f.videoFrames},
+          {"face_life", th ? json(faceLifeJson(p, f)) : json(nullptr)},
+          {"camera", th ? json(p.face.camera) : json(nullptr)},
+          {"target_snr_db", nullptr},
+          {"measured_snr_db", nullptr},
+          {"carrier_snr_db", nullptr},
+          {"speech_rms_dbfs", m.speechRms_dbfs},
+          {"noise_rms_dbfs", nullptr},
+          {"peak_dbfs", nullptr},
+          {"global_gain", m.globalGain},
+          {"noise_seed", nullptr},
+          {"speech_gain", m.speechGain},
+          {"sample_rate", m.sampleRate},
+          {"frames", m.frames},
+          {"speech_offset_samples", m.speechOffset},
+          {"logatome_start_sample", m.logatome.start},
+          {"logatome_end_sample", m.logatome.end},
+          {"logatome_start_s", m.logatome.start_s},
+          {"logatome_end_s", m.logatome.end_s},
+          {"duration_s", m.duration_s()},
+          {"clean_speech", f.cleanSpeech},
+          {"sha256", f.sha256}};
+}
+
 json rowJson(const Protocol& p, const ManifestFile& f) {
   const Condition& cond = p.conditions[f.condition];
   const MixRecord& m = f.record;
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   const bool th = cond.kind == ConditionKind::TalkingHead;
+  if (p.procedure.adaptive()) return adaptiveRowJson(p, f);
   return {{"file", f.file},
           {"order", (f.item * p.noise.snrs_db.size() + f.snr) * p.conditions.size() + f.condition},
           {"item", p.items[f.item].id},
@@ -89,6 +128,11 @@ std::string manifestJson(const Protocol& p, const AudioSet& set, std::span<const
                    {"set_peak_at_unit_gain", set.setPeakAtUnitGain()},
                    {"peak_limit_dbfs", p.levels.peakLimit_dbfs},
                    {"pending_conditions", json::array()}};
+  if (p.procedure.adaptive()) {
+    // The grid fixes the noise seeds and the global gain (docs/adaptive.md).
+    manifest["procedure"] = "adaptive";
+    manifest["adaptive_grid_db"] = p.noise.snrs_db;
+  }
   manifest["files"] = json::array();
   for (const ManifestFile& f : files) manifest["files"].push_back(rowJson(p, f));
   if (!shard.empty()) manifest["shard"] = shard;

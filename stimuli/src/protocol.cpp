@@ -195,11 +195,15 @@ SpeechSettings readSpeech(TableReader& root, const std::filesystem::path& baseDi
   return s;
 }
 
-NoiseSettings readNoise(TableReader& root) {
+NoiseSettings readNoise(TableReader& root, const ProcedureSettings& procedure) {
   TableReader t(root.requiredTable("noise"), root.where("noise").file, "noise");
   NoiseSettings n;
   n.type = t.optionalChoice("type", {"uniform-white"}, n.type);
-  n.snrs_db = t.requiredNumberArray("snrs_db");
+  if (procedure.adaptive() && t.has("snrs_db"))
+    t.fail("snrs_db",
+           "an adaptive protocol takes its SNRs from [procedure] (start_snr_db, min_snr_db, max_snr_db, "
+           "grid_db); remove snrs_db");
+  n.snrs_db = procedure.adaptive() ? procedure.grid() : t.requiredNumberArray("snrs_db");
   if (n.snrs_db.empty()) t.fail("snrs_db", "expected at least one SNR in dB, e.g. [0, -6, -12]");
   std::set<std::string> labels;
   for (double snr : n.snrs_db) {
@@ -233,6 +237,96 @@ LevelSettings readLevels(TableReader& root) {
                                                                                   : MasterEncoding::Float32;
   t.rejectUnknownKeys();
   return l;
+}
+
+
+// True when x is an integer multiple of `grid` (to 1e-9 of a grid step).
+bool onGrid(double x, double grid) {
+  const double k = x / grid;
+  return std::fabs(k - std::round(k)) < 1e-9;
+}
+
+std::string dbText(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+void readAdaptiveSteps(TableReader& t, ProcedureSettings& a) {
+  a.steps_db = t.requiredNumberArray("steps_db");
+  if (a.steps_db.empty()) t.fail("steps_db", "expected at least one step size in dB, e.g. [4, 2]");
+  std::vector<double> reversals;
+  if (t.has("step_reversals")) reversals = t.requiredNumberArray("step_reversals");
+  if (reversals.size() + 1 != a.steps_db.size())
+    t.fail(a.steps_db.size() > 1 ? "step_reversals" : "steps_db",
+           "expected one reversal count per change of step: " + std::to_string(a.steps_db.size()) +
+               " step size(s) need " + std::to_string(a.steps_db.size() - 1) +
+               " entries in step_reversals (e.g. steps_db = [4, 2] with step_reversals = [2])");
+  a.stepReversals.clear();
+  for (double r : reversals) {
+    if (r != std::floor(r) || r < 1 || r > 1000)
+      t.fail("step_reversals", "expected whole reversal counts from 1 to 1000, found " + dbText(r));
+    if (!a.stepReversals.empty() && r <= a.stepReversals.back())
+      t.fail("step_reversals", "expected increasing reversal counts");
+    a.stepReversals.push_back(static_cast<int>(r));
+  }
+  for (size_t k = 0; k < a.steps_db.size(); ++k) {
+    const double down = a.steps_db[k], up = down * a.targetPercent / (100 - a.targetPercent);
+    if (!(down > 0) || down > 40) t.fail("steps_db", "expected step sizes in (0, 40] dB, found " + dbText(down));
+    if (!onGrid(down, a.grid_db))
+      t.fail("steps_db", "step " + dbText(down) + " dB is not a multiple of grid_db = " + dbText(a.grid_db) +
+                             " dB (every SNR of a track must lie on the grid)");
+    if (a.rule == AdaptiveRule::Weighted && !onGrid(up, a.grid_db))
+      t.fail("steps_db", "with target_percent = " + dbText(a.targetPercent) + " the up step after " +
+                             dbText(down) + " dB down is " + dbText(up) + " dB (down·p/(1−p), Kaernbach 1991), "
+                             "not a multiple of grid_db = " + dbText(a.grid_db) +
+                             " dB; choose steps or grid_db so that it is (e.g. target 75 % with steps [2, 1])");
+  }
+}
+
+ProcedureSettings readProcedure(TableReader& root) {
+  ProcedureSettings a;
+  const toml::table* table = root.optionalTable("procedure");
+  if (!table) return a;
+  TableReader t(*table, root.where("procedure").file, "procedure");
+  a.line = t.line();
+  if (t.optionalChoice("kind", {"constant", "adaptive"}, "constant") == "constant") {
+    t.rejectUnknownKeys();  // the adaptive keys mean nothing to constant stimuli
+    return a;
+  }
+  a.kind = ProcedureKind::Adaptive;
+  a.ruleName = t.optionalChoice("rule", {"1-up-1-down", "1-up-2-down", "1-up-3-down", "weighted"}, a.ruleName);
+  if (a.ruleName == "weighted") {
+    a.rule = AdaptiveRule::Weighted;
+    a.targetPercent = t.requiredNumber("target_percent", 1, 99);
+  } else {
+    a.down = a.ruleName[5] - '0';
+    // Levitt (1971), Table I: 1-up-n-down converges to p with p^n = 0.5.
+    a.targetPercent = 100.0 * std::pow(0.5, 1.0 / a.down);
+  }
+  a.min_db = t.requiredNumber("min_snr_db", -60, 60);
+  a.max_db = t.requiredNumber("max_snr_db", -60, 60);
+  if (!(a.max_db > a.min_db)) t.fail("max_snr_db", "expected max_snr_db above min_snr_db");
+  a.grid_db = t.optionalNumber("grid_db", a.grid_db, 0.01, 10);
+  if (!onGrid(a.max_db - a.min_db, a.grid_db))
+    t.fail("max_snr_db", "max_snr_db − min_snr_db must be a multiple of grid_db = " + dbText(a.grid_db) + " dB");
+  if (std::llround((a.max_db - a.min_db) / a.grid_db) > 1000)
+    t.fail("grid_db", "the grid from min_snr_db to max_snr_db would have more than 1001 SNRs");
+  a.start_db = t.requiredNumber("start_snr_db", a.min_db, a.max_db);
+  if (!onGrid(a.start_db - a.min_db, a.grid_db))
+    t.fail("start_snr_db", "start_snr_db must lie on the grid min_snr_db + k·grid_db");
+  readAdaptiveSteps(t, a);
+  a.stopReversals = static_cast<int>(t.optionalInteger("stop_reversals", a.stopReversals, 0, 1000));
+  a.maxTrials = static_cast<int>(t.optionalInteger("max_trials", a.maxTrials, 0, 100000));
+  if (a.stopReversals == 0 && a.maxTrials == 0)
+    t.fail("stop_reversals", "a track must end: give stop_reversals or max_trials (or both) above 0");
+  a.srtReversals = static_cast<int>(t.optionalInteger("srt_reversals", a.srtReversals, 1, 1000));
+  if (a.stopReversals > 0 && a.srtReversals > a.stopReversals)
+    t.fail("srt_reversals", "the SRT averages the last srt_reversals reversals: at most stop_reversals (" +
+                                std::to_string(a.stopReversals) + ")");
+  t.rejectUnknownKeys();
+  return a;
 }
 
 void readFrameSize(TableReader& t, Condition& c) {
@@ -328,6 +422,21 @@ SessionSettings readSession(TableReader& root, const std::vector<Item>& items) {
 // "{item}{snr}{condition}.mkv" can make "a1" at 2 dB and "a" at 12 dB share one.
 void requireDistinctFileNames(const Protocol& p, const SourceLocation& where) {
   std::map<std::string, std::string> seen;  // file name → what it was made for
+  if (p.procedure.adaptive()) {
+    for (const Item& item : p.items)
+      for (const Condition& c : p.conditions) {
+        const std::string name = cleanStimulusFileName(p, item, c);
+        const std::string what = "item " + item.id + ", condition " + c.id;
+        if (name.size() > kMaxFileNameBytes)
+          throw InputError(where, "the file name of " + what + " would have more than " +
+                                      std::to_string(kMaxFileNameBytes) + " bytes");
+        auto [it, inserted] = seen.emplace(name, what);
+        if (!inserted)
+          throw InputError(where, "pattern \"" + p.output.naming + "\" gives the same file name \"" + name +
+                                      "\" to " + it->second + " and to " + what);
+      }
+    return;
+  }
   for (const Item& item : p.items)
     for (double snr : p.noise.snrs_db)
       for (const Condition& c : p.conditions) {
@@ -392,7 +501,8 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.carrier = readCarrier(root);
   p.items = readItems(root);
   p.speech = readSpeech(root, baseDir);
-  p.noise = readNoise(root);
+  p.procedure = readProcedure(root);
+  p.noise = readNoise(root, p.procedure);
   p.levels = readLevels(root);
   p.conditions = readConditions(root, baseDir);
   p.session = readSession(root, p.items);
@@ -443,6 +553,33 @@ std::string expandItemPattern(std::string_view pattern, std::string_view itemId)
 static void replaceAll(std::string& s, std::string_view field, std::string_view value) {
   for (size_t at = s.find(field); at != std::string::npos; at = s.find(field, at + value.size()))
     s.replace(at, field.size(), value);
+}
+
+std::string cleanStimulusFileName(const Protocol& protocol, const Item& item, const Condition& condition) {
+  std::string name = protocol.output.naming;
+  replaceAll(name, "{item}", item.id);
+  replaceAll(name, "{snr}", "clean");
+  replaceAll(name, "{condition}", condition.id);
+  return name;
+}
+
+double ProcedureSettings::downStep_db(int reversals) const {
+  size_t k = 0;
+  while (k < stepReversals.size() && reversals >= stepReversals[k]) ++k;
+  return steps_db.at(std::min(k, steps_db.size() - 1));
+}
+
+double ProcedureSettings::upStep_db(int reversals) const {
+  const double step = downStep_db(reversals);
+  // Kaernbach (1991): Δup·(1 − p) = Δdown·p keeps the track at p; 1-up-n-down steps are equal.
+  return rule == AdaptiveRule::Weighted ? step * targetPercent / (100 - targetPercent) : step;
+}
+
+std::vector<double> ProcedureSettings::grid() const {
+  std::vector<double> out;
+  const int64_t n = std::llround((max_db - min_db) / grid_db);
+  for (int64_t k = 0; k <= n; ++k) out.push_back(min_db + static_cast<double>(k) * grid_db);
+  return out;
 }
 
 std::string stimulusFileName(const Protocol& protocol, const Item& item, double snr_db,

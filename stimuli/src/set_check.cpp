@@ -90,6 +90,7 @@ struct Checker {
 
   // Entries against the protocol: its items × SNRs × conditions, each once.
   void entries(const json& files) {
+    const bool adaptive = out.protocol && out.protocol->procedure.adaptive();
     std::map<std::string, size_t> fileAt;  // file → first entry index
     std::map<std::tuple<std::string, std::string, std::string>, size_t> seen;
     for (size_t i = 0; i < files.size(); ++i) {
@@ -103,9 +104,10 @@ struct Checker {
       const bool typed = row.contains("file") && row["file"].is_string() && row.contains("item") &&
                          row["item"].is_string() && row.contains("condition") &&
                          row["condition"].is_string() && row.contains("target_snr_db") &&
-                         row["target_snr_db"].is_number();
+                         (row["target_snr_db"].is_number() || (adaptive && row["target_snr_db"].is_null()));
       if (!typed) {
-        fail(where + ": expected file, item, condition (strings) and target_snr_db (number)");
+        fail(where + ": expected file, item, condition (strings) and target_snr_db (number" +
+             (adaptive ? std::string(", null for an adaptive set's clean clips") : std::string()) + ")");
         continue;
       }
       const std::string file = row["file"].get<std::string>();
@@ -115,7 +117,7 @@ struct Checker {
       if (!out.protocol) continue;
       const Protocol& p = *out.protocol;
       const std::string item = row["item"].get<std::string>(), cond = row["condition"].get<std::string>();
-      const double snr = row["target_snr_db"].get<double>();
+      const double snr = adaptive ? 0.0 : row["target_snr_db"].get<double>();
       bool known = true;
       if (!p.findItem(item)) {
         fail(where + ": item \"" + text::excerpt(item) + "\" is not in protocol.toml");
@@ -125,7 +127,7 @@ struct Checker {
         fail(where + ": condition \"" + text::excerpt(cond) + "\" is not in protocol.toml");
         known = false;
       }
-      bool snrKnown = false;
+      bool snrKnown = adaptive;  // an adaptive set has one clean clip per item × condition
       for (double s : p.noise.snrs_db) snrKnown = snrKnown || s == snr;
       if (!snrKnown) {
         fail(where + ": target_snr_db " + snrLabel(snr) + " dB is not one of protocol.toml's snrs_db");
@@ -140,8 +142,9 @@ struct Checker {
     const Protocol& p = *out.protocol;
     size_t missing = 0;
     std::string first;
+    const std::vector<double> snrs = adaptive ? std::vector<double>{0.0} : p.noise.snrs_db;
     for (const Item& item : p.items)
-      for (double snr : p.noise.snrs_db)
+      for (double snr : snrs)
         for (const Condition& c : p.conditions)
           if (!seen.count(std::make_tuple(item.id, snrLabel(snr), c.id)) && missing++ == 0)
             first = "item " + item.id + ", SNR " + snrLabel(snr) + " dB, condition " + c.id;

@@ -109,6 +109,15 @@ Mix mixAtSnr(const MixInput& in, double globalGain) {
   return mix;
 }
 
+std::vector<double> speechAlone(const MixInput& in, double globalGain) {
+  const Mix mix = mixAtSnr(in, globalGain);  // the same gains and offsets as the mix itself
+  const MixRecord& r = mix.record;
+  std::vector<double> out(static_cast<size_t>(r.frames), 0.0);
+  for (size_t n = 0; n < in.speech.size(); ++n)
+    out[static_cast<size_t>(r.speechOffset) + n] = globalGain * r.speechGain * in.speech[n];
+  return out;
+}
+
 media::AudioBuffer toMaster(Mix& mix, std::span<const double> speech, MasterEncoding encoding) {
   const auto enc =
       encoding == MasterEncoding::Pcm24 ? media::SampleEncoding::Pcm24 : media::SampleEncoding::Float32;

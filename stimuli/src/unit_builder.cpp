@@ -57,6 +57,41 @@ void writeClip(const fs::path& path, const media::EncodedVideo& video, const med
   tally(times, Tally::ClipBytes, static_cast<int64_t>(fs::file_size(path)));
 }
 
+// Adaptive sets: the clean speech on the mix's clock (lead-in and lead-out
+// silent), at the speech level of the grid's highest SNR, so the clip's
+// frames cover exactly what a run-time mix of any grid SNR covers.
+AudioStimulus cleanAudio(const BuildContext& x, size_t i, StageTimes* times) {
+  StageTimer timer(times, Stage::Mixing);
+  const Protocol& p = x.protocol;
+  const MixInput in = mixInputFor(p, x.set.speech()[i], p.noise.snrs_db.size() - 1);
+  AudioStimulus out;
+  out.itemIndex = i;
+  out.record = mixAtSnr(in, x.set.globalGain()).record;
+  const auto enc =
+      p.levels.master == MasterEncoding::Pcm24 ? media::SampleEncoding::Pcm24 : media::SampleEncoding::Float32;
+  out.master = media::fromDouble(speechAlone(in, x.set.globalGain()), in.sampleRate, 1, enc);
+  return out;
+}
+
+std::vector<ManifestFile> buildCleanAudioUnit(const BuildContext& x, size_t i, StageTimes* times) {
+  const Protocol& p = x.protocol;
+  std::vector<ManifestFile> rows;
+  const AudioStimulus a = cleanAudio(x, i, times);
+  const int64_t frames = media::framesCovering(a.master, x.stillFormat.fps);
+  for (size_t c = 0; c < p.conditions.size(); ++c) {
+    const Condition& cond = p.conditions[c];
+    if (cond.kind != ConditionKind::AudioOnly) continue;
+    const std::string name = cleanStimulusFileName(p, p.items[i], cond);
+    std::optional<std::string> sha = done(x, name, i, times);
+    if (!sha) {
+      writeClip(x.dir / name, stillVideo(x.stills[c], x.stillFormat, frames, times), a.master, times);
+      sha = record(x, name, i, times);
+    }
+    rows.push_back({name, i, 0, c, a.record, x.cleanSpeech(i), "", *sha, frames});
+  }
+  return rows;
+}
+
 }  // namespace
 
 std::string BuildContext::cleanSpeech(size_t i) const {
@@ -83,6 +118,7 @@ compose::TalkingHead& HeadCache::get(const Condition& c, StageTimes* times) {
 
 std::vector<ManifestFile> buildAudioUnit(const BuildContext& x, size_t i, StageTimes* times) {
   const Protocol& p = x.protocol;
+  if (p.procedure.adaptive()) return buildCleanAudioUnit(x, i, times);
   std::vector<ManifestFile> rows;
   std::map<std::pair<size_t, int64_t>, media::EncodedVideo> stills;  // condition × frame count
   for (size_t j = 0; j < x.set.snrCount(); ++j) {
@@ -131,9 +167,11 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
   const media::VideoFormat format = formatOf(cond);
   std::optional<media::EncodedVideo> video;
   std::vector<ManifestFile> rows;
-  for (size_t j = 0; j < x.set.snrCount(); ++j) {
-    const AudioStimulus a = mix(x, i, j, times);
-    const std::string name = stimulusFileName(p, p.items[i], p.noise.snrs_db[j], cond);
+  const bool adaptive = p.procedure.adaptive();  // one clean clip instead of one per SNR
+  for (size_t j = 0; j < (adaptive ? 1 : x.set.snrCount()); ++j) {
+    const AudioStimulus a = adaptive ? cleanAudio(x, i, times) : mix(x, i, j, times);
+    const std::string name =
+        adaptive ? cleanStimulusFileName(p, p.items[i], cond) : stimulusFileName(p, p.items[i], p.noise.snrs_db[j], cond);
     const int64_t count = media::framesCovering(a.master, format.fps);
     std::optional<std::string> sha = done(x, name, i, times);
     if (!sha) {
@@ -151,7 +189,7 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
       writeClip(x.dir / name, *video, a.master, times);
       sha = record(x, name, i, times);
     }
-    rows.push_back({name, i, j, c, a.record, x.cleanSpeech(i), x.masterName(i, j), *sha, count});
+    rows.push_back({name, i, j, c, a.record, x.cleanSpeech(i), adaptive ? "" : x.masterName(i, j), *sha, count});
   }
   return rows;
 }

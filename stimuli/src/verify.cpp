@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -122,7 +123,9 @@ std::vector<double> checkFile(const FileCheck& c, CleanCache& clean, double tole
       c.fail(std::to_string(reader.info().frameCount) + " video frames, " + std::to_string(needed) +
              " needed to cover the audio");
     checkPeak(c, mix);
-    checkSnr(c, mix, clean.get(c.row.at("clean_speech").get<std::string>()), tolerance);
+    // An adaptive set's clean clip has no noise: its SNR is made at run time (docs/adaptive.md).
+    if (!c.row.at("target_snr_db").is_null())
+      checkSnr(c, mix, clean.get(c.row.at("clean_speech").get<std::string>()), tolerance);
     return mix;
   } catch (const std::exception& e) {
     c.fail(std::string("cannot be decoded: ") + e.what());
@@ -153,7 +156,9 @@ VerifyReport verifySet(const fs::path& dir, const VerifyOptions& options) {
     const FileCheck check{row, dir, peakLimit, report.failures};
     std::vector<double> mix = checkFile(check, clean, options.snrTolerance_db);
     if (mix.empty()) continue;
-    const auto key = std::make_pair(row.at("item").get<std::string>(), row.at("target_snr_db").get<double>());
+    const json& target = row.at("target_snr_db");
+    const auto key = std::make_pair(row.at("item").get<std::string>(),
+                                    target.is_null() ? std::numeric_limits<double>::infinity() : target.get<double>());
     auto it = reference.find(key);
     if (it == reference.end())
       reference.emplace(key, std::make_pair(row.at("file").get<std::string>(), std::move(mix)));

@@ -56,6 +56,19 @@ CREATE TABLE session_owners (
   started_utc TEXT NOT NULL, heartbeat_ms INTEGER NOT NULL);
 )sql";
 
+// Added by schema version 3: the adaptive track state of each answer of an
+// adaptive procedure (docs/adaptive.md), one row per responses row (undone
+// answers keep theirs, as their responses row is kept). The presented SNR is
+// responses.snr_db. Migration from version 2 only adds this table.
+constexpr std::string_view kSchemaV3 = R"sql(
+CREATE TABLE adaptive_trials (
+  response_id INTEGER PRIMARY KEY REFERENCES responses(id),
+  track TEXT NOT NULL, track_trial INTEGER NOT NULL, step_db REAL NOT NULL,
+  reversals INTEGER NOT NULL, direction INTEGER NOT NULL, reversal INTEGER NOT NULL,
+  noise_seed TEXT NOT NULL, srt_reversals INTEGER NOT NULL, rule TEXT NOT NULL,
+  target_percent REAL NOT NULL);
+)sql";
+
 // The canonical columns, read once from an in-memory database made with the
 // SQL above: the schema's one source is that SQL.
 const std::map<std::string, std::vector<std::string>, std::less<>>& canonicalColumns() {
@@ -79,6 +92,7 @@ const std::map<std::string, std::vector<std::string>, std::less<>>& canonicalCol
 std::string_view schemaSql(int version) {
   if (version == 1) return kSchemaV1;
   if (version == 2) return kSchemaV2;
+  if (version == 3) return kSchemaV3;
   return {};
 }
 

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <thread>
 #include <utility>
+#include <optional>
 
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>
@@ -28,6 +29,7 @@
 #include "fala/experiment/frame_pacing.h"
 #include "fala/experiment/trial_flow.h"
 #include "fala/render/image.h"
+#include "fala/stimuli/runtime_mix.h"
 
 namespace fala::experiment {
 namespace {
@@ -753,6 +755,12 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
                              const VotingWindowOptions& opt, Gui& gui) {
   Session session(store, set.spec, subjectCode, opt.answerDriver ? "window-auto" : "window");
   AvClipPlayer player(set.dir);
+  std::optional<stimuli::RuntimeMixer> mixer;  // adaptive sets: noise mixed at each trial's SNR
+  if (set.protocol.procedure.adaptive()) {
+    mixer.emplace(set.protocol, set.dir, set.globalGain);
+    player.setAudioSource(
+        [&mixer](const Stimulus& s) { return mixer->mix(mixer->itemIndex(s.item), s.snr_db); });
+  }
   const std::string firstCondition =
       set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
   TrialFlow flow(session, set.spec, practiceStimuli(set.spec, firstCondition), player, steadyMs);

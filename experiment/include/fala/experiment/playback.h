@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,8 +73,14 @@ class AvClipPlayer : public ClipPlayer {
   ~AvClipPlayer() override;
 
   /// Opens the clip once: its audio, and the decoder, which starts decoding
-  /// ahead at once (so frame 0 is ready when the trial starts).
+  /// ahead at once (so frame 0 is ready when the trial starts). A run-time
+  /// mix stimulus (adaptive sets) plays the audio source's mix instead of the
+  /// clip's clean audio; both must have the same length.
   void load(const Stimulus& stimulus) override;
+
+  /// The audio of run-time mix stimuli (stimuli::RuntimeMixer in a session).
+  using AudioSource = std::function<media::AudioBuffer(const Stimulus&)>;
+  void setAudioSource(AudioSource source) { audioSource_ = std::move(source); }
   void play() override;
   bool playing() override;
   void stop() override;
@@ -113,6 +120,7 @@ class AvClipPlayer : public ClipPlayer {
   std::unique_ptr<Impl> impl_;
   bool armed_ = false;
   std::vector<double> loads_ms_;
+  AudioSource audioSource_;
 };
 
 }  // namespace fala::experiment

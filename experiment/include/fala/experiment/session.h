@@ -8,8 +8,13 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+#include <optional>
+
+#include "fala/experiment/adaptive.h"
 #include "fala/experiment/schedule.h"
 #include "fala/experiment/store.h"
+#include "fala/stimuli/protocol.h"
 
 namespace fala::experiment {
 
@@ -27,6 +32,12 @@ struct StudySpec {
   double interTrialInterval_s = 1.0;
   int replayLimit = 0;
   std::vector<std::string> practiceItems;
+  /// The protocol's [procedure]. Adaptive: `stimuli` holds one clean clip per
+  /// item × condition and the tracks set each trial's SNR (adaptive.h).
+  stimuli::ProcedureSettings procedure;
+  std::vector<std::string> conditionIds;  ///< the protocol's conditions, in order (one track each)
+  /// Adaptive: the clean clip of an item × condition (nullptr when the set has none).
+  const Stimulus* cleanStimulus(const std::string& item, const std::string& condition) const;
 };
 
 /// The answer given for "none of the above".
@@ -41,11 +52,14 @@ class Session {
   /// Session that is immediately done(), with no session row (sessionId() 0).
   Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode);
 
-  bool done() const { return position_ >= static_cast<int>(schedule_.trials.size()); }
+  bool done() const;
   int position() const { return position_; }  ///< index of the current trial
-  int total() const { return static_cast<int>(schedule_.trials.size()); }
+  /// Trials of the schedule; adaptive: AdaptivePlan::totalEstimate().
+  int total() const;
   const ScheduledTrial& current() const;
   const Schedule& schedule() const { return schedule_; }
+  /// The adaptive tracks (nullptr for constant stimuli).
+  const AdaptivePlan* adaptivePlan() const { return plan_.get(); }
   int64_t subjectId() const { return subjectId_; }
   int64_t sessionId() const { return sessionId_; }
   /// True when a break is due before the current trial.
@@ -62,9 +76,16 @@ class Session {
   void close();
 
  private:
+  void startAdaptive(const std::string& subjectCode, const std::string& mode);
+  /// Rebuilds the tracks from the stored answers and sets the current trial.
+  void replayAdaptive();
+
   Store& store_;
   const StudySpec& spec_;
   Schedule schedule_;
+  std::unique_ptr<AdaptivePlan> plan_;
+  ScheduledTrial adaptiveCurrent_;
+  uint64_t adaptiveSeed_ = 0;
   int64_t subjectId_ = 0;
   int64_t sessionId_ = 0;
   int position_ = 0;

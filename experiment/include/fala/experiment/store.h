@@ -67,6 +67,22 @@ struct StudyInfo {
   std::string manifestHash;  ///< sha256 of the stimulus manifest
 };
 
+/// The adaptive track state stored with a trial (table adaptive_trials,
+/// schema version 3; docs/database.md, docs/adaptive.md). The presented SNR
+/// is the response's own snr_db.
+struct AdaptiveRecord {
+  std::string track;       ///< the track's id: its condition id
+  int trackTrial = 0;      ///< 0-based index of the trial in its track
+  double step_db = 0;      ///< the SNR change this answer caused (+ up, − down, 0 none)
+  int reversals = 0;       ///< the track's reversal count after this answer
+  int direction = 0;       ///< +1 up, −1 down, 0 none yet (after this answer)
+  bool reversal = false;   ///< the presented SNR is a reversal point
+  uint64_t noiseSeed = 0;  ///< seed of the noise mixed at run time
+  int srtReversals = 0;    ///< the protocol's srt_reversals: how the track's SRT is defined
+  std::string rule;        ///< the protocol's rule, e.g. "1-up-1-down"
+  double targetPercent = 50;
+};
+
 /// One answered trial.
 struct Response {
   int64_t subjectId = 0;
@@ -84,6 +100,16 @@ struct Response {
   int lateFrames = 0;
   int droppedFrames = 0;
   std::string frameLog;  ///< JSON: per frame [k, audio clock at presentation] (may be empty)
+  std::optional<AdaptiveRecord> adaptive;  ///< adaptive procedures only
+};
+
+/// A live answer of an adaptive session with its track state, for replaying the tracks.
+struct AdaptiveHistoryRow {
+  int trial = 0;
+  std::string item, condition;
+  double snr_db = 0;
+  bool correct = false;
+  AdaptiveRecord record;
 };
 
 /// A row of the tidy export.
@@ -144,6 +170,11 @@ class Store {
   /// event; returns its trial index, or -1 when there is none.
   int undoLast(int64_t subjectId, int64_t sessionId);
   void logEvent(int64_t sessionId, const std::string& kind, const std::string& detail);
+
+  /// The subject's live answers with their adaptive track state, in trial order.
+  std::vector<AdaptiveHistoryRow> adaptiveHistory(int64_t subjectId) const;
+  /// Live answers of the subject (adaptive sessions count their position by them).
+  int countAnswers(int64_t subjectId) const;
 
   /// All answered (non-undone) trials, in subject then trial order.
   std::vector<TrialRow> trials() const;

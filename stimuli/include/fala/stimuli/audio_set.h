@@ -36,6 +36,11 @@ struct CleanSpeech {
 /// (`wav` and `textgrid` then name the copies, inside the set).
 std::vector<CleanSpeech> prepareSpeech(const Protocol& protocol, const std::filesystem::path& speechDir);
 
+/// One item's clean speech read back from a built set (its speech/<item>.wav
+/// and .TextGrid): the same samples and segments prepareSpeech() gave the build.
+CleanSpeech loadCleanSpeech(const Protocol& protocol, size_t itemIndex, const std::filesystem::path& wav,
+                            const std::filesystem::path& textgrid);
+
 /// What mixAtSnr() needs for one item × SNR of the protocol.
 MixInput mixInputFor(const Protocol& protocol, const CleanSpeech& speech, size_t snrIndex);
 

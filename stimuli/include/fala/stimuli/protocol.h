@@ -159,6 +159,38 @@ struct FaceSettings {
   std::string camera = "full";      ///< full | lower | three-quarter
 };
 
+/// [procedure]: constant stimuli (every item × SNR × condition, the paper's
+/// §VI) or adaptive tracks, one per condition, that set each trial's SNR from
+/// the answers (docs/adaptive.md: Levitt 1971; Kaernbach 1991).
+enum class ProcedureKind { Constant, Adaptive };
+/// The adaptive rules: 1-up-n-down (n = 1, 2, 3; Levitt 1971) or the
+/// weighted 1-up-1-down of Kaernbach (1991).
+enum class AdaptiveRule { UpDown, Weighted };
+
+struct ProcedureSettings {
+  ProcedureKind kind = ProcedureKind::Constant;
+  AdaptiveRule rule = AdaptiveRule::UpDown;
+  std::string ruleName = "1-up-1-down";  ///< as written in the protocol
+  int down = 1;                          ///< correct answers in a row that lower the SNR (1-up-n-down)
+  double targetPercent = 50;             ///< the percent correct the rule converges to
+  double start_db = 0;                   ///< SNR of each track's first trial
+  double min_db = -30, max_db = 10;      ///< the SNR stays in [min, max]
+  double grid_db = 1;                    ///< every SNR is min + k·grid (k = 0, 1, …)
+  std::vector<double> steps_db = {4, 2};  ///< down step sizes, in order
+  std::vector<int> stepReversals = {2};   ///< steps_db[k+1] applies once a track has this many reversals
+  int stopReversals = 10;                 ///< a track ends after this many reversals (0: no such limit)
+  int maxTrials = 0;                      ///< … or after this many trials (0: no limit)
+  int srtReversals = 6;                   ///< SRT = mean SNR of the last this many reversals
+  int line = 0;                           ///< of [procedure]
+
+  bool adaptive() const { return kind == ProcedureKind::Adaptive; }
+  /// The down step and the up step (dB) once a track has `reversals` reversals.
+  double downStep_db(int reversals) const;
+  double upStep_db(int reversals) const;
+  /// The adaptive grid min, min + grid, …, max (what `noise.snrs_db` holds for an adaptive protocol).
+  std::vector<double> grid() const;
+};
+
 struct OutputSettings {
   std::string container = "mkv";
   std::string naming = "{item}_{snr}_{condition}.mkv";
@@ -177,6 +209,9 @@ struct Protocol {
   SessionSettings session;
   FaceSettings face;
   OutputSettings output;
+  /// [procedure]; for an adaptive protocol `noise.snrs_db` is its grid (the
+  /// SNRs whose noise seeds and mixes a run-time mix reproduces).
+  ProcedureSettings procedure;
 
   const Item* findItem(std::string_view id) const;
   const Condition* findCondition(std::string_view id) const;
@@ -202,6 +237,10 @@ std::string snrLabel(double snr_db);
 /// The output file name of one stimulus (protocol's [output] naming pattern).
 std::string stimulusFileName(const Protocol& protocol, const Item& item, double snr_db,
                              const Condition& condition);
+
+/// The clean clip (speech and pictures, no noise) of an adaptive protocol's
+/// item × condition: the naming pattern with {snr} replaced by "clean".
+std::string cleanStimulusFileName(const Protocol& protocol, const Item& item, const Condition& condition);
 
 /// A naming pattern with {item} replaced.
 std::string expandItemPattern(std::string_view pattern, std::string_view itemId);

@@ -61,6 +61,11 @@ struct Mix {
 /// the logatome is silent (no power to define an SNR).
 Mix mixAtSnr(const MixInput& input, double globalGain = 1.0);
 
+/// The speech part of mixAtSnr(input, globalGain) alone, sample for sample:
+/// G·g_s·s[n − L] with silence in the lead-in and lead-out (no noise). The
+/// clean clips of adaptive sets carry it (docs/adaptive.md).
+std::vector<double> speechAlone(const MixInput& input, double globalGain);
+
 /// Mean power of x[segment] (0 for an empty segment).
 double meanPower(std::span<const double> x, const Segment& segment);
 
