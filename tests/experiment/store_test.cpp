@@ -335,9 +335,11 @@ TEST(StoreMigration, ASchemaVersion1DatabaseKeepsEveryAnswer) {
     for (int i = 0; i < 4; ++i) store.recordResponse(answer(subject, session, schedule.trials[i], "pipi"));
     store.undoLast(subject, session);
   }
-  // Schema version 1 is version 2 without session_owners: the database as fala
-  // 1 left it, with a session still "running".
-  live::sql(db, "DROP TABLE session_owners; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+  // Schema version 1 is version 3 without session_owners and adaptive_trials:
+  // the database as fala 1 left it, with a session still "running".
+  live::sql(db,
+            "DROP TABLE session_owners; DROP TABLE adaptive_trials; "
+            "UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   const std::string before = live::scalar(
       db, "SELECT group_concat(id || ':' || trial || ':' || answer || ':' || undone, ';') FROM responses");
   ASSERT_EQ(std::count(before.begin(), before.end(), ';'), 3) << before;

@@ -73,8 +73,8 @@ TEST(StudySchema, WhatIsNotAStudyOfAReadableVersionIsAnInputErrorNamingIt) {
   }
   std::string e = inputErrorOf(newer, {});
   EXPECT_NE(
-      e.find("study.db: meta.schema_version: schema version 9 is not one this fala reads (versions 1 to 2)"
-             ": use a newer fala"),
+      e.find("study.db: meta.schema_version: schema version 9 is not one this fala reads (versions 1 to " +
+             std::to_string(kSchemaVersion) + "): use a newer fala"),
       std::string::npos)
       << e;
   const fs::path other = test::scratchDir("study-foreign") / "notes.db";
