@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include <plstream.h>
@@ -337,8 +338,48 @@ PlotFile writeHeatmap(const ConfusionMatrix& m, const fs::path& dir) {
   return out;
 }
 
+// One subject's adaptive tracks: SNR against the trial of the track, one line
+// per condition, the reversal points marked "R"; the SRTs in the note.
+Chart trackChart(const Analysis& a, const std::string& subject) {
+  Chart c;
+  c.title = "Adaptive tracks, subject " + subject;
+  c.xlabel = "trial of the track";
+  c.ylabel = "SNR (dB)";
+  double lo = 1e9, hi = -1e9, last = 1;
+  std::string srts;
+  for (const TrackResult& t : a.adaptive->tracks) {
+    if (t.subject != subject) continue;
+    const auto k = static_cast<int>(std::find(a.design.conditions.begin(), a.design.conditions.end(), t.condition) -
+                                    a.design.conditions.begin());
+    Series s;
+    s.name = t.condition;
+    s.condition = k;
+    for (const TrackPoint& p : t.points) {
+      s.x.push_back(p.track_trial + 1.0);
+      s.y.push_back(p.snr_db);
+      s.marks.push_back(p.reversal ? "R" : "");
+      lo = std::min(lo, p.snr_db), hi = std::max(hi, p.snr_db), last = std::max(last, p.track_trial + 1.0);
+    }
+    c.series.push_back(std::move(s));
+    char b[160];
+    if (t.srt_db)
+      std::snprintf(b, sizeof b, "%s%s %.1f dB", srts.empty() ? "" : ", ", t.condition.c_str(), *t.srt_db);
+    else
+      std::snprintf(b, sizeof b, "%s%s no SRT", srts.empty() ? "" : ", ", t.condition.c_str());
+    srts += b;
+  }
+  c.xmin = 0, c.xmax = last + 1, c.ymin = lo - 4, c.ymax = hi + 0.35 * (hi - lo + 8) + 4;
+  c.note = {"R: a reversal point; SRT = mean SNR of the last reversals (docs/adaptive.md)", "SRT: " + srts};
+  return c;
+}
+
 std::vector<PlotFile> writePlots(const Analysis& a, const fs::path& dir) {
   std::vector<PlotFile> out;
+  if (a.adaptive) {
+    for (const std::string& subject : a.design.subjects)
+      out.push_back(renderChart(trackChart(a, subject), dir, "track_" + subject, false));
+    return out;
+  }
   out.push_back(renderChart(fig14(a), dir, "fig14_percent_correct"));
   if (a.design.conditions.size() > 1 && !a.tables.gains.empty())
     out.push_back(renderChart(gainsChart(a), dir, "gains"));

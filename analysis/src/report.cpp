@@ -37,6 +37,68 @@ json jopt(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? json(*v) : json(nullptr);
 }
 
+std::string srtCsv(const AdaptiveAnalysis& a) {
+  std::string out = csvLine({"subject", "condition", "trials", "reversals", "srt_reversals", "srt_db", "rule",
+                             "target_percent"});
+  for (const TrackResult& t : a.tracks)
+    out += csvLine({t.subject, t.condition, std::to_string(t.points.size()), std::to_string(t.reversals),
+                    std::to_string(t.srt_reversals), t.srt_db ? num(*t.srt_db) : "NA", t.rule,
+                    num(t.target_percent)});
+  return out;
+}
+
+std::string benefitCsv(const AdaptiveAnalysis& a) {
+  std::string out = csvLine({"condition", "reference", "subjects", "mean_benefit_db", "t", "df", "p_t",
+                             "wilcoxon_v", "p_wilcoxon", "wilcoxon_method"});
+  for (const SrtBenefit& b : a.benefits)
+    out += csvLine({b.condition, b.reference, std::to_string(b.subjects.size()), num(b.mean_db),
+                    b.t.p ? num(b.t.statistic) : "NA", b.t.df ? num(*b.t.df) : "NA",
+                    b.t.p ? num(*b.t.p) : "NA", num(b.wilcoxon.statistic),
+                    b.wilcoxon.p ? num(*b.wilcoxon.p) : "NA", b.wilcoxon.method});
+  return out;
+}
+
+nlohmann::json testJson(const TestResult& r) {
+  return {{"statistic", r.p ? nlohmann::json(r.statistic) : nlohmann::json(nullptr)},
+          {"df", r.df ? nlohmann::json(*r.df) : nlohmann::json(nullptr)},
+          {"p", r.p ? nlohmann::json(*r.p) : nlohmann::json(nullptr)},
+          {"n", r.n},
+          {"method", r.method}};
+}
+
+nlohmann::json adaptiveJson(const AdaptiveAnalysis& a) {
+  nlohmann::json tracks = nlohmann::json::array(), conditions = nlohmann::json::array(),
+                 benefits = nlohmann::json::array();
+  for (const TrackResult& t : a.tracks) {
+    nlohmann::json snrs = nlohmann::json::array(), reversals = nlohmann::json::array();
+    for (const TrackPoint& p : t.points) {
+      snrs.push_back(p.snr_db);
+      if (p.reversal) reversals.push_back(p.track_trial);
+    }
+    tracks.push_back({{"subject", t.subject},
+                      {"condition", t.condition},
+                      {"rule", t.rule},
+                      {"target_percent", t.target_percent},
+                      {"srt_reversals", t.srt_reversals},
+                      {"reversals", t.reversals},
+                      {"srt_db", t.srt_db ? nlohmann::json(*t.srt_db) : nlohmann::json(nullptr)},
+                      {"snr_db", snrs},
+                      {"reversal_trials", reversals}});
+  }
+  for (const ConditionSrt& c : a.conditions)
+    conditions.push_back(
+        {{"condition", c.condition}, {"subjects", c.subjects}, {"mean_srt_db", jnum(c.mean_db)}, {"sd_db", jnum(c.sd_db)}});
+  for (const SrtBenefit& b : a.benefits)
+    benefits.push_back({{"condition", b.condition},
+                        {"reference", b.reference},
+                        {"subjects", b.subjects},
+                        {"benefit_db", b.benefit_db},
+                        {"mean_benefit_db", b.mean_db},
+                        {"paired_t", testJson(b.t)},
+                        {"wilcoxon_signed_rank", testJson(b.wilcoxon)}});
+  return {{"tracks", tracks}, {"conditions", conditions}, {"benefits", benefits}};
+}
+
 std::string percentCorrectCsv(const Tables& t) {
   std::string out = csvLine({"condition", "snr_db", "n", "correct", "percent", "wilson_lo", "wilson_hi",
                              "boot_lo", "boot_hi", "rau", "subjects"});
@@ -434,6 +496,15 @@ Analysis runAnalysis(const TrialSet& input, const AnalysisOptions& options) {
   to.gains = a.reference_present;
   a.tables = computeTables(a.design, to);
   for (const auto& n : a.tables.notes) a.skipped.push_back(n);
+  if (hasAdaptiveTrials(trials.trials)) {
+    // The SNRs follow the answers: the SRT comes from the tracks (docs/adaptive.md).
+    a.adaptive = analyseAdaptive(trials.trials, a.design.conditions, a.reference_present ? o.reference : "");
+    for (const auto& n : a.adaptive->notes) a.skipped.push_back(n);
+    a.skipped.push_back(
+        "adaptive procedure: per-SNR significance tests, GLMM, psychometric fits and confusions are not run "
+        "(each SNR holds the trials a track happened to place there); the SRTs are the tracks' (srt.csv)");
+    return a;
+  }
   if (o.tables_only) {
     a.skipped.push_back("significance tests, GLMM, psychometric fits, confusions: tables-only run");
     return a;
@@ -512,6 +583,7 @@ std::string resultsJson(const Analysis& a) {
   j["glmm"] = a.glmm ? glmmJson(*a.glmm) : json(nullptr);
   if (!a.options.tables_only) j["psychometric"] = psychometricJson(a.psychometric);
   j["confusions"] = a.confusions ? confusionsJson(*a.confusions) : json(nullptr);
+  if (a.adaptive) j["adaptive"] = adaptiveJson(*a.adaptive);
   j["skipped"] = a.skipped;
   return j.dump(2) + "\n";
 }
@@ -529,6 +601,10 @@ void writeReport(const Analysis& a, const std::filesystem::path& dir) {
     writeFileAtomic(dir / "confusions.csv", confusionsCsv(*a.confusions));
     writeFileAtomic(dir / "information_transfer.csv", transferCsv(*a.confusions));
     writeFileAtomic(dir / "viseme_accuracy.csv", accuracyCsv(*a.confusions));
+  }
+  if (a.adaptive) {
+    writeFileAtomic(dir / "srt.csv", srtCsv(*a.adaptive));
+    writeFileAtomic(dir / "srt_benefit.csv", benefitCsv(*a.adaptive));
   }
   if (a.options.plots) {
     const std::vector<PlotFile> plots = writePlots(a, dir);

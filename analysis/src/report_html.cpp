@@ -198,6 +198,38 @@ std::string psychometricTable(const Analysis& a) {
 
 }  // namespace
 
+// Adaptive procedures: the SRT per condition and subject, the benefits with
+// their paired tests, and each subject's tracks.
+std::string adaptiveHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
+  const AdaptiveAnalysis& ad = *a.adaptive;
+  std::string h =
+      "<h2>Speech reception thresholds (adaptive tracks)</h2>\n<p>One track per condition and subject; the SRT "
+      "is the mean SNR of the track's last reversal points (the protocol's srt_reversals; docs/adaptive.md: "
+      "Levitt 1971, Kaernbach 1991). Rule " +
+      (ad.tracks.empty() ? std::string("?")
+                         : esc(ad.tracks.front().rule) + ", target " + f(ad.tracks.front().target_percent, "%.1f") +
+                               " % correct") +
+      ".</p>\n<table><tr><th>condition</th><th>subjects</th><th>mean SRT (dB)</th><th>SD (dB)</th></tr>\n";
+  for (const ConditionSrt& c : ad.conditions)
+    h += "<tr><td>" + esc(c.condition) + "</td><td>" + std::to_string(c.subjects) + "</td><td>" +
+         minus(f(c.mean_db)) + "</td><td>" + f(c.sd_db) + "</td></tr>\n";
+  h += "</table>\n<h3>Benefit over the reference</h3>\n<p>SRT(reference) − SRT(condition) per subject, "
+       "positive when the condition needs less SNR; paired t test and Wilcoxon signed-rank test across "
+       "subjects (as R's t.test and wilcox.test with paired = TRUE).</p>\n"
+       "<table><tr><th>condition</th><th>reference</th><th>subjects</th><th>mean benefit (dB)</th><th>t</th>"
+       "<th>p (t)</th><th>V</th><th>p (Wilcoxon)</th></tr>\n";
+  for (const SrtBenefit& b : ad.benefits)
+    h += "<tr><td>" + esc(b.condition) + "</td><td>" + esc(b.reference) + "</td><td>" +
+         std::to_string(b.subjects.size()) + "</td><td>" + minus(f(b.mean_db, "%.2f")) + "</td><td>" +
+         (b.t.p ? minus(f(b.t.statistic, "%.2f")) : "–") + "</td><td>" + (b.t.p ? f(*b.t.p, "%.3g") : "–") +
+         "</td><td>" + f(b.wilcoxon.statistic, "%g") + "</td><td>" +
+         (b.wilcoxon.p ? f(*b.wilcoxon.p, "%.3g") : "–") + "</td></tr>\n";
+  h += "</table>\n<p>Per subject and condition: srt.csv; the benefits: srt_benefit.csv.</p>\n<h3>Tracks</h3>\n";
+  for (const auto& p : plots)
+    if (p.name.find("track_") == 0) h += figure(p);
+  return h;
+}
+
 std::string reportHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
   const Design& d = a.design;
   const std::string title =
@@ -228,6 +260,15 @@ std::string reportHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
     h += "<p>" + std::to_string(a.simulated_trials_excluded) +
          " trials of simulated subjects in the input were left out (only real subjects are analysed "
          "unless --include-simulated).</p>\n";
+  if (a.adaptive) {
+    h += adaptiveHtml(a, plots);
+    if (!a.skipped.empty()) {
+      h += "<h2>Notes: skipped or flagged</h2>\n<ul>\n";
+      for (const auto& s : a.skipped) h += "<li>" + esc(s) + "</li>\n";
+      h += "</ul>\n";
+    }
+    return h + "</body></html>\n";
+  }
   h += "<h2>Intelligibility against SNR</h2>\n";
   for (const auto& p : plots)
     if (p.name == "fig14_percent_correct") h += figure(p);

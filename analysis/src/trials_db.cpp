@@ -1,4 +1,4 @@
-// Reader of the fala study database (docs/database.md, schema versions 1 and 2),
+// Reader of the fala study database (docs/database.md, schema versions 1 to 3),
 // read-only with sqlite3: the same rows as `fala session export`.
 #include <cmath>
 #include <cstdio>
@@ -90,10 +90,25 @@ TrialSet readOpenDatabase(const std::filesystem::path& path) {
   set.format = "study-db";
   set.study = readStudy(db, schemaVersion);
   // The rows and order of Store::trials() / `fala session export`.
-  Query q(db,
-          "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "
-          "r.rt_from_end_ms, e.mode FROM responses r JOIN subjects s ON s.id = r.subject_id "
-          "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 ORDER BY s.id, r.trial");
+  // Version 3 adds the adaptive track state (adaptive_trials); older databases have none.
+  const bool adaptiveTable = schemaVersion >= 3;
+  if (adaptiveTable)
+    study::checkStudySchema(db, {{"adaptive_trials",
+                                  {"response_id", "track", "track_trial", "step_db", "reversals", "reversal",
+                                   "srt_reversals", "rule", "target_percent"}}});
+  const std::string adaptiveColumns =
+      adaptiveTable ? "a.track, a.track_trial, a.step_db, a.reversals, a.reversal, a.srt_reversals, a.rule, "
+                      "a.target_percent"
+                    : "NULL, NULL, NULL, NULL, NULL, NULL, NULL, NULL";
+  const std::string sql =
+      "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "
+      "r.rt_from_end_ms, e.mode, " +
+      adaptiveColumns +
+      " FROM responses r JOIN subjects s ON s.id = r.subject_id "
+      "LEFT JOIN sessions e ON e.id = r.session_id " +
+      (adaptiveTable ? "LEFT JOIN adaptive_trials a ON a.response_id = r.id " : "") +
+      "WHERE r.undone = 0 ORDER BY s.id, r.trial";
+  Query q(db, sql.c_str());
   bool allResponses = true;
   while (q.step()) {
     const RowChecker c{db, q.integer(0)};
@@ -118,6 +133,20 @@ TrialSet readOpenDatabase(const std::filesystem::path& path) {
                                                          " in the sessions table (its mode says whether "
                                                          "the answers are a subject's or simulated)");
     t.simulated = q.text(9) == "simulated";
+    if (!q.isNull(10)) {
+      AdaptiveInfo a;
+      a.track = c.text(q, 10, "adaptive_trials.track");
+      a.track_trial = static_cast<int>(q.integer(11));
+      a.step_db = q.real(12);
+      a.reversals = static_cast<int>(q.integer(13));
+      a.reversal = q.integer(14) != 0;
+      a.srt_reversals = static_cast<int>(q.integer(15));
+      a.rule = c.text(q, 16, "adaptive_trials.rule");
+      a.target_percent = q.real(17);
+      if (a.srt_reversals < 1)
+        throw InputError(c.at("adaptive_trials.srt_reversals"), c.row() + "expected a count of at least 1");
+      t.adaptive = std::move(a);
+    }
     allResponses = allResponses && !t.response.empty();
     set.trials.push_back(std::move(t));
   }

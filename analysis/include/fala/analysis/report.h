@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fala/analysis/adaptive_srt.h"
 #include "fala/analysis/confusions.h"
 #include "fala/analysis/design.h"
 #include "fala/analysis/glmm.h"
@@ -66,6 +67,9 @@ struct Analysis {
   std::optional<GlmmAnalysis> glmm;
   std::vector<PsychometricFit> psychometric;
   std::optional<ConfusionAnalysis> confusions;  ///< when every trial has a response
+  /// Adaptive procedures: SRTs from the tracks, benefits and their tests
+  /// (then the per-SNR tests, the GLMM, the psychometric fits and the confusions are not run).
+  std::optional<AdaptiveAnalysis> adaptive;
   std::vector<std::string> skipped;             ///< analyses or parts not run, with the reason
   bool contains_simulated = false;              ///< simulated subjects' trials are among the analysed ones
   size_t simulated_trials = 0;                  ///< analysed trials of simulated subjects

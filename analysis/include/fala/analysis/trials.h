@@ -11,6 +11,19 @@
 
 namespace fala::analysis {
 
+/// The adaptive track state of a trial (a study database's adaptive_trials,
+/// schema version 3; docs/adaptive.md). snr_db is the SNR presented.
+struct AdaptiveInfo {
+  std::string track;  ///< the track's id (its condition)
+  int track_trial = 0;
+  double step_db = 0;
+  int reversals = 0;  ///< after this trial
+  bool reversal = false;
+  int srt_reversals = 0;  ///< SRT = mean of the track's last srt_reversals reversal SNRs
+  std::string rule;
+  double target_percent = 50;
+};
+
 /// One trial. Required: subject, condition, snr_db, item, correct.
 struct Trial {
   std::string subject;
@@ -25,6 +38,7 @@ struct Trial {
   /// Answered by a simulated subject: its session's mode is "simulated" (a database's sessions.mode, a
   /// CSV's optional `mode` column). Analysed only when asked (AnalysisOptions::include_simulated).
   bool simulated = false;
+  std::optional<AdaptiveInfo> adaptive;  ///< trials of an adaptive procedure (study databases only)
 };
 
 /// The study row of a fala study database.
