@@ -33,6 +33,9 @@ Methods and references: docs/analysis.md of the fala sources.
 | `psychometric.{png,svg}` | the fitted psychometric functions and the pooled points; grey line: the SRT level |
 | `confusion_<condition>_<snr>dB.{png,svg}` | row-normalised confusion heatmaps (presented item per row, response per column, `none` last) |
 | `index.html` | the results section, self-contained (plots inlined): tables with significance marks, SRTs and benefits, per-item percent correct, information transfer; titled SIMULATED data when `contains_simulated` |
+| `srt.csv` | adaptive procedures: per subject × condition `trials, reversals, srt_reversals, srt_db, rule, target_percent` |
+| `srt_benefit.csv` | adaptive procedures: per non-reference condition `subjects, mean_benefit_db, t, df, p_t, wilcoxon_v, p_wilcoxon, wilcoxon_method` |
+| `track_<subject>.png` | adaptive procedures: the SNR of each trial of each track, reversal points marked R |
 | `results.json` | everything, as one document (keys below) |
 
 Percentages are in percent (0–100), proportions in 0–1, SNRs in dB. `NA` in a
@@ -123,6 +126,14 @@ Confusions (null without a response for every trial):
   transmitted_bits, input_bits, relative`} (Miller & Nicely 1955; features
   item, consonant, vowel, place, manner, voicing, viseme).
 
+- `adaptive` (adaptive procedures only, docs/adaptive.md): `tracks[]` per
+  subject × condition: `subject, condition, rule, target_percent,
+  srt_reversals, reversals, srt_db` (null without enough reversals), `snr_db[]`
+  (each trial's SNR), `reversal_trials[]` (0-based trials of the reversal
+  points); `conditions[]`: `condition, subjects, mean_srt_db, sd_db`;
+  `benefits[]`: `condition, reference, subjects[], benefit_db[]` (SRT_reference
+  − SRT_condition per subject), `mean_benefit_db`, `paired_t` and
+  `wilcoxon_signed_rank` (`statistic, df, p, n, method`).
 - `skipped[]`: every analysis or part not run, or flagged, with the reason.
 )md";
 

@@ -509,6 +509,14 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.face = readFace(root);
   p.output = readOutput(root);
   root.rejectUnknownKeys();
+  if (p.procedure.adaptive())
+    if (const toml::table* session = doc["session"].as_table())
+      if (session->contains("schedule")) {
+        TableReader t(*session, name, "session");
+        t.fail("schedule",
+               "an adaptive protocol interleaves its tracks at random (docs/adaptive.md): [session.schedule] "
+               "does not apply; remove it");
+      }
   SourceLocation naming = root.where("output");
   naming.key = "output.naming";
   if (const toml::table* output = doc["output"].as_table())

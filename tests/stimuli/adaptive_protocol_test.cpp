@@ -105,6 +105,13 @@ TEST(AdaptiveProtocol, EachBadValueIsAnErrorAtItsKey) {
     EXPECT_NE(e.find(c.words), std::string::npos) << e;
     EXPECT_NE(e.find("adaptive.toml:"), std::string::npos) << e;
   }
+  // [session.schedule] means nothing to interleaved tracks: refused rather than ignored.
+  {
+    SourceLocation at;
+    const std::string e = errorOf(fixtureText() + "\n[session.schedule]\nmax_run_snr = 3\n", &at);
+    EXPECT_EQ(at.key, "session.schedule") << e;
+    EXPECT_NE(e.find("does not apply"), std::string::npos) << e;
+  }
   // snrs_db means nothing to an adaptive protocol: refused rather than ignored.
   std::string withSnrs = fixtureText();
   withSnrs.replace(withSnrs.find("[noise]\n"), 8, "[noise]\nsnrs_db = [0, -6]\n");

@@ -91,6 +91,24 @@ TEST(Recordings, MissingFilesAreAllListedWithWhatToRecord) {
   }
 }
 
+TEST(ShippedProtocols, DemoAdaptive) {
+  const Protocol p = shipped("demo-adaptive.toml");
+  EXPECT_EQ(p.items.size(), 27u);
+  ASSERT_TRUE(p.procedure.adaptive());
+  EXPECT_EQ(p.procedure.ruleName, "1-up-1-down");
+  EXPECT_EQ(p.procedure.srtReversals, 8);
+  EXPECT_EQ(p.noise.snrs_db.size(), 43u);  // the grid −36 … 6 dB
+  ASSERT_EQ(p.conditions.size(), 2u);
+  EXPECT_EQ(p.conditions[0].kind, ConditionKind::AudioOnly);
+  EXPECT_EQ(p.conditions[1].kind, ConditionKind::TalkingHead);
+  // Everything else as the constant demo: the same speaker, levels and noise.
+  const Protocol demo = shipped("demo.toml");
+  EXPECT_EQ(p.study.seed, demo.study.seed);
+  EXPECT_EQ(p.speech.tts.rate_wpm, demo.speech.tts.rate_wpm);
+  EXPECT_EQ(p.levels.speechRms_dbfs, demo.levels.speechRms_dbfs);
+  EXPECT_EQ(p.noise.leadIn_s, demo.noise.leadIn_s);
+}
+
 TEST(ShippedProtocols, ReadmeExampleLoads) {
   const std::string readme = readFile(test::sourceDir() / "protocols" / "README.md");
   const size_t begin = readme.find("```toml\n");

@@ -22,6 +22,7 @@
 
 #include "fala/core/files.h"
 #include "fala/render/image.h"
+#include "fala/study/sqlite.h"
 
 #include "gui/synthetic_set.h"
 #include "support/test_support.h"
@@ -287,6 +288,72 @@ TEST(VotingWindowGui, ALiveWindowRefusesASecondSessionOfItsSubjectUntilKilled) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   r = runFala({"session", "export", db.string()});
   EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+}
+
+
+// An adaptive session in the real window (docs/adaptive.md): a built set of
+// clean clips, the noise mixed at each trial's SNR as the clip loads, two
+// interleaved tracks that follow the clicked answers, and every trial's track
+// state in the database.
+TEST(VotingWindowGui, AnAdaptiveSessionRunsItsTracksToTheEndAndStoresTheirState) {
+  if (!std::getenv("DISPLAY")) GTEST_SKIP() << "no DISPLAY: run through ctest (xvfb-run)";
+  if (shell("command -v xdotool").empty()) GTEST_SKIP() << "xdotool is not installed";
+  const fs::path dir = scratchDir("gui-adaptive");
+  std::string protocol = readFile(fixture("protocols/adaptive-mini.toml"));
+  // Short tracks: at most 4 trials each (the window plays every clip in real time).
+  protocol.replace(protocol.find("max_trials = 60"), 15, "max_trials = 4");
+  protocol.replace(protocol.find("stop_reversals = 8"), 18, "stop_reversals = 3");
+  protocol.replace(protocol.find("srt_reversals = 6"), 17, "srt_reversals = 2");
+  writeText(dir / "protocol.toml", protocol);
+  RunResult built = runFala({"stimuli", "build", (dir / "protocol.toml").string(), "-o", (dir / "set").string()});
+  ASSERT_EQ(built.exitCode, 0) << built.err;
+  const fs::path set = dir / "set", db = set / "study.db", err = dir / "stderr.txt";
+  FalaProcess app({"session", "run", set.string(), "--subject", "GUI02", "--size", "1024x640"}, err,
+                  {{"ALSOFT_DRIVERS", "null"}, {"FALA_TEST_HOOKS", "1"}});
+  ASSERT_TRUE(app.waitFor("fala-hook screen=instructions", 1)) << app.log();
+  std::string window = shell("timeout 20 xdotool search --sync --name 'fala session'");
+  window = window.substr(0, window.find('\n'));
+  ASSERT_FALSE(window.empty()) << "no window found";
+  key(window, "Return");
+  ASSERT_TRUE(app.waitFor("screen=answering practice=1", 1)) << app.log();  // practice: papa, mixed at 6 dB
+  std::map<std::string, Rect> b = buttons(app.log());
+  click(window, b["papa"]);
+  ASSERT_TRUE(app.waitFor("screen=practice-done", 1)) << app.log();
+  key(window, "Return");
+  // Always "PAPA": right for a third of the items, so both tracks move both
+  // ways. A track has its third reversal at its fourth trial at the earliest:
+  // both end at max_trials, 8 trials in all.
+  const int trials = 8;
+  for (int answered = 0; answered < trials; ++answered) {
+    ASSERT_TRUE(app.waitFor("screen=answering practice=0", answered + 1)) << app.log();
+    click(window, b["papa"]);
+    ASSERT_TRUE(app.waitFor("screen=inter-trial practice=0", answered + 1)) << app.log();
+  }
+  ASSERT_TRUE(app.waitFor("screen=end", 1)) << app.log();
+  key(window, "Return");
+  ASSERT_EQ(app.wait(), 0) << app.log();
+
+  // Each track: the SNRs presented follow its steps, and each step follows the answer.
+  study::Connection c(db.string(), study::Connection::Mode::ReadOnly);
+  study::Statement q(c,
+                     "SELECT a.track, r.snr_db, r.correct, a.step_db, a.track_trial, r.stimulus FROM responses r "
+                     "JOIN adaptive_trials a ON a.response_id = r.id ORDER BY r.trial");
+  std::map<std::string, double> next;
+  std::map<std::string, int> count;
+  int rows = 0;
+  while (q.step()) {
+    ++rows;
+    const std::string track = q.text(0);
+    const double snr = q.real(1), step = q.real(3);
+    const bool correct = q.integer(2) != 0;
+    EXPECT_EQ(q.integer(4), count[track]++) << track;
+    EXPECT_DOUBLE_EQ(snr, next.count(track) ? next[track] : 0.0) << track << " trial " << count[track];
+    EXPECT_TRUE(correct ? step <= 0 : step >= 0) << track;
+    EXPECT_NE(q.text(5).find("_clean_" + track + ".mkv"), std::string::npos) << q.text(5);
+    next[track] = snr + step;
+  }
+  EXPECT_EQ(rows, trials);
+  EXPECT_EQ(count.size(), 2u);  // both tracks were run, interleaved
 }
 
 }  // namespace
