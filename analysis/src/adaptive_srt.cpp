@@ -26,7 +26,8 @@ std::vector<std::string> subjectsInOrder(const std::vector<Trial>& trials) {
   return out;
 }
 
-TrackResult track(const std::vector<Trial>& trials, const std::string& subject, const std::string& condition) {
+TrackResult track(const std::vector<Trial>& trials, const std::string& subject,
+                  const std::string& condition) {
   TrackResult r;
   r.subject = subject;
   r.condition = condition;

@@ -349,8 +349,9 @@ Chart trackChart(const Analysis& a, const std::string& subject) {
   std::string srts;
   for (const TrackResult& t : a.adaptive->tracks) {
     if (t.subject != subject) continue;
-    const auto k = static_cast<int>(std::find(a.design.conditions.begin(), a.design.conditions.end(), t.condition) -
-                                    a.design.conditions.begin());
+    const auto k =
+        static_cast<int>(std::find(a.design.conditions.begin(), a.design.conditions.end(), t.condition) -
+                         a.design.conditions.begin());
     Series s;
     s.name = t.condition;
     s.condition = k;

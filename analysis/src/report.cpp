@@ -38,8 +38,8 @@ json jopt(const std::optional<double>& v) {
 }
 
 std::string srtCsv(const AdaptiveAnalysis& a) {
-  std::string out = csvLine({"subject", "condition", "trials", "reversals", "srt_reversals", "srt_db", "rule",
-                             "target_percent"});
+  std::string out = csvLine(
+      {"subject", "condition", "trials", "reversals", "srt_reversals", "srt_db", "rule", "target_percent"});
   for (const TrackResult& t : a.tracks)
     out += csvLine({t.subject, t.condition, std::to_string(t.points.size()), std::to_string(t.reversals),
                     std::to_string(t.srt_reversals), t.srt_db ? num(*t.srt_db) : "NA", t.rule,
@@ -51,10 +51,10 @@ std::string benefitCsv(const AdaptiveAnalysis& a) {
   std::string out = csvLine({"condition", "reference", "subjects", "mean_benefit_db", "t", "df", "p_t",
                              "wilcoxon_v", "p_wilcoxon", "wilcoxon_method"});
   for (const SrtBenefit& b : a.benefits)
-    out += csvLine({b.condition, b.reference, std::to_string(b.subjects.size()), num(b.mean_db),
-                    b.t.p ? num(b.t.statistic) : "NA", b.t.df ? num(*b.t.df) : "NA",
-                    b.t.p ? num(*b.t.p) : "NA", num(b.wilcoxon.statistic),
-                    b.wilcoxon.p ? num(*b.wilcoxon.p) : "NA", b.wilcoxon.method});
+    out +=
+        csvLine({b.condition, b.reference, std::to_string(b.subjects.size()), num(b.mean_db),
+                 b.t.p ? num(b.t.statistic) : "NA", b.t.df ? num(*b.t.df) : "NA", b.t.p ? num(*b.t.p) : "NA",
+                 num(b.wilcoxon.statistic), b.wilcoxon.p ? num(*b.wilcoxon.p) : "NA", b.wilcoxon.method});
   return out;
 }
 
@@ -86,8 +86,10 @@ nlohmann::json adaptiveJson(const AdaptiveAnalysis& a) {
                       {"reversal_trials", reversals}});
   }
   for (const ConditionSrt& c : a.conditions)
-    conditions.push_back(
-        {{"condition", c.condition}, {"subjects", c.subjects}, {"mean_srt_db", jnum(c.mean_db)}, {"sd_db", jnum(c.sd_db)}});
+    conditions.push_back({{"condition", c.condition},
+                          {"subjects", c.subjects},
+                          {"mean_srt_db", jnum(c.mean_db)},
+                          {"sd_db", jnum(c.sd_db)}});
   for (const SrtBenefit& b : a.benefits)
     benefits.push_back({{"condition", b.condition},
                         {"reference", b.reference},

@@ -203,12 +203,13 @@ std::string psychometricTable(const Analysis& a) {
 std::string adaptiveHtml(const Analysis& a, const std::vector<PlotFile>& plots) {
   const AdaptiveAnalysis& ad = *a.adaptive;
   std::string h =
-      "<h2>Speech reception thresholds (adaptive tracks)</h2>\n<p>One track per condition and subject; the SRT "
+      "<h2>Speech reception thresholds (adaptive tracks)</h2>\n<p>One track per condition and subject; the "
+      "SRT "
       "is the mean SNR of the track's last reversal points (the protocol's srt_reversals; docs/adaptive.md: "
       "Levitt 1971, Kaernbach 1991). Rule " +
       (ad.tracks.empty() ? std::string("?")
-                         : esc(ad.tracks.front().rule) + ", target " + f(ad.tracks.front().target_percent, "%.1f") +
-                               " % correct") +
+                         : esc(ad.tracks.front().rule) + ", target " +
+                               f(ad.tracks.front().target_percent, "%.1f") + " % correct") +
       ".</p>\n<table><tr><th>condition</th><th>subjects</th><th>mean SRT (dB)</th><th>SD (dB)</th></tr>\n";
   for (const ConditionSrt& c : ad.conditions)
     h += "<tr><td>" + esc(c.condition) + "</td><td>" + std::to_string(c.subjects) + "</td><td>" +
@@ -224,7 +225,8 @@ std::string adaptiveHtml(const Analysis& a, const std::vector<PlotFile>& plots) 
          (b.t.p ? minus(f(b.t.statistic, "%.2f")) : "–") + "</td><td>" + (b.t.p ? f(*b.t.p, "%.3g") : "–") +
          "</td><td>" + f(b.wilcoxon.statistic, "%g") + "</td><td>" +
          (b.wilcoxon.p ? f(*b.wilcoxon.p, "%.3g") : "–") + "</td></tr>\n";
-  h += "</table>\n<p>Per subject and condition: srt.csv; the benefits: srt_benefit.csv.</p>\n<h3>Tracks</h3>\n";
+  h += "</table>\n<p>Per subject and condition: srt.csv; the benefits: "
+       "srt_benefit.csv.</p>\n<h3>Tracks</h3>\n";
   for (const auto& p : plots)
     if (p.name.find("track_") == 0) h += figure(p);
   return h;

@@ -43,7 +43,7 @@ void runSimulate(const SimulateOptions& o) {
   // Adaptive tracks end when the answers say so: the bar counts against the trial limit, or an estimate.
   const stimuli::ProcedureSettings& procedure = set.protocol.procedure;
   const int tracks = static_cast<int>(set.protocol.conditions.size());
-  const int perSubject = !procedure.adaptive()    ? static_cast<int>(set.spec.stimuli.size())
+  const int perSubject = !procedure.adaptive()     ? static_cast<int>(set.spec.stimuli.size())
                          : procedure.maxTrials > 0 ? procedure.maxTrials * tracks
                                                    : 4 * procedure.stopReversals * tracks;
   sim.progress = [&](int s, int done, int) {

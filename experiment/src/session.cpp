@@ -79,13 +79,13 @@ void Session::replayAdaptive() {
     const AdaptivePlan::Next n = plan_->done() ? AdaptivePlan::Next{} : plan_->next();
     if (plan_->done() || h.trial != plan_->answered() || n.condition != h.condition || n.item != h.item ||
         std::abs(n.snr_db - h.snr_db) > 1e-9 || n.trackTrial != h.record.trackTrial)
-      throw InputError({"", 0, "adaptive_trials"},
-                       "the stored answer to trial " + std::to_string(h.trial) +
-                           " does not follow the protocol's adaptive tracks (expected " +
-                           (plan_->done() ? std::string("none: the tracks had ended")
-                                          : n.condition + "/" + n.item + " at " + std::to_string(n.snr_db) +
-                                                " dB") +
-                           "); the database belongs to another procedure");
+      throw InputError(
+          {"", 0, "adaptive_trials"},
+          "the stored answer to trial " + std::to_string(h.trial) +
+              " does not follow the protocol's adaptive tracks (expected " +
+              (plan_->done() ? std::string("none: the tracks had ended")
+                             : n.condition + "/" + n.item + " at " + std::to_string(n.snr_db) + " dB") +
+              "); the database belongs to another procedure");
     plan_->answer(h.correct);
   }
   position_ = plan_->answered();

@@ -27,7 +27,8 @@ T field(const json& j, const char* key, const std::string& file, size_t index) {
 
 // `cleanSnr_db`: adaptive sets list clean clips (target_snr_db null); they
 // are mixed at run time, at this SNR until a track sets one (practice).
-std::vector<Stimulus> readManifest(const json& m, const std::string& file, std::optional<double> cleanSnr_db) {
+std::vector<Stimulus> readManifest(const json& m, const std::string& file,
+                                   std::optional<double> cleanSnr_db) {
   if (!m.contains("files") || !m["files"].is_array())
     throw InputError({file, 0, "files"}, "expected an array of stimulus files");
   std::vector<Stimulus> out;
@@ -104,7 +105,8 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   if (procedure.adaptive()) {
     const auto gain = m.find("global_gain");
     if (gain == m.end() || !gain->is_number())
-      throw InputError({manifestPath.string(), 0, "global_gain"}, "expected the set's global gain (a number)");
+      throw InputError({manifestPath.string(), 0, "global_gain"},
+                       "expected the set's global gain (a number)");
     info.globalGain = gain->get<double>();
   }
   spec.stimuli = readManifest(m, manifestPath.string(),

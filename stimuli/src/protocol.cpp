@@ -239,7 +239,6 @@ LevelSettings readLevels(TableReader& root) {
   return l;
 }
 
-
 // True when x is an integer multiple of `grid` (to 1e-9 of a grid step).
 bool onGrid(double x, double grid) {
   const double k = x / grid;
@@ -273,15 +272,19 @@ void readAdaptiveSteps(TableReader& t, ProcedureSettings& a) {
   }
   for (size_t k = 0; k < a.steps_db.size(); ++k) {
     const double down = a.steps_db[k], up = down * a.targetPercent / (100 - a.targetPercent);
-    if (!(down > 0) || down > 40) t.fail("steps_db", "expected step sizes in (0, 40] dB, found " + dbText(down));
+    if (!(down > 0) || down > 40)
+      t.fail("steps_db", "expected step sizes in (0, 40] dB, found " + dbText(down));
     if (!onGrid(down, a.grid_db))
       t.fail("steps_db", "step " + dbText(down) + " dB is not a multiple of grid_db = " + dbText(a.grid_db) +
                              " dB (every SNR of a track must lie on the grid)");
     if (a.rule == AdaptiveRule::Weighted && !onGrid(up, a.grid_db))
-      t.fail("steps_db", "with target_percent = " + dbText(a.targetPercent) + " the up step after " +
-                             dbText(down) + " dB down is " + dbText(up) + " dB (down·p/(1−p), Kaernbach 1991), "
-                             "not a multiple of grid_db = " + dbText(a.grid_db) +
-                             " dB; choose steps or grid_db so that it is (e.g. target 75 % with steps [2, 1])");
+      t.fail("steps_db",
+             "with target_percent = " + dbText(a.targetPercent) + " the up step after " + dbText(down) +
+                 " dB down is " + dbText(up) +
+                 " dB (down·p/(1−p), Kaernbach 1991), "
+                 "not a multiple of grid_db = " +
+                 dbText(a.grid_db) +
+                 " dB; choose steps or grid_db so that it is (e.g. target 75 % with steps [2, 1])");
   }
 }
 
@@ -296,7 +299,8 @@ ProcedureSettings readProcedure(TableReader& root) {
     return a;
   }
   a.kind = ProcedureKind::Adaptive;
-  a.ruleName = t.optionalChoice("rule", {"1-up-1-down", "1-up-2-down", "1-up-3-down", "weighted"}, a.ruleName);
+  a.ruleName =
+      t.optionalChoice("rule", {"1-up-1-down", "1-up-2-down", "1-up-3-down", "weighted"}, a.ruleName);
   if (a.ruleName == "weighted") {
     a.rule = AdaptiveRule::Weighted;
     a.targetPercent = t.requiredNumber("target_percent", 1, 99);
@@ -310,7 +314,8 @@ ProcedureSettings readProcedure(TableReader& root) {
   if (!(a.max_db > a.min_db)) t.fail("max_snr_db", "expected max_snr_db above min_snr_db");
   a.grid_db = t.optionalNumber("grid_db", a.grid_db, 0.01, 10);
   if (!onGrid(a.max_db - a.min_db, a.grid_db))
-    t.fail("max_snr_db", "max_snr_db − min_snr_db must be a multiple of grid_db = " + dbText(a.grid_db) + " dB");
+    t.fail("max_snr_db",
+           "max_snr_db − min_snr_db must be a multiple of grid_db = " + dbText(a.grid_db) + " dB");
   if (std::llround((a.max_db - a.min_db) / a.grid_db) > 1000)
     t.fail("grid_db", "the grid from min_snr_db to max_snr_db would have more than 1001 SNRs");
   a.start_db = t.requiredNumber("start_snr_db", a.min_db, a.max_db);

@@ -36,8 +36,8 @@ RuntimeMixer::RuntimeMixer(const Protocol& protocol, const fs::path& dir, double
     throw InputError({(dir / "manifest.json").string(), 0, "global_gain"},
                      "expected the set's global gain in (0, 1]");
   for (size_t i = 0; i < protocol.items.size(); ++i)
-    speech_.push_back(
-        loadCleanSpeech(protocol, i, cleanSpeechWav(protocol, dir, i), cleanSpeechTextGrid(protocol, dir, i)));
+    speech_.push_back(loadCleanSpeech(protocol, i, cleanSpeechWav(protocol, dir, i),
+                                      cleanSpeechTextGrid(protocol, dir, i)));
 }
 
 size_t RuntimeMixer::gridIndex(double snr_db) const {

@@ -67,8 +67,8 @@ AudioStimulus cleanAudio(const BuildContext& x, size_t i, StageTimes* times) {
   AudioStimulus out;
   out.itemIndex = i;
   out.record = mixAtSnr(in, x.set.globalGain()).record;
-  const auto enc =
-      p.levels.master == MasterEncoding::Pcm24 ? media::SampleEncoding::Pcm24 : media::SampleEncoding::Float32;
+  const auto enc = p.levels.master == MasterEncoding::Pcm24 ? media::SampleEncoding::Pcm24
+                                                            : media::SampleEncoding::Float32;
   out.master = media::fromDouble(speechAlone(in, x.set.globalGain()), in.sampleRate, 1, enc);
   return out;
 }
@@ -170,8 +170,8 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
   const bool adaptive = p.procedure.adaptive();  // one clean clip instead of one per SNR
   for (size_t j = 0; j < (adaptive ? 1 : x.set.snrCount()); ++j) {
     const AudioStimulus a = adaptive ? cleanAudio(x, i, times) : mix(x, i, j, times);
-    const std::string name =
-        adaptive ? cleanStimulusFileName(p, p.items[i], cond) : stimulusFileName(p, p.items[i], p.noise.snrs_db[j], cond);
+    const std::string name = adaptive ? cleanStimulusFileName(p, p.items[i], cond)
+                                      : stimulusFileName(p, p.items[i], p.noise.snrs_db[j], cond);
     const int64_t count = media::framesCovering(a.master, format.fps);
     std::optional<std::string> sha = done(x, name, i, times);
     if (!sha) {
@@ -189,7 +189,8 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
       writeClip(x.dir / name, *video, a.master, times);
       sha = record(x, name, i, times);
     }
-    rows.push_back({name, i, j, c, a.record, x.cleanSpeech(i), adaptive ? "" : x.masterName(i, j), *sha, count});
+    rows.push_back(
+        {name, i, j, c, a.record, x.cleanSpeech(i), adaptive ? "" : x.masterName(i, j), *sha, count});
   }
   return rows;
 }

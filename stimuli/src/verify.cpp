@@ -157,8 +157,9 @@ VerifyReport verifySet(const fs::path& dir, const VerifyOptions& options) {
     std::vector<double> mix = checkFile(check, clean, options.snrTolerance_db);
     if (mix.empty()) continue;
     const json& target = row.at("target_snr_db");
-    const auto key = std::make_pair(row.at("item").get<std::string>(),
-                                    target.is_null() ? std::numeric_limits<double>::infinity() : target.get<double>());
+    const auto key =
+        std::make_pair(row.at("item").get<std::string>(),
+                       target.is_null() ? std::numeric_limits<double>::infinity() : target.get<double>());
     auto it = reference.find(key);
     if (it == reference.end())
       reference.emplace(key, std::make_pair(row.at("file").get<std::string>(), std::move(mix)));

@@ -13,8 +13,8 @@
 namespace fala::analysis {
 namespace {
 
-Trial adaptiveTrial(const std::string& subject, const std::string& condition, int k, double snr, bool reversal,
-                    int srtReversals) {
+Trial adaptiveTrial(const std::string& subject, const std::string& condition, int k, double snr,
+                    bool reversal, int srtReversals) {
   Trial t;
   t.subject = subject;
   t.condition = condition;
@@ -69,12 +69,14 @@ TEST(AdaptiveSrtOracle, SrtsBenefitsAndPairedTestsAgreeWithR) {
     }
   const auto dir = fala::test::scratchDir("srt-oracle");
   fala::test::writeText(dir / "tracks.csv", csv);
-  ASSERT_TRUE(test::runRscriptCached("oracle_srt.R", {(dir / "tracks.csv").string()}, "audio", dir / "out.csv"));
+  ASSERT_TRUE(
+      test::runRscriptCached("oracle_srt.R", {(dir / "tracks.csv").string()}, "audio", dir / "out.csv"));
   const std::map<std::string, double> r = test::readKeyValues(dir / "out.csv");
   const AdaptiveAnalysis a = analyseAdaptive(trials, {"audio", "head", "video"}, "audio");
   ASSERT_EQ(a.tracks.size(), 36u);
   for (const TrackResult& t : a.tracks) {
-    ASSERT_TRUE(t.srt_db) << t.subject << " " << t.condition << " " << t.reversals << " reversals, " << t.points.size() << " trials";
+    ASSERT_TRUE(t.srt_db) << t.subject << " " << t.condition << " " << t.reversals << " reversals, "
+                          << t.points.size() << " trials";
     EXPECT_TRUE(test::nearRel(*t.srt_db, r.at("srt:" + t.subject + ":" + t.condition), 1e-12));
   }
   ASSERT_EQ(a.benefits.size(), 2u);

@@ -18,8 +18,8 @@ namespace fs = std::filesystem;
 TEST(AdaptiveCli, BuildSimulateAndAnalyseReportSrtsBenefitsAndTracks) {
   const fs::path dir = test::scratchDir("adaptive-e2e");
   const fs::path set = dir / "set", report = dir / "report";
-  auto r = test::runFala({"stimuli", "build", test::fixture("protocols/adaptive-mini.toml").string(), "-o",
-                          set.string()});
+  auto r = test::runFala(
+      {"stimuli", "build", test::fixture("protocols/adaptive-mini.toml").string(), "-o", set.string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   // One clean clip per item × condition, no masters.
   EXPECT_TRUE(fs::exists(set / "papa_clean_audio.mkv"));
@@ -34,7 +34,8 @@ TEST(AdaptiveCli, BuildSimulateAndAnalyseReportSrtsBenefitsAndTracks) {
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("papa_clean_audio.mkv"), std::string::npos);
 
-  r = test::runFala({"analyze", (set / "simulated.db").string(), "--include-simulated", "-o", report.string()});
+  r = test::runFala(
+      {"analyze", (set / "simulated.db").string(), "--include-simulated", "-o", report.string()});
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(readFile(report / "results.json"));
   const nlohmann::json& a = j.at("adaptive");

@@ -104,7 +104,8 @@ TEST(AdaptiveTrack, TheSnrStaysInsideTheRangeAndTheTrackStopsAtItsLimits) {
 
 TEST(AdaptivePlan, TracksInterleaveAtRandomAndEachTrackShowsEveryItemOncePerCycle) {
   const stimuli::ProcedureSettings p = upDown(1);
-  AdaptivePlan a(p, {"audio", "head"}, {"papa", "fafa", "lhalha"}, 7), b(p, {"audio", "head"}, {"papa", "fafa", "lhalha"}, 7);
+  AdaptivePlan a(p, {"audio", "head"}, {"papa", "fafa", "lhalha"}, 7),
+      b(p, {"audio", "head"}, {"papa", "fafa", "lhalha"}, 7);
   std::map<std::string, std::vector<std::string>> items;
   int switches = 0;
   std::string last;
@@ -122,9 +123,11 @@ TEST(AdaptivePlan, TracksInterleaveAtRandomAndEachTrackShowsEveryItemOncePerCycl
   EXPECT_GT(switches, 5);
   for (const auto& [condition, list] : items)
     for (size_t c = 0; c + 3 <= list.size(); c += 3) {
-      std::vector<std::string> cycle(list.begin() + static_cast<long>(c), list.begin() + static_cast<long>(c) + 3);
+      std::vector<std::string> cycle(list.begin() + static_cast<long>(c),
+                                     list.begin() + static_cast<long>(c) + 3);
       std::sort(cycle.begin(), cycle.end());
-      EXPECT_EQ(cycle, (std::vector<std::string>{"fafa", "lhalha", "papa"})) << condition << " cycle " << c / 3;
+      EXPECT_EQ(cycle, (std::vector<std::string>{"fafa", "lhalha", "papa"}))
+          << condition << " cycle " << c / 3;
     }
   for (const auto& [condition, list] : items)
     for (size_t k = 1; k < list.size(); ++k) EXPECT_NE(list[k], list[k - 1]) << condition << " trial " << k;

@@ -68,33 +68,39 @@ TEST(AdaptiveProtocol, TheFixtureReadsAsWritten) {
 TEST(AdaptiveProtocol, TheRulesTargetTheirPoints) {
   const std::string common =
       "kind = \"adaptive\"\nstart_snr_db = 0\nmin_snr_db = -20\nmax_snr_db = 10\nsteps_db = [2]\n";
-  const Protocol two = parseProtocol(withProcedure("[procedure]\nrule = \"1-up-2-down\"\n" + common), "a", ".");
+  const Protocol two =
+      parseProtocol(withProcedure("[procedure]\nrule = \"1-up-2-down\"\n" + common), "a", ".");
   EXPECT_NEAR(two.procedure.targetPercent, 70.71, 0.01);  // Levitt (1971): p² = 0.5
-  const Protocol three = parseProtocol(withProcedure("[procedure]\nrule = \"1-up-3-down\"\n" + common), "a", ".");
+  const Protocol three =
+      parseProtocol(withProcedure("[procedure]\nrule = \"1-up-3-down\"\n" + common), "a", ".");
   EXPECT_NEAR(three.procedure.targetPercent, 79.37, 0.01);  // p³ = 0.5
-  const Protocol w =
-      parseProtocol(withProcedure("[procedure]\nrule = \"weighted\"\ntarget_percent = 75\n" + common), "a", ".");
+  const Protocol w = parseProtocol(
+      withProcedure("[procedure]\nrule = \"weighted\"\ntarget_percent = 75\n" + common), "a", ".");
   EXPECT_DOUBLE_EQ(w.procedure.upStep_db(0), 6);  // Kaernbach (1991): 2 · 0.75 / 0.25
 }
 
 TEST(AdaptiveProtocol, EachBadValueIsAnErrorAtItsKey) {
-  const std::string base = "[procedure]\nkind = \"adaptive\"\nstart_snr_db = 0\nmin_snr_db = -20\nmax_snr_db = 10\n";
+  const std::string base =
+      "[procedure]\nkind = \"adaptive\"\nstart_snr_db = 0\nmin_snr_db = -20\nmax_snr_db = 10\n";
   struct Case {
     std::string procedure, key, words;
   };
   const Case cases[] = {
       {base + "steps_db = [2.5]", "procedure.steps_db", "not a multiple of grid_db"},
       {base + "steps_db = [4, 2]", "procedure.step_reversals", "one reversal count per change of step"},
-      {base + "steps_db = [4, 2]\nstep_reversals = [2.5]", "procedure.step_reversals", "whole reversal counts"},
+      {base + "steps_db = [4, 2]\nstep_reversals = [2.5]", "procedure.step_reversals",
+       "whole reversal counts"},
       {base + "steps_db = [2]\nrule = \"weighted\"\ntarget_percent = 70", "procedure.steps_db",
        "Kaernbach 1991"},
       {base + "steps_db = [2]\nstop_reversals = 0", "procedure.stop_reversals", "a track must end"},
       {base + "steps_db = [2]\nstop_reversals = 4\nsrt_reversals = 6", "procedure.srt_reversals",
        "at most stop_reversals"},
       {base + "steps_db = [2]\nrule = \"2-down\"", "procedure.rule", "1-up-1-down"},
-      {"[procedure]\nkind = \"adaptive\"\nstart_snr_db = 0.5\nmin_snr_db = -20\nmax_snr_db = 10\nsteps_db = [2]",
+      {"[procedure]\nkind = \"adaptive\"\nstart_snr_db = 0.5\nmin_snr_db = -20\nmax_snr_db = 10\nsteps_db = "
+       "[2]",
        "procedure.start_snr_db", "on the grid"},
-      {"[procedure]\nkind = \"adaptive\"\nstart_snr_db = 0\nmin_snr_db = 10\nmax_snr_db = -20\nsteps_db = [2]",
+      {"[procedure]\nkind = \"adaptive\"\nstart_snr_db = 0\nmin_snr_db = 10\nmax_snr_db = -20\nsteps_db = "
+       "[2]",
        "procedure.max_snr_db", "above min_snr_db"},
       {"[procedure]\nkind = \"constant\"\nsteps_db = [2]", "procedure.steps_db", "unknown key"},
   };
@@ -155,7 +161,8 @@ fs::path build(const std::string& name, const std::string& protocol) {
 }
 
 TEST(AdaptiveBuild, ARunTimeMixIsSampleForSampleTheMasterOfTheConstantBuildAtThatSnr) {
-  const fs::path adaptive = build("adaptive", smallStudy(true)), constant = build("constant", smallStudy(false));
+  const fs::path adaptive = build("adaptive", smallStudy(true)),
+                 constant = build("constant", smallStudy(false));
   const nlohmann::json ma = nlohmann::json::parse(readFile(adaptive / "manifest.json"));
   const nlohmann::json mc = nlohmann::json::parse(readFile(constant / "manifest.json"));
   // The peak limit binds (−6 dBFS with loud speech at −12 dB SNR): the same G from the same grid.

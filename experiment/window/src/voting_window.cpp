@@ -15,9 +15,9 @@
 #include <cstring>
 #include <deque>
 #include <filesystem>
+#include <optional>
 #include <thread>
 #include <utility>
-#include <optional>
 
 #include <GL/glcorearb.h>
 #include <GLFW/glfw3.h>

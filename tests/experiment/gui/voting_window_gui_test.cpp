@@ -290,7 +290,6 @@ TEST(VotingWindowGui, ALiveWindowRefusesASecondSessionOfItsSubjectUntilKilled) {
   EXPECT_GT(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
 }
 
-
 // An adaptive session in the real window (docs/adaptive.md): a built set of
 // clean clips, the noise mixed at each trial's SNR as the clip loads, two
 // interleaved tracks that follow the clicked answers, and every trial's track
@@ -305,7 +304,8 @@ TEST(VotingWindowGui, AnAdaptiveSessionRunsItsTracksToTheEndAndStoresTheirState)
   protocol.replace(protocol.find("stop_reversals = 8"), 18, "stop_reversals = 3");
   protocol.replace(protocol.find("srt_reversals = 6"), 17, "srt_reversals = 2");
   writeText(dir / "protocol.toml", protocol);
-  RunResult built = runFala({"stimuli", "build", (dir / "protocol.toml").string(), "-o", (dir / "set").string()});
+  RunResult built =
+      runFala({"stimuli", "build", (dir / "protocol.toml").string(), "-o", (dir / "set").string()});
   ASSERT_EQ(built.exitCode, 0) << built.err;
   const fs::path set = dir / "set", db = set / "study.db", err = dir / "stderr.txt";
   FalaProcess app({"session", "run", set.string(), "--subject", "GUI02", "--size", "1024x640"}, err,
@@ -335,9 +335,10 @@ TEST(VotingWindowGui, AnAdaptiveSessionRunsItsTracksToTheEndAndStoresTheirState)
 
   // Each track: the SNRs presented follow its steps, and each step follows the answer.
   study::Connection c(db.string(), study::Connection::Mode::ReadOnly);
-  study::Statement q(c,
-                     "SELECT a.track, r.snr_db, r.correct, a.step_db, a.track_trial, r.stimulus FROM responses r "
-                     "JOIN adaptive_trials a ON a.response_id = r.id ORDER BY r.trial");
+  study::Statement q(
+      c,
+      "SELECT a.track, r.snr_db, r.correct, a.step_db, a.track_trial, r.stimulus FROM responses r "
+      "JOIN adaptive_trials a ON a.response_id = r.id ORDER BY r.trial");
   std::map<std::string, double> next;
   std::map<std::string, int> count;
   int rows = 0;

@@ -70,9 +70,9 @@ struct Analysis {
   /// Adaptive procedures: SRTs from the tracks, benefits and their tests
   /// (then the per-SNR tests, the GLMM, the psychometric fits and the confusions are not run).
   std::optional<AdaptiveAnalysis> adaptive;
-  std::vector<std::string> skipped;             ///< analyses or parts not run, with the reason
-  bool contains_simulated = false;              ///< simulated subjects' trials are among the analysed ones
-  size_t simulated_trials = 0;                  ///< analysed trials of simulated subjects
+  std::vector<std::string> skipped;      ///< analyses or parts not run, with the reason
+  bool contains_simulated = false;       ///< simulated subjects' trials are among the analysed ones
+  size_t simulated_trials = 0;           ///< analysed trials of simulated subjects
   size_t simulated_trials_excluded = 0;  ///< simulated trials in the input left out (no include_simulated)
 };
 

@@ -19,11 +19,11 @@ namespace fala::experiment {
 
 /// What one answer did to its track: stored with the trial (docs/database.md).
 struct TrackStep {
-  double snr_db = 0;    ///< the SNR presented
-  int trackTrial = 0;   ///< 0-based index of the trial within its track
-  double step_db = 0;   ///< the change of SNR this answer caused (+ up, − down, 0 none)
-  int reversals = 0;    ///< the track's reversals after this answer
-  int direction = 0;    ///< +1 last move up, −1 down, 0 no move yet (after this answer)
+  double snr_db = 0;      ///< the SNR presented
+  int trackTrial = 0;     ///< 0-based index of the trial within its track
+  double step_db = 0;     ///< the change of SNR this answer caused (+ up, − down, 0 none)
+  int reversals = 0;      ///< the track's reversals after this answer
+  int direction = 0;      ///< +1 last move up, −1 down, 0 no move yet (after this answer)
   bool reversal = false;  ///< this answer reversed the track's direction: snr_db is a reversal point
 };
 

@@ -5,11 +5,10 @@
 #pragma once
 
 #include <cstdint>
-#include <string>
-#include <vector>
-
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "fala/experiment/adaptive.h"
 #include "fala/experiment/schedule.h"

@@ -17,7 +17,7 @@ struct StimulusSetInfo {
   stimuli::Protocol protocol;
   StudySpec spec;
   std::map<std::string, std::string>
-      conditionKinds;  ///< condition id → "audio-only" | "video" | "talking-head"
+      conditionKinds;     ///< condition id → "audio-only" | "video" | "talking-head"
   double globalGain = 1;  ///< the manifest's global_gain (adaptive sets mix with it at run time)
 };
 

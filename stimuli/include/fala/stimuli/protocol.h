@@ -170,12 +170,12 @@ enum class AdaptiveRule { UpDown, Weighted };
 struct ProcedureSettings {
   ProcedureKind kind = ProcedureKind::Constant;
   AdaptiveRule rule = AdaptiveRule::UpDown;
-  std::string ruleName = "1-up-1-down";  ///< as written in the protocol
-  int down = 1;                          ///< correct answers in a row that lower the SNR (1-up-n-down)
-  double targetPercent = 50;             ///< the percent correct the rule converges to
-  double start_db = 0;                   ///< SNR of each track's first trial
-  double min_db = -30, max_db = 10;      ///< the SNR stays in [min, max]
-  double grid_db = 1;                    ///< every SNR is min + k·grid (k = 0, 1, …)
+  std::string ruleName = "1-up-1-down";   ///< as written in the protocol
+  int down = 1;                           ///< correct answers in a row that lower the SNR (1-up-n-down)
+  double targetPercent = 50;              ///< the percent correct the rule converges to
+  double start_db = 0;                    ///< SNR of each track's first trial
+  double min_db = -30, max_db = 10;       ///< the SNR stays in [min, max]
+  double grid_db = 1;                     ///< every SNR is min + k·grid (k = 0, 1, …)
   std::vector<double> steps_db = {4, 2};  ///< down step sizes, in order
   std::vector<int> stepReversals = {2};   ///< steps_db[k+1] applies once a track has this many reversals
   int stopReversals = 10;                 ///< a track ends after this many reversals (0: no such limit)
