@@ -38,40 +38,14 @@ json faceLifeJson(const Protocol& p, const ManifestFile& f) {
 
 // A clean clip of an adaptive set (docs/adaptive.md): no SNR, no noise, no
 // master; the session mixes the noise at each trial's SNR.
-json adaptiveRowJson(const Protocol& p, const ManifestFile& f) {
-  const Condition& cond = p.conditions[f.condition];
-  const MixRecord& m = f.record;
-  const bool th = cond.kind == ConditionKind::TalkingHead;
-  return {{"file", f.file},
-          {"order", f.item * p.conditions.size() + f.condition},
-          {"item", p.items[f.item].id},
-          {"condition", cond.id},
-          {"kind", conditionKindName(cond.kind)},
-          {"model", th ? json(cond.model) : json(nullptr)},
-          {"head", th ? json(cond.head) : json(nullptr)},
-          {"timing", th ? json(cond.timing) : json(nullptr)},
-          {"video_frames", f.videoFrames},
-          {"face_life", th ? json(faceLifeJson(p, f)) : json(nullptr)},
-          {"camera", th ? json(p.face.camera) : json(nullptr)},
-          {"target_snr_db", nullptr},
-          {"measured_snr_db", nullptr},
-          {"carrier_snr_db", nullptr},
-          {"speech_rms_dbfs", m.speechRms_dbfs},
-          {"noise_rms_dbfs", nullptr},
-          {"peak_dbfs", nullptr},
-          {"global_gain", m.globalGain},
-          {"noise_seed", nullptr},
-          {"speech_gain", m.speechGain},
-          {"sample_rate", m.sampleRate},
-          {"frames", m.frames},
-          {"speech_offset_samples", m.speechOffset},
-          {"logatome_start_sample", m.logatome.start},
-          {"logatome_end_sample", m.logatome.end},
-          {"logatome_start_s", m.logatome.start_s},
-          {"logatome_end_s", m.logatome.end_s},
-          {"duration_s", m.duration_s()},
-          {"clean_speech", f.cleanSpeech},
-          {"sha256", f.sha256}};
+json adaptiveRow(const Protocol& p, const ManifestFile& f, json row) {
+  row["order"] = f.item * p.conditions.size() + f.condition;
+  for (const char* key :
+       {"target_snr_db", "measured_snr_db", "carrier_snr_db", "noise_rms_dbfs", "peak_dbfs", "noise_seed"})
+    row[key] = nullptr;
+  row.erase("noise_amplitude");
+  row.erase("master");
+  return row;
 }
 
 json rowJson(const Protocol& p, const ManifestFile& f) {
@@ -79,39 +53,39 @@ json rowJson(const Protocol& p, const ManifestFile& f) {
   const MixRecord& m = f.record;
   auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
   const bool th = cond.kind == ConditionKind::TalkingHead;
-  if (p.procedure.adaptive()) return adaptiveRowJson(p, f);
-  return {{"file", f.file},
-          {"order", (f.item * p.noise.snrs_db.size() + f.snr) * p.conditions.size() + f.condition},
-          {"item", p.items[f.item].id},
-          {"condition", cond.id},
-          {"kind", conditionKindName(cond.kind)},
-          {"model", th ? json(cond.model) : json(nullptr)},
-          {"head", th ? json(cond.head) : json(nullptr)},
-          {"timing", th ? json(cond.timing) : json(nullptr)},
-          {"video_frames", f.videoFrames},
-          {"face_life", th ? json(faceLifeJson(p, f)) : json(nullptr)},
-          {"camera", th ? json(p.face.camera) : json(nullptr)},
-          {"target_snr_db", m.targetSnr_db},
-          {"measured_snr_db", m.masterSnr_db},
-          {"carrier_snr_db", num(m.carrierSnr_db)},
-          {"speech_rms_dbfs", m.speechRms_dbfs},
-          {"noise_rms_dbfs", m.noiseRms_dbfs},
-          {"peak_dbfs", m.peak_dbfs},
-          {"global_gain", m.globalGain},
-          {"speech_gain", m.speechGain},
-          {"noise_amplitude", m.noiseAmplitude},
-          {"noise_seed", std::to_string(m.seed)},
-          {"sample_rate", m.sampleRate},
-          {"frames", m.frames},
-          {"speech_offset_samples", m.speechOffset},
-          {"logatome_start_sample", m.logatome.start},
-          {"logatome_end_sample", m.logatome.end},
-          {"logatome_start_s", m.logatome.start_s},
-          {"logatome_end_s", m.logatome.end_s},
-          {"duration_s", m.duration_s()},
-          {"clean_speech", f.cleanSpeech},
-          {"master", f.master},
-          {"sha256", f.sha256}};
+  json row = {{"file", f.file},
+              {"order", (f.item * p.noise.snrs_db.size() + f.snr) * p.conditions.size() + f.condition},
+              {"item", p.items[f.item].id},
+              {"condition", cond.id},
+              {"kind", conditionKindName(cond.kind)},
+              {"model", th ? json(cond.model) : json(nullptr)},
+              {"head", th ? json(cond.head) : json(nullptr)},
+              {"timing", th ? json(cond.timing) : json(nullptr)},
+              {"video_frames", f.videoFrames},
+              {"face_life", th ? json(faceLifeJson(p, f)) : json(nullptr)},
+              {"camera", th ? json(p.face.camera) : json(nullptr)},
+              {"target_snr_db", m.targetSnr_db},
+              {"measured_snr_db", m.masterSnr_db},
+              {"carrier_snr_db", num(m.carrierSnr_db)},
+              {"speech_rms_dbfs", m.speechRms_dbfs},
+              {"noise_rms_dbfs", m.noiseRms_dbfs},
+              {"peak_dbfs", m.peak_dbfs},
+              {"global_gain", m.globalGain},
+              {"speech_gain", m.speechGain},
+              {"noise_amplitude", m.noiseAmplitude},
+              {"noise_seed", std::to_string(m.seed)},
+              {"sample_rate", m.sampleRate},
+              {"frames", m.frames},
+              {"speech_offset_samples", m.speechOffset},
+              {"logatome_start_sample", m.logatome.start},
+              {"logatome_end_sample", m.logatome.end},
+              {"logatome_start_s", m.logatome.start_s},
+              {"logatome_end_s", m.logatome.end_s},
+              {"duration_s", m.duration_s()},
+              {"clean_speech", f.cleanSpeech},
+              {"master", f.master},
+              {"sha256", f.sha256}};
+  return p.procedure.adaptive() ? adaptiveRow(p, f, std::move(row)) : row;
 }
 
 }  // namespace

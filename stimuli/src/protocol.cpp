@@ -427,37 +427,28 @@ SessionSettings readSession(TableReader& root, const std::vector<Item>& items) {
 // "{item}{snr}{condition}.mkv" can make "a1" at 2 dB and "a" at 12 dB share one.
 void requireDistinctFileNames(const Protocol& p, const SourceLocation& where) {
   std::map<std::string, std::string> seen;  // file name → what it was made for
-  if (p.procedure.adaptive()) {
-    for (const Item& item : p.items)
-      for (const Condition& c : p.conditions) {
-        const std::string name = cleanStimulusFileName(p, item, c);
-        const std::string what = "item " + item.id + ", condition " + c.id;
-        if (name.size() > kMaxFileNameBytes)
-          throw InputError(where, "the file name of " + what + " would have more than " +
-                                      std::to_string(kMaxFileNameBytes) + " bytes");
-        auto [it, inserted] = seen.emplace(name, what);
-        if (!inserted)
-          throw InputError(where, "pattern \"" + p.output.naming + "\" gives the same file name \"" + name +
-                                      "\" to " + it->second + " and to " + what);
-      }
-    return;
-  }
-  for (const Item& item : p.items)
+  auto claim = [&](const std::string& name, const std::string& what) {
+    if (name.size() > kMaxFileNameBytes)
+      throw InputError(where, "the file name of " + what + " would have " + std::to_string(name.size()) +
+                                  " bytes; file systems allow at most " + std::to_string(kMaxFileNameBytes) +
+                                  " (shorten the pattern or the ids)");
+    auto [it, inserted] = seen.emplace(name, what);
+    if (!inserted)
+      throw InputError(where, "pattern \"" + p.output.naming + "\" gives the same file name \"" + name +
+                                  "\" to " + it->second + " and to " + what +
+                                  "; separate the fields, e.g. \"{item}_{snr}_{condition}.mkv\"");
+  };
+  for (const Item& item : p.items) {
+    if (p.procedure.adaptive()) {  // one clean clip per item × condition
+      for (const Condition& c : p.conditions)
+        claim(cleanStimulusFileName(p, item, c), "item " + item.id + ", condition " + c.id);
+      continue;
+    }
     for (double snr : p.noise.snrs_db)
-      for (const Condition& c : p.conditions) {
-        const std::string name = stimulusFileName(p, item, snr, c);
-        const std::string what = "item " + item.id + ", SNR " + snrLabel(snr) + " dB, condition " + c.id;
-        if (name.size() > kMaxFileNameBytes)
-          throw InputError(where, "the file name of " + what + " would have " + std::to_string(name.size()) +
-                                      " bytes; file systems allow at most " +
-                                      std::to_string(kMaxFileNameBytes) +
-                                      " (shorten the pattern or the ids)");
-        auto [it, inserted] = seen.emplace(name, what);
-        if (!inserted)
-          throw InputError(where, "pattern \"" + p.output.naming + "\" gives the same file name \"" + name +
-                                      "\" to " + it->second + " and to " + what +
-                                      "; separate the fields, e.g. \"{item}_{snr}_{condition}.mkv\"");
-      }
+      for (const Condition& c : p.conditions)
+        claim(stimulusFileName(p, item, snr, c),
+              "item " + item.id + ", SNR " + snrLabel(snr) + " dB, condition " + c.id);
+  }
 }
 
 FaceSettings readFace(TableReader& root) {
