@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <set>
 
 #include "fala/core/error.h"
@@ -27,6 +28,53 @@ double interquartileMean(std::vector<double> v) {
   double s = 0;
   for (size_t i = cut; i < v.size() - cut; ++i) s += v[i];
   return s / double(v.size() - 2 * cut);
+}
+
+/// The normalised instant of one point that all tokens of a context share
+/// best: the minimum over τ of Σ min(cap, excess_token(start + τ·duration))
+/// (their stop profiles, a token's profile taken as `cap` outside its grid).
+/// Pooling the fits, not averaging each token's own minimum: with noise a
+/// flat stop's fit is shallow and skewed towards its slower side, so token
+/// minima scatter asymmetrically; the pooled fit is the least-squares stop
+/// of the context, capped so that a token whose stop was taken from a
+/// neighbour adds a constant. NaN when no token has a profile.
+double pooledInstant(const std::vector<const TokenTarget*>& t, int p) {
+  constexpr double kCap = 16;      // a token's share at most: a 4-σ misfit
+  constexpr double kStep = 0.002;  // of the segment's duration
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const TokenTarget* x : t) {
+    const StopProfile& f = x->profile[p];
+    if (f.excess.empty()) continue;
+    const double dur = x->end_s - x->start_s;
+    lo = std::min(lo, (f.start_s - x->start_s) / dur);
+    hi = std::max(hi, (f.start_s + f.step_s * double(f.excess.size() - 1) - x->start_s) / dur);
+  }
+  if (!(hi >= lo)) return std::numeric_limits<double>::quiet_NaN();
+  const int n = static_cast<int>(std::ceil((hi - lo) / kStep)) + 1;
+  std::vector<double> sum(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double tau = lo + i * kStep;
+    for (const TokenTarget* x : t) {
+      const StopProfile& f = x->profile[p];
+      double e = kCap;
+      if (!f.excess.empty()) {
+        const double u = (x->start_s + tau * (x->end_s - x->start_s) - f.start_s) / f.step_s;
+        if (u >= 0 && u <= double(f.excess.size() - 1)) {
+          const size_t k = std::min(static_cast<size_t>(u), f.excess.size() - 2 + (f.excess.size() < 2));
+          const double w = f.excess.size() < 2 ? 0.0 : u - double(k);
+          e = f.excess.size() < 2 ? f.excess[0] : f.excess[k] * (1 - w) + f.excess[k + 1] * w;
+        }
+      }
+      sum[i] += std::min(kCap, e);
+    }
+  }
+  const int arg = static_cast<int>(std::min_element(sum.begin(), sum.end()) - sum.begin());
+  double off = 0;
+  if (arg > 0 && arg + 1 < n) {
+    const double den = sum[arg - 1] - 2 * sum[arg] + sum[arg + 1];
+    if (den > 0) off = std::clamp(0.5 * (sum[arg - 1] - sum[arg + 1]) / den, -0.5, 0.5);
+  }
+  return lo + (arg + off) * kStep;
 }
 
 ContextMean contextStatistics(const std::string& group, const std::string& context,
@@ -70,6 +118,8 @@ ContextMean contextStatistics(const std::string& group, const std::string& conte
     std::vector<double> v;
     for (const TokenTarget* x : t) v.push_back(x->instantNorm[p]);
     c.instant[p] = interquartileMean(v);
+    const double pooled = pooledInstant(t, p);
+    if (!std::isnan(pooled)) c.instant[p] = pooled;
   }
   return c;
 }

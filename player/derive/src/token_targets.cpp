@@ -17,13 +17,16 @@
 namespace fala::derive {
 namespace {
 
-constexpr double kSkipCost = 9.0;         // a token without a candidate instant (in normalised² units)
-constexpr double kSpeedWeight = 4.0;      // penalty on the 3-D speed left at a crossing
-constexpr double kTouchFraction = 0.1;    // a velocity minimum below this share of the peak is a stop
-constexpr double kNoiseFactor = 2.5;      // |u| above this many noise SDs is movement
-constexpr double kFitHalfWidth_s = 0.04;  // the stop fit's window, each side
-constexpr double kRefineRange_s = 0.015;  // how far the stop fit may move the coarse instant
-constexpr double kRefineStep_s = 0.001;
+constexpr double kSkipCost = 9.0;          // a token without a candidate instant (in normalised² units)
+constexpr double kSpeedWeight = 4.0;       // penalty on the 3-D speed left at a crossing
+constexpr double kTouchFraction = 0.1;     // a velocity minimum below this share of the peak is a stop
+constexpr double kNoiseFactor = 2.5;       // |u| above this many noise SDs is movement
+constexpr double kFitHalfWidth_s = 0.04;   // the stop fit's window, at least this far each side
+constexpr double kCoarseStep_s = 0.004;    // the first pass's search grid
+constexpr double kRefineStep_s = 0.001;    // the final search grid (and the stored profile's step)
+constexpr double kSearchReach = 0.3;       // later passes search this share of the way to a neighbour
+constexpr int kPasses = 2;                 // fits with the neighbours' stops as the window's ends
+constexpr double kEdgeMargin_s = 0.01;     // a stop is searched at least this far inside its window
 constexpr double kMinSeparation_s = 0.02;  // two targets of one point are at least this far apart
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -112,67 +115,113 @@ bool solve(std::vector<std::vector<double>>& m, std::vector<double>& b) {
   return true;
 }
 
-/// Residual sum of squares of y(t) ≈ T + c± s³ + q± s⁴ (s = t − t0; separate
-/// c, q before and after t0) over the samples within ±kFitHalfWidth_s of t0.
-double stopFitResidual(const std::vector<double>& y, const Tracks& tr, double t0) {
-  const double a = std::ceil((t0 - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz);
-  const double b = std::floor((t0 + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz);
-  if (a < 0 || b >= double(y.size()) || b - a < 8) return kNaN;
-  std::vector<std::vector<double>> m(5, std::vector<double>(5, 0.0));
-  std::vector<double> rhs(5, 0.0);
+/// A point's coordinates (mm from rest, head frame) from sample `first` on.
+struct StopTrack {
+  size_t first = 0;
+  std::array<std::vector<double>, 3> xyz;
+  size_t size() const { return xyz[0].size(); }
+};
+
+/// The stop model's basis (§IV step 1, docs/derive.md): per side of the stop
+/// instant t0, s³, s⁴ and s⁵ (s = t − t0): zero velocity and zero acceleration
+/// at t0, as in a point-to-point minimum-jerk movement (Hogan 1984), whose
+/// quintic it contains; separate coefficients before and after t0, so the
+/// approach and the departure may differ in extent and duration.
+constexpr int kStopPowers[] = {3, 4, 5};
+constexpr size_t kStopTerms = 1 + 2 * std::size(kStopPowers);
+
+/// Residual sum of squares of y[ka..kb] (projected positions, mm) fitted by
+/// T + Σ c±ⱼ s^powerⱼ with the stop at t0; NaN when the fit is singular.
+double stopFitResidual(const std::vector<double>& y, size_t first, const Tracks& tr, size_t ka, size_t kb,
+                       double t0) {
+  const double scale = std::max(t0 - tr.time(ka), tr.time(kb) - t0);  // s scaled to [-1, 1]: conditioning
+  std::vector<std::vector<double>> a(kStopTerms, std::vector<double>(kStopTerms, 0.0));
+  std::vector<double> rhs(kStopTerms, 0.0);
+  double row[kStopTerms];
   double yy = 0;
-  for (size_t k = static_cast<size_t>(a); k <= static_cast<size_t>(b); ++k) {
-    const double s = (tr.time(k) - t0) / kFitHalfWidth_s;  // scaled for conditioning
-    const double s3 = s * s * s, s4 = s3 * s;
-    const double row[5] = {1.0, s < 0 ? s3 : 0.0, s < 0 ? s4 : 0.0, s >= 0 ? s3 : 0.0, s >= 0 ? s4 : 0.0};
-    if (std::isnan(y[k])) return kNaN;
-    for (int i = 0; i < 5; ++i) {
-      for (int j = 0; j < 5; ++j) m[i][j] += row[i] * row[j];
-      rhs[i] += row[i] * y[k];
+  for (size_t k = ka; k <= kb; ++k) {
+    const double s = (tr.time(k) - t0) / scale;
+    const size_t side = s >= 0 ? 1 : 0;
+    std::fill(std::begin(row), std::end(row), 0.0);
+    row[0] = 1;
+    double sp = s * s;
+    for (size_t j = 0; j < std::size(kStopPowers); ++j) {
+      sp *= s;  // s^(j + 3)
+      row[1 + 2 * j + side] = sp;
     }
-    yy += y[k] * y[k];
+    for (size_t i = 0; i < kStopTerms; ++i) {
+      if (row[i] == 0) continue;
+      for (size_t j = 0; j < kStopTerms; ++j) a[i][j] += row[i] * row[j];
+      rhs[i] += row[i] * y[k - first];
+    }
+    yy += y[k - first] * y[k - first];
   }
   std::vector<double> x = rhs;
-  if (!solve(m, x)) return kNaN;
+  if (!solve(a, x)) return kNaN;
   double fit = 0;  // residual = yᵀy − xᵀ(Aᵀy) for the least-squares x
-  for (int i = 0; i < 5; ++i) fit += x[i] * rhs[i];
-  return yy - fit;
+  for (size_t i = 0; i < kStopTerms; ++i) fit += x[i] * rhs[i];
+  return std::max(0.0, yy - fit);
 }
 
-/// The instant refined from the coarse zero crossing `t`: the stop point t0
-/// whose two-sided polynomial (no linear or quadratic term: zero velocity and
-/// acceleration at the target, as in point-to-point minimum-jerk movements,
-/// Hogan 1984) fits the raw projected track best, searched within
-/// ±kRefineRange_s. Smoothing the velocity shifts its zero towards the slower
-/// side of an asymmetric stop; this fit does not. NaN when it cannot be made.
-double refineInstant(const std::array<std::vector<double>, 3>& raw, const glm::dvec3& d, const Tracks& tr,
-                     double t) {
-  const double a =
-      std::max(0.0, std::floor((t - kRefineRange_s - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) - 1);
-  const double b = std::min(double(raw[0].size() - 1),
-                            std::ceil((t + kRefineRange_s + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) + 1);
-  std::vector<double> y(raw[0].size(), kNaN);
-  for (size_t k = static_cast<size_t>(a); k <= static_cast<size_t>(b); ++k)
-    y[k] = d.x * raw[0][k] + d.y * raw[1][k] + d.z * raw[2][k];
-  const int steps = static_cast<int>(std::lround(kRefineRange_s / kRefineStep_s));
-  double best = std::numeric_limits<double>::infinity();
-  int arg = 0;
-  std::vector<double> r(2 * steps + 1, kNaN);
-  for (int i = -steps; i <= steps; ++i) {
-    r[i + steps] = stopFitResidual(y, tr, t + i * kRefineStep_s);
-    if (r[i + steps] < best) {
-      best = r[i + steps];
-      arg = i;
+struct StopSearch {
+  double t_s = kNaN;  ///< the best stop instant
+  StopProfile profile;
+};
+
+/// The stop instant t0 in [ta, tb] whose stop model fits the projected track
+/// y over the fixed window [wa, wb] best (a profile least-squares search on a
+/// grid of `step`, then 1 ms around its minimum, a parabola through the
+/// smallest three). The same samples are fitted for every t0, so residuals
+/// compare. The profile is the residual on the final grid, in units of the
+/// noise variance `noise2` (mm²), less its minimum.
+StopSearch searchStop(const StopTrack& y, const Tracks& tr, double wa, double wb, double ta, double tb,
+                      double step, double noise2) {
+  StopSearch out;
+  if (y.size() == 0) return out;
+  const double first = double(y.first), last = double(y.first + y.size() - 1);
+  const size_t ka = static_cast<size_t>(std::max(first, std::ceil((wa - tr.t0_s) * tr.rate_hz)));
+  const size_t kb = static_cast<size_t>(std::min(last, std::floor((wb - tr.t0_s) * tr.rate_hz)));
+  if (kb < ka + kStopTerms + 2) return out;
+  ta = std::max(ta, tr.time(ka) + kEdgeMargin_s);
+  tb = std::min(tb, tr.time(kb) - kEdgeMargin_s);
+  if (!(tb >= ta)) return out;
+  for (const auto& c : y.xyz)
+    for (size_t k = ka; k <= kb; ++k)
+      if (std::isnan(c[k - y.first])) return out;
+  auto grid = [&](double from, double to, double h, std::vector<double>& r) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((to - from) / h - 1e-9)));
+    r.assign(steps + 1, kNaN);
+    int arg = -1;
+    for (int i = 0; i <= steps; ++i) {
+      r[i] = 0;
+      for (const auto& c : y.xyz) r[i] += stopFitResidual(c, y.first, tr, ka, kb, std::min(to, from + i * h));
+      if (!std::isnan(r[i]) && (arg < 0 || r[i] < r[arg])) arg = i;
     }
+    return arg;
+  };
+  std::vector<double> r;
+  int arg = grid(ta, tb, step, r);
+  if (arg < 0) return out;
+  double from = ta;
+  if (step > kRefineStep_s * 1.5) {  // 1 ms around the coarse minimum
+    const double c = ta + arg * step;
+    from = std::max(ta, c - step);
+    arg = grid(from, std::min(tb, c + step), kRefineStep_s, r);
+    if (arg < 0) return out;
   }
-  if (!std::isfinite(best)) return kNaN;
-  double off = 0;  // parabola through the minimum and its neighbours
-  if (arg > -steps && arg < steps) {
-    const double l = r[arg - 1 + steps], c = r[arg + steps], u = r[arg + 1 + steps];
+  double off = 0;
+  if (arg > 0 && arg + 1 < static_cast<int>(r.size())) {
+    const double l = r[arg - 1], c = r[arg], u = r[arg + 1];
     const double den = l - 2 * c + u;
     if (den > 0) off = std::clamp(0.5 * (l - u) / den, -0.5, 0.5);
   }
-  return t + (arg + off) * kRefineStep_s;
+  out.t_s = from + (arg + off) * kRefineStep_s;
+  out.profile.start_s = from;
+  out.profile.step_s = kRefineStep_s;
+  const double rmin = r[arg];
+  for (double v : r)
+    out.profile.excess.push_back(static_cast<float>(std::isnan(v) ? 1e9 : (v - rmin) / noise2));
+  return out;
 }
 
 }  // namespace
@@ -193,7 +242,7 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
     }
   // Velocity noise per point: the rest interval's position scatter through the
   // slope filter (σ_v = σ_x · rate / sqrt(Σk²)).
-  std::array<double, 4> velocityNoise{};
+  std::array<double, 4> velocityNoise{}, positionNoise2{};
   {
     double sumK2 = 0;
     for (int k = -h; k <= h; ++k) sumK2 += double(k) * k;
@@ -207,6 +256,8 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
         m += 3;
       }
       velocityNoise[p] = m > 0 ? std::sqrt(s2 / m) * tr.rate_hz / std::sqrt(sumK2) : 0.0;
+      // Below 0.01 mm (a noise-free track) the variance is taken as that.
+      positionNoise2[p] = std::max(1e-4, m > 0 ? s2 / m : 0.0);
     }
   }
   auto sampleAt = [&](double t) { return (t - tr.t0_s) * tr.rate_hz; };
@@ -372,19 +423,73 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
       }
     }
     if (m == 0) continue;
+    std::vector<double> coarse(m, kNaN);
     int ci = static_cast<int>(std::min_element(cost[m - 1].begin(), cost[m - 1].end()) - cost[m - 1].begin());
     for (size_t j = m; j-- > 0;) {
+      coarse[j] = times[j][ci];
+      ci = from[j][ci];
+    }
+    // The instants from the stop model (searchStop). The coarse stops above
+    // only say which tokens have one: with noise a flat stop's velocity
+    // crosses zero many times, tens of ms either side. Pass 1: the token's
+    // neighbourhood is the window and the stop may be anywhere inside it.
+    // Passes 2…: the window reaches from the left neighbour's stop to the
+    // right one's (the two movements that meet at this stop), the search
+    // kSearchReach of the way towards each.
+    std::vector<double> inst(m, kNaN);
+    std::vector<StopProfile> profiles(m);
+    std::vector<StopTrack> tracks(m);
+    for (size_t j = 0; j < m; ++j) {
+      if (std::isnan(coarse[j])) continue;
+      // The point's positions over the neighbourhoods of this token and the
+      // adjacent ones (where later windows can reach).
+      StopTrack& y = tracks[j];
+      y.first = work[j > 0 ? j - 1 : j].a;
+      const size_t last = std::max(work[j].b, work[j + 1 < m ? j + 1 : j].b);
+      for (int a = 0; a < 3; ++a) y.xyz[a].assign(raw[p][a].begin() + y.first, raw[p][a].begin() + last + 1);
+      const double wa = tr.time(work[j].a), wb = tr.time(work[j].b);
+      const StopSearch s0 =
+          searchStop(y, tr, wa, wb, wa + kEdgeMargin_s, wb - kEdgeMargin_s, kCoarseStep_s, positionNoise2[p]);
+      inst[j] = std::isnan(s0.t_s) ? coarse[j] : s0.t_s;
+      profiles[j] = s0.profile;
+    }
+    for (int pass = 0; pass < kPasses; ++pass) {
+      std::vector<double> next = inst;
+      for (size_t j = 0; j < m; ++j) {
+        if (std::isnan(inst[j])) continue;
+        const TokenTarget& tok = out[work[j].token];
+        // The neighbouring stops: the adjacent tokens' (when the phones are
+        // adjacent), else the middle of the neighbouring pause or the edge.
+        const size_t i = tok.phoneIndex;
+        double left = i > 0 ? 0.5 * (phones[i - 1].start_s + phones[i - 1].end_s) : tr.t0_s;
+        double right =
+            i + 1 < phones.size() ? 0.5 * (phones[i + 1].start_s + phones[i + 1].end_s) : tr.end_s();
+        if (j > 0 && out[work[j - 1].token].phoneIndex + 1 == i && !std::isnan(inst[j - 1]))
+          left = inst[j - 1];
+        if (j + 1 < m && out[work[j + 1].token].phoneIndex == i + 1 && !std::isnan(inst[j + 1]))
+          right = inst[j + 1];
+        const double t = inst[j];
+        const double wa = std::min(t - kFitHalfWidth_s, left), wb = std::max(t + kFitHalfWidth_s, right);
+        const double ta = std::max(t - kSearchReach * (t - wa), wa + kEdgeMargin_s);
+        const double tb = std::min(t + kSearchReach * (wb - t), wb - kEdgeMargin_s);
+        const StopSearch sj = searchStop(tracks[j], tr, wa, wb, ta, tb, kRefineStep_s, positionNoise2[p]);
+        if (!std::isnan(sj.t_s)) {
+          next[j] = sj.t_s;
+          profiles[j] = sj.profile;
+        }
+      }
+      inst = next;
+    }
+    for (size_t j = 0; j < m; ++j) {
       TokenTarget& tok = out[work[j].token];
-      const double t0 = times[j][ci];
-      if (!std::isnan(t0)) {
+      const double t = inst[j];
+      if (!std::isnan(t)) {
         tok.found[p] = true;
-        const double tr0 = refineInstant(raw[p], tok.direction[p], tr, t0);
-        const double t = std::isnan(tr0) ? t0 : tr0;
         tok.instant_s[p] = t;
         tok.instantNorm[p] = (t - tok.start_s) / (tok.end_s - tok.start_s);
+        tok.profile[p] = std::move(profiles[j]);
         for (int a = 0; a < 3; ++a) tok.target.p[p][a] = interp(pos[p][a], t);
       }
-      ci = from[j][ci];
     }
   }
   for (size_t j = first; j < out.size(); ++j) {

@@ -31,6 +31,15 @@ struct DeriveOptions {
   double smoothing_s = 0.02;  ///< half-width of the Savitzky–Golay fits that find the stops
 };
 
+/// How well a stop at each instant fits one token's track (the stop model's
+/// residual along the dominant direction, in units of the noise variance,
+/// less its minimum) on a grid from `start_s` in steps of `step_s`; per-context
+/// instants pool these (docs/derive.md, method step 2).
+struct StopProfile {
+  double start_s = 0, step_s = 0;
+  std::vector<float> excess;
+};
+
 /// The target of one phone token (§IV step 1).
 struct TokenTarget {
   size_t recording = 0;
@@ -44,6 +53,7 @@ struct TokenTarget {
   std::array<double, 4> instantNorm{};    ///< (instant − start) / duration
   std::array<glm::dvec3, 4> direction{};  ///< dominant direction (unit, head frame)
   visemes::Posture target;                ///< mm from rest, head frame
+  std::array<StopProfile, 4> profile;     ///< per point, around the instant
   std::string excluded;                   ///< why it is not used (empty: used)
 };
 
