@@ -38,6 +38,11 @@ std::string itemInputs(const Protocol& protocol, const CleanSpeech& speech) {
   if (protocol.speech.source == SpeechSource::Recordings)
     if (const auto video = recordingFiles(protocol, protocol.items[speech.itemIndex]).video)
       inputs += "video " + sha256File(*video) + "\n";
+  // A model file's content (an edit makes the item's clips stale); the
+  // built-in models are part of the fala version.
+  for (const Condition& c : protocol.conditions)
+    if (c.kind == ConditionKind::TalkingHead && !c.modelPath.empty())
+      inputs += "model " + c.id + " " + sha256File(c.modelPath) + "\n";
   return inputs;
 }
 

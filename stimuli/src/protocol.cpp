@@ -265,7 +265,17 @@ Condition readCondition(TableReader& t, const std::filesystem::path& baseDir) {
     readFrameSize(t, c);
   } else {
     c.kind = ConditionKind::TalkingHead;
-    c.model = t.optionalChoice("model", {"cdv", "civ"}, "cdv");
+    c.model = t.optionalString("model", "cdv");
+    if (c.model != "cdv" && c.model != "civ") {
+      if (!c.model.ends_with(".toml")) {
+        const std::vector<std::string> close = text::closeMatches(c.model, {"cdv", "civ"}, 1);
+        t.fail("model",
+               "expected \"cdv\", \"civ\" or a viseme model file (.toml, relative to the "
+               "protocol's folder, such as one `fala derive` wrote), found \"" +
+                   c.model + "\"" + (close.empty() ? "" : " (did you mean \"" + close[0] + "\"?)"));
+      }
+      c.modelPath = baseDir / c.model;
+    }
     c.timing = t.optionalChoice("timing", {"physiological", "paper"}, "physiological");
     c.head = t.optionalString("head", "default");
     if (c.head != "default") c.headPath = baseDir / c.head;

@@ -18,6 +18,7 @@
 #include "fala/stimuli/manifest.h"
 #include "fala/stimuli/set_pictures.h"
 #include "fala/stimuli/unit_builder.h"
+#include "fala/visemes/viseme.h"
 
 namespace fala::stimuli {
 namespace fs = std::filesystem;
@@ -85,6 +86,22 @@ void checkHeads(const Protocol& p) {
   }
 }
 
+// Likewise every model file of a talking-head condition is loaded (a malformed
+// one is an InputError naming the model file and its line).
+void checkModels(const Protocol& p) {
+  for (const Condition& c : p.conditions) {
+    if (c.kind != ConditionKind::TalkingHead || c.modelPath.empty()) continue;
+    std::error_code ec;
+    if (!fs::is_regular_file(c.modelPath, ec))
+      throw InputError(
+          {p.path.string(), c.line, "conditions." + c.id + ".model"},
+          "model file \"" + c.modelPath.string() +
+              "\" not found (expected cdv, civ or a viseme model file relative to the protocol's "
+              "folder)");
+    visemes::VisemeModel::load(c.modelPath);
+  }
+}
+
 }  // namespace
 
 SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observer) {
@@ -95,6 +112,7 @@ SetBuildReport buildSet(const SetBuildOptions& o, const SetBuildObserver& observ
   report.sharded = o.shard.n > 1;
   const Protocol p = loadProtocol(o.protocol);
   checkHeads(p);
+  checkModels(p);
   if (observer.onProtocol) observer.onProtocol(p, o.shard);
   const fs::path& dir = o.outDir;
   // The protocol travels with its set: sessions take their presentation

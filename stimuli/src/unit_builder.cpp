@@ -12,9 +12,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-visemes::VisemeModel modelOf(const Protocol& p, const Condition& c) {
-  if (c.model == "cdv" || c.model == "civ") return visemes::VisemeModel::builtin(c.model);
-  return visemes::VisemeModel::load(p.path.parent_path() / c.model);
+visemes::VisemeModel modelOf(const Condition& c) {
+  if (c.modelPath.empty()) return visemes::VisemeModel::builtin(c.model);
+  return visemes::VisemeModel::load(c.modelPath);
 }
 
 motion::TrajectoryOptions trajectoryOptionsOf(const Condition& c) {
@@ -145,8 +145,8 @@ std::vector<ManifestFile> buildPictureUnit(const BuildContext& x, size_t i, size
                     ? recordedVideo(p, i, cond, lead_s, format, count, times)
                     : renderTalkingHeadVideo(framed(heads.get(cond, times), p.face.camera),
                                              shiftedTranscription(x.set.speech()[i].transcription, lead_s),
-                                             modelOf(p, cond), format, count, trajectoryOptionsOf(cond),
-                                             times, &life);
+                                             modelOf(cond), format, count, trajectoryOptionsOf(cond), times,
+                                             &life);
       }
       writeClip(x.dir / name, *video, a.master, times);
       sha = record(x, name, i, times);

@@ -122,7 +122,8 @@ struct Condition {
   std::string id;  ///< [A-Za-z0-9-]+, used in file names
   ConditionKind kind = ConditionKind::AudioOnly;
   StillFrame still = StillFrame::NeutralFace;  ///< audio-only
-  std::string model = "cdv";                   ///< talking-head: cdv | civ
+  std::string model = "cdv";                   ///< talking-head: cdv | civ | a model file (as written)
+  std::filesystem::path modelPath;  ///< a model file resolved against the protocol's folder (else empty)
   /// talking-head: how the trajectories are timed (docs/trajectories.md): "physiological" | "paper"
   std::string timing = "physiological";
   std::string head = "default";    ///< talking-head: glTF path (as written) or "default"
