@@ -22,8 +22,10 @@ constexpr double kSpeedWeight = 4.0;       // penalty on the 3-D speed left at a
 constexpr double kTouchFraction = 0.1;     // a velocity minimum below this share of the peak is a stop
 constexpr double kNoiseFactor = 2.5;       // |u| above this many noise SDs is movement
 constexpr double kFitHalfWidth_s = 0.04;   // the stop fit's window, at least this far each side
-constexpr double kCoarseStep_s = 0.004;    // the first pass's search grid
-constexpr double kRefineStep_s = 0.001;    // the final search grid (and the stored profile's step)
+constexpr double kCoarseStep_s = 0.008;    // the first pass's search grid
+constexpr double kCoarseReach_s = 10.0;    // the first pass searches this far around the coarse stop
+constexpr double kProfileStep_s = 0.002;   // the later passes' search grid (the stored profile's step)
+constexpr double kRefineStep_s = 0.001;    // the final search grid
 constexpr double kSearchReach = 0.3;       // later passes search this share of the way to a neighbour
 constexpr int kPasses = 2;                 // fits with the neighbours' stops as the window's ends
 constexpr double kEdgeMargin_s = 0.01;     // a stop is searched at least this far inside its window
@@ -91,30 +93,6 @@ glm::dvec3 principalDirection(const std::array<std::vector<double>, 3>& pos, siz
   return d[big] < 0 ? -d : d;
 }
 
-/// Solves the small symmetric system m·x = b in place (Gaussian elimination with
-/// partial pivoting); false when singular.
-bool solve(std::vector<std::vector<double>>& m, std::vector<double>& b) {
-  const size_t n = b.size();
-  for (size_t c = 0; c < n; ++c) {
-    size_t piv = c;
-    for (size_t r = c + 1; r < n; ++r)
-      if (std::abs(m[r][c]) > std::abs(m[piv][c])) piv = r;
-    if (std::abs(m[piv][c]) < 1e-12) return false;
-    std::swap(m[c], m[piv]);
-    std::swap(b[c], b[piv]);
-    for (size_t r = c + 1; r < n; ++r) {
-      const double f = m[r][c] / m[c][c];
-      for (size_t k = c; k < n; ++k) m[r][k] -= f * m[c][k];
-      b[r] -= f * b[c];
-    }
-  }
-  for (size_t c = n; c-- > 0;) {
-    for (size_t k = c + 1; k < n; ++k) b[c] -= m[c][k] * b[k];
-    b[c] /= m[c][c];
-  }
-  return true;
-}
-
 /// A point's coordinates (mm from rest, head frame) from sample `first` on.
 struct StopTrack {
   size_t first = 0;
@@ -130,36 +108,63 @@ struct StopTrack {
 constexpr int kStopPowers[] = {3, 4, 5};
 constexpr size_t kStopTerms = 1 + 2 * std::size(kStopPowers);
 
-/// Residual sum of squares of y[ka..kb] (projected positions, mm) fitted by
-/// T + Σ c±ⱼ s^powerⱼ with the stop at t0; NaN when the fit is singular.
-double stopFitResidual(const std::vector<double>& y, size_t first, const Tracks& tr, size_t ka, size_t kb,
-                       double t0) {
+/// Residual sum of squares of the three coordinates over samples ka..kb, each
+/// fitted by T + Σ c±ⱼ s^powerⱼ with the stop at t0 (one design, three
+/// right-hand sides; normal equations by Cholesky); NaN when singular.
+double stopFitResidual(const StopTrack& y, const Tracks& tr, size_t ka, size_t kb, double t0) {
+  constexpr size_t m = kStopTerms;
   const double scale = std::max(t0 - tr.time(ka), tr.time(kb) - t0);  // s scaled to [-1, 1]: conditioning
-  std::vector<std::vector<double>> a(kStopTerms, std::vector<double>(kStopTerms, 0.0));
-  std::vector<double> rhs(kStopTerms, 0.0);
-  double row[kStopTerms];
-  double yy = 0;
+  // Per side: Σ s^e for e = 0, 3 … 10 (the normal matrix's entries) and
+  // Σ s^e·y for e = 0, 3, 4, 5; columns 1 + 2j + side hold s^(j+3).
+  double pw[2][11] = {}, sy[2][3][6] = {}, yy = 0;
   for (size_t k = ka; k <= kb; ++k) {
     const double s = (tr.time(k) - t0) / scale;
     const size_t side = s >= 0 ? 1 : 0;
-    std::fill(std::begin(row), std::end(row), 0.0);
-    row[0] = 1;
-    double sp = s * s;
-    for (size_t j = 0; j < std::size(kStopPowers); ++j) {
-      sp *= s;  // s^(j + 3)
-      row[1 + 2 * j + side] = sp;
+    double q[11];
+    q[0] = 1;
+    for (int e = 1; e <= 10; ++e) q[e] = q[e - 1] * s;
+    for (int e : {0, 3, 4, 5, 6, 7, 8, 9, 10}) pw[side][e] += q[e];
+    for (int c = 0; c < 3; ++c) {
+      const double v = y.xyz[c][k - y.first];
+      yy += v * v;
+      sy[side][c][0] += v;
+      for (int e = 3; e <= 5; ++e) sy[side][c][e] += q[e] * v;
     }
-    for (size_t i = 0; i < kStopTerms; ++i) {
-      if (row[i] == 0) continue;
-      for (size_t j = 0; j < kStopTerms; ++j) a[i][j] += row[i] * row[j];
-      rhs[i] += row[i] * y[k - first];
-    }
-    yy += y[k - first] * y[k - first];
   }
-  std::vector<double> x = rhs;
-  if (!solve(a, x)) return kNaN;
-  double fit = 0;  // residual = yᵀy − xᵀ(Aᵀy) for the least-squares x
-  for (size_t i = 0; i < kStopTerms; ++i) fit += x[i] * rhs[i];
+  double a[m][m] = {}, rhs[3][m] = {};
+  a[0][0] = pw[0][0] + pw[1][0];
+  for (int side = 0; side < 2; ++side)
+    for (size_t i = 0; i < std::size(kStopPowers); ++i) {
+      const size_t r = 1 + 2 * i + side;
+      a[r][0] = pw[side][3 + i];
+      for (size_t j = 0; j <= i; ++j) a[r][1 + 2 * j + side] = pw[side][6 + i + j];
+      for (int c = 0; c < 3; ++c) rhs[c][r] = sy[side][c][3 + i];
+    }
+  for (int c = 0; c < 3; ++c) rhs[c][0] = sy[0][c][0] + sy[1][c][0];
+  // Cholesky a = L·Lᵀ (lower triangle, in place); a row without samples (a
+  // side with none) makes it singular.
+  for (size_t j = 0; j < m; ++j) {
+    double d = a[j][j];
+    for (size_t k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
+    if (!(d > 1e-12)) return kNaN;
+    a[j][j] = std::sqrt(d);
+    for (size_t i = j + 1; i < m; ++i) {
+      double e = a[i][j];
+      for (size_t k = 0; k < j; ++k) e -= a[i][k] * a[j][k];
+      a[i][j] = e / a[j][j];
+    }
+  }
+  // The fitted share bᵀ(LLᵀ)⁻¹b = |L⁻¹b|² per coordinate.
+  double fit = 0;
+  for (int c = 0; c < 3; ++c) {
+    double z[m];
+    for (size_t i = 0; i < m; ++i) {
+      double e = rhs[c][i];
+      for (size_t k = 0; k < i; ++k) e -= a[i][k] * z[k];
+      z[i] = e / a[i][i];
+      fit += z[i] * z[i];
+    }
+  }
   return std::max(0.0, yy - fit);
 }
 
@@ -193,8 +198,7 @@ StopSearch searchStop(const StopTrack& y, const Tracks& tr, double wa, double wb
     r.assign(steps + 1, kNaN);
     int arg = -1;
     for (int i = 0; i <= steps; ++i) {
-      r[i] = 0;
-      for (const auto& c : y.xyz) r[i] += stopFitResidual(c, y.first, tr, ka, kb, std::min(to, from + i * h));
+      r[i] = stopFitResidual(y, tr, ka, kb, std::min(to, from + i * h));
       if (!std::isnan(r[i]) && (arg < 0 || r[i] < r[arg])) arg = i;
     }
     return arg;
@@ -202,6 +206,11 @@ StopSearch searchStop(const StopTrack& y, const Tracks& tr, double wa, double wb
   std::vector<double> r;
   int arg = grid(ta, tb, step, r);
   if (arg < 0) return out;
+  // The profile: this grid, less its minimum, in noise variances.
+  out.profile.start_s = ta;
+  out.profile.step_s = step;
+  for (double v : r)
+    out.profile.excess.push_back(static_cast<float>(std::isnan(v) ? 1e9 : (v - r[arg]) / noise2));
   double from = ta;
   if (step > kRefineStep_s * 1.5) {  // 1 ms around the coarse minimum
     const double c = ta + arg * step;
@@ -216,11 +225,6 @@ StopSearch searchStop(const StopTrack& y, const Tracks& tr, double wa, double wb
     if (den > 0) off = std::clamp(0.5 * (l - u) / den, -0.5, 0.5);
   }
   out.t_s = from + (arg + off) * kRefineStep_s;
-  out.profile.start_s = from;
-  out.profile.step_s = kRefineStep_s;
-  const double rmin = r[arg];
-  for (double v : r)
-    out.profile.excess.push_back(static_cast<float>(std::isnan(v) ? 1e9 : (v - rmin) / noise2));
   return out;
 }
 
@@ -448,8 +452,9 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
       const size_t last = std::max(work[j].b, work[j + 1 < m ? j + 1 : j].b);
       for (int a = 0; a < 3; ++a) y.xyz[a].assign(raw[p][a].begin() + y.first, raw[p][a].begin() + last + 1);
       const double wa = tr.time(work[j].a), wb = tr.time(work[j].b);
-      const StopSearch s0 =
-          searchStop(y, tr, wa, wb, wa + kEdgeMargin_s, wb - kEdgeMargin_s, kCoarseStep_s, positionNoise2[p]);
+      const StopSearch s0 = searchStop(
+          y, tr, wa, wb, std::max(wa + kEdgeMargin_s, coarse[j] - kCoarseReach_s),
+          std::min(wb - kEdgeMargin_s, coarse[j] + kCoarseReach_s), kCoarseStep_s, positionNoise2[p]);
       inst[j] = std::isnan(s0.t_s) ? coarse[j] : s0.t_s;
       profiles[j] = s0.profile;
     }
@@ -472,7 +477,7 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
         const double wa = std::min(t - kFitHalfWidth_s, left), wb = std::max(t + kFitHalfWidth_s, right);
         const double ta = std::max(t - kSearchReach * (t - wa), wa + kEdgeMargin_s);
         const double tb = std::min(t + kSearchReach * (wb - t), wb - kEdgeMargin_s);
-        const StopSearch sj = searchStop(tracks[j], tr, wa, wb, ta, tb, kRefineStep_s, positionNoise2[p]);
+        const StopSearch sj = searchStop(tracks[j], tr, wa, wb, ta, tb, kProfileStep_s, positionNoise2[p]);
         if (!std::isnan(sj.t_s)) {
           next[j] = sj.t_s;
           profiles[j] = sj.profile;
