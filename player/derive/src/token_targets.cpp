@@ -111,26 +111,86 @@ constexpr size_t kStopTerms = 1 + 2 * std::size(kStopPowers);
 /// Residual sum of squares of the three coordinates over samples ka..kb, each
 /// fitted by T + Σ c±ⱼ s^powerⱼ with the stop at t0 (one design, three
 /// right-hand sides; normal equations by Cholesky); NaN when singular.
-double stopFitResidual(const StopTrack& y, const Tracks& tr, size_t ka, size_t kb, double t0) {
-  constexpr size_t m = kStopTerms;
-  const double scale = std::max(t0 - tr.time(ka), tr.time(kb) - t0);  // s scaled to [-1, 1]: conditioning
-  // Per side: Σ s^e for e = 0, 3 … 10 (the normal matrix's entries) and
-  // Σ s^e·y for e = 0, 3, 4, 5; columns 1 + 2j + side hold s^(j+3).
-  double pw[2][11] = {}, sy[2][3][6] = {}, yy = 0;
-  for (size_t k = ka; k <= kb; ++k) {
-    const double s = (tr.time(k) - t0) / scale;
-    const size_t side = s >= 0 ? 1 : 0;
-    double q[11];
-    q[0] = 1;
-    for (int e = 1; e <= 10; ++e) q[e] = q[e - 1] * s;
-    for (int e : {0, 3, 4, 5, 6, 7, 8, 9, 10}) pw[side][e] += q[e];
-    for (int c = 0; c < 3; ++c) {
-      const double v = y.xyz[c][k - y.first];
-      yy += v * v;
-      sy[side][c][0] += v;
-      for (int e = 3; e <= 5; ++e) sy[side][c][e] += q[e] * v;
+/// Prefix sums over a fixed window's samples ka..kb of u^j (j ≤ 10) and
+/// u^j·y (j ≤ 5, per coordinate), u = (k − centre) / half-width ∈ [−1, 1]:
+/// any t0's per-side sums follow by the binomial theorem in O(1).
+class WindowMoments {
+ public:
+  WindowMoments(const StopTrack& y, const Tracks& tr, size_t ka, size_t kb)
+      : tr_(tr),
+        ka_(ka),
+        n_(kb - ka + 1),
+        kc_(0.5 * double(ka + kb)),
+        h_(std::max(1.0, 0.5 * double(kb - ka))) {
+    p_.assign((n_ + 1) * 11, 0.0);
+    q_.assign((n_ + 1) * 18, 0.0);
+    for (size_t i = 0; i < n_; ++i) {
+      const double u = (double(ka + i) - kc_) / h_;
+      double w[11];
+      w[0] = 1;
+      for (int j = 1; j <= 10; ++j) w[j] = w[j - 1] * u;
+      for (int j = 0; j <= 10; ++j) p_[(i + 1) * 11 + j] = p_[i * 11 + j] + w[j];
+      for (int c = 0; c < 3; ++c) {
+        const double v = y.xyz[c][ka + i - y.first];
+        yy_ += v * v;
+        for (int j = 0; j <= 5; ++j) q_[(i + 1) * 18 + c * 6 + j] = q_[i * 18 + c * 6 + j] + w[j] * v;
+      }
     }
   }
+  /// Per side (0: before t0, 1: from t0 on): Σ s^e (e ≤ 10) and Σ s^e·y (e ≤ 5),
+  /// s = (t − t0) scaled to [−1, 1] by the farther window edge.
+  void sideSums(double t0, double pw[2][11], double sy[2][3][6], double& yy) const {
+    const double k0 = (t0 - tr_.t0_s) * tr_.rate_hz;
+    const size_t split = static_cast<size_t>(std::clamp(std::ceil(k0 - 1e-9) - double(ka_), 0.0, double(n_)));
+    const double u0 = (k0 - kc_) / h_;
+    const double ua = (double(ka_) - kc_) / h_, ub = (double(ka_ + n_ - 1) - kc_) / h_;
+    const double scale = std::max(u0 - ua, ub - u0);
+    double mu[11], binom[11][11];
+    mu[0] = 1;
+    for (int j = 1; j <= 10; ++j) mu[j] = mu[j - 1] * -u0;  // (−u0)^j
+    for (int e = 0; e <= 10; ++e) {
+      binom[e][0] = binom[e][e] = 1;
+      for (int j = 1; j < e; ++j) binom[e][j] = binom[e - 1][j - 1] + binom[e - 1][j];
+    }
+    for (int side = 0; side < 2; ++side) {
+      const size_t lo = side == 0 ? 0 : split, hi = side == 0 ? split : n_;
+      double m[11], my[3][6];
+      for (int j = 0; j <= 10; ++j) m[j] = p_[hi * 11 + j] - p_[lo * 11 + j];
+      for (int c = 0; c < 3; ++c)
+        for (int j = 0; j <= 5; ++j) my[c][j] = q_[hi * 18 + c * 6 + j] - q_[lo * 18 + c * 6 + j];
+      double se = 1;
+      for (int e = 0; e <= 10; ++e) {
+        double acc = 0;
+        for (int j = 0; j <= e; ++j) acc += binom[e][j] * m[j] * mu[e - j];
+        pw[side][e] = acc / se;
+        if (e <= 5)
+          for (int c = 0; c < 3; ++c) {
+            double ay = 0;
+            for (int j = 0; j <= e; ++j) ay += binom[e][j] * my[c][j] * mu[e - j];
+            sy[side][c][e] = ay / se;
+          }
+        se *= scale;
+      }
+    }
+    yy = yy_;
+  }
+
+ private:
+  const Tracks& tr_;
+  size_t ka_, n_;
+  double kc_, h_, yy_ = 0;
+  std::vector<double> p_, q_;
+};
+
+/// Residual sum of squares of the three coordinates over the window of `w`,
+/// each fitted by T + Σ c±ⱼ s^powerⱼ with the stop at t0 (one design, three
+/// right-hand sides; normal equations by Cholesky); NaN when singular.
+double stopFitResidual(const WindowMoments& w, double t0) {
+  constexpr size_t m = kStopTerms;
+  // Per side: Σ s^e for e = 0, 3 … 10 (the normal matrix's entries) and
+  // Σ s^e·y for e = 0, 3, 4, 5; columns 1 + 2j + side hold s^(j+3).
+  double pw[2][11], sy[2][3][6], yy = 0;
+  w.sideSums(t0, pw, sy, yy);
   double a[m][m] = {}, rhs[3][m] = {};
   a[0][0] = pw[0][0] + pw[1][0];
   for (int side = 0; side < 2; ++side)
@@ -193,12 +253,13 @@ StopSearch searchStop(const StopTrack& y, const Tracks& tr, double wa, double wb
   for (const auto& c : y.xyz)
     for (size_t k = ka; k <= kb; ++k)
       if (std::isnan(c[k - y.first])) return out;
+  const WindowMoments moments(y, tr, ka, kb);
   auto grid = [&](double from, double to, double h, std::vector<double>& r) {
     const int steps = std::max(1, static_cast<int>(std::ceil((to - from) / h - 1e-9)));
     r.assign(steps + 1, kNaN);
     int arg = -1;
     for (int i = 0; i <= steps; ++i) {
-      r[i] = stopFitResidual(y, tr, ka, kb, std::min(to, from + i * h));
+      r[i] = stopFitResidual(moments, std::min(to, from + i * h));
       if (!std::isnan(r[i]) && (arg < 0 || r[i] < r[arg])) arg = i;
     }
     return arg;
