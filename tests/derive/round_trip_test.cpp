@@ -6,11 +6,10 @@
 // coordinate, the number of clusters of each group (Davies-Bouldin) and every
 // context in its cluster.
 //
-// NOT YET MET: instants within 5 ms with that noise. The targets of
-// minimum-jerk movements are flat (zero velocity and acceleration), and with
-// 0.2 mm noise the stop instants are off by up to ~50 ms (docs/derive.md
-// "Proof, figures and limits"); the instants are checked on noise-free tracks
-// at 250 Hz, where they are within 5 ms.
+// NOT YET MET: every instant within 5 ms with that noise (worst 16 ms, median
+// 1.0 ms; docs/derive.md "Proof, figures and limits"); every instant is
+// within 5 ms on noise-free tracks at 250 Hz.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
@@ -102,16 +101,16 @@ TEST(DeriveRoundTrip, RecoversEveryTargetWithinHalfAMillimetre) {
   }
 }
 
-TEST(DeriveRoundTrip, RecoversEveryInstantWithinFiveMillisecondsWithoutNoise) {
-  const auto& rt = noiseFreeRoundTrip();
-  for (const auto& t : rt.result.tokens) EXPECT_TRUE(t.excluded.empty()) << t.phone << " " << t.start_s;
-  // The instant error in time: normalised difference × the mean duration of the cluster's tokens.
+/// Per derived viseme and point: the instant's error in seconds (the
+/// normalised difference × the mean duration of the group's tokens).
+std::vector<std::pair<std::string, double>> instantErrors(const RoundTrip& rt) {
   std::map<std::string, std::pair<double, int>> duration;
   for (const auto& t : rt.result.tokens) {
     auto& d = duration[t.group];
     d.first += t.end_s - t.start_s;
     ++d.second;
   }
+  std::vector<std::pair<std::string, double>> out;
   for (const auto& g : rt.result.groups) {
     if (g.visemes.empty()) continue;
     const double meanDur = duration[g.group].first / duration[g.group].second;
@@ -121,10 +120,36 @@ TEST(DeriveRoundTrip, RecoversEveryInstantWithinFiveMillisecondsWithoutNoise) {
         if (k.group == g.group) vowel = &k;
       const auto& truth = g.kind == "vocalic" ? *vowel : rt.known.of(g.group, v.contexts.front());
       for (int p = 0; p < 4; ++p)
-        EXPECT_LE(std::abs(v.instants[p] - truth.instants[p]) * meanDur, 0.005)
-            << v.name << " P" << p + 1 << ": " << v.instants[p] << " vs " << truth.instants[p];
+        out.emplace_back(v.name + " P" + std::to_string(p + 1),
+                         (v.instants[p] - truth.instants[p]) * meanDur);
     }
   }
+  return out;
+}
+
+TEST(DeriveRoundTrip, RecoversEveryInstantWithinFiveMillisecondsWithoutNoise) {
+  const auto& rt = noiseFreeRoundTrip();
+  for (const auto& t : rt.result.tokens) EXPECT_TRUE(t.excluded.empty()) << t.phone << " " << t.start_s;
+  for (const auto& [what, error_s] : instantErrors(rt)) EXPECT_LE(std::abs(error_s), 0.005) << what;
+}
+
+// With the 0.2 mm noise the bound (every instant within 5 ms) is NOT
+// met yet (docs/derive.md "Proof, figures and limits": worst 16 ms, on
+// targets that a point passes through monotonically along its dominant
+// direction). This guards what is: the median within 2 ms and at least 90 %
+// of the 56 instants within 5 ms (measured: median 1.0 ms, 54 of 56).
+TEST(DeriveRoundTrip, InstantsWithNoiseMedianWithinTwoMilliseconds) {
+  const auto errors = instantErrors(roundTrip());
+  ASSERT_EQ(errors.size(), 56u);
+  std::vector<double> a;
+  int within = 0;
+  for (const auto& [what, error_s] : errors) {
+    a.push_back(std::abs(error_s));
+    within += std::abs(error_s) <= 0.005;
+  }
+  std::sort(a.begin(), a.end());
+  EXPECT_LE(0.5 * (a[27] + a[28]), 0.002);
+  EXPECT_GE(within, 51) << "of 56 within 5 ms";
 }
 
 TEST(DeriveRoundTrip, FindsTheKnownClustersWithEveryContextInItsCluster) {
