@@ -179,17 +179,15 @@ void run(const Options& o) {
     head =
         compose::loadHead(o.head, o.landmarks.empty() ? std::nullopt : std::optional<fs::path>(o.landmarks));
   const media::FrameRate fps = media::FrameRate::fromDouble(parseFps(o.fps));
-  phonetics::ReadOptions read;
-  read.phoneTier = o.phoneTier;
-  const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
-  const visemes::VisemeModel model = loadModel(o.model);
-  const visemes::VisemeTrack track = visemes::assignVisemes(t, model);
+  const Utterance u = readUtterance(o.transcription, o.phoneTier, o.model, o.timing);
+  const phonetics::Transcription& t = u.transcription;
+  const visemes::VisemeTrack& track = u.track;
   std::string text;
   if (arkit) {
     face::ArkitRigOptions ao;
     ao.rig.sourceName = o.head;
     const face::ArkitRig rig(head->mesh, head->landmarks, ao);
-    const auto trajectory = motion::FiducialTrajectory::build(track, trajectoryOptions(o.timing, model));
+    const auto trajectory = u.trajectory();
     const int64_t count = motion::framesCovering(t.end_s(), fps.fps());
     const auto life = motion::FaceLifeSchedule::build(parseFaceLife(o.faceLife, o.lifeSeed), t.end_s());
     const ArkitFrames frames = solveFrames(rig, trajectory, life, fps, count);

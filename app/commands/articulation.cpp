@@ -110,12 +110,10 @@ double phonesPerSecond(const visemes::VisemeTrack& track) {
 
 void run(const Options& o) {
   const double fps = parseFps(o.fps);
-  phonetics::ReadOptions read;
-  read.phoneTier = o.phoneTier;
-  const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
-  const visemes::VisemeModel model = loadModel(o.model);
-  const motion::TrajectoryOptions to = trajectoryOptions(o.timing, model);
-  const visemes::VisemeTrack track = visemes::assignVisemes(t, model);
+  const Utterance u = readUtterance(o.transcription, o.phoneTier, o.model, o.timing);
+  const visemes::VisemeModel& model = u.model;
+  const visemes::VisemeTrack& track = u.track;
+  const motion::TrajectoryOptions to = u.trajectoryOptions();
   const auto tr = motion::FiducialTrajectory::build(track, to);
   motion::ArticulationOptions ao;
   ao.fps = fps;

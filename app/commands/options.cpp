@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fala/core/error.h"
+#include "fala/phonetics/transcription_io.h"
 
 namespace fala::cli {
 
@@ -92,6 +93,24 @@ motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const vis
   t.timing = motion::parseTiming(timing, "--timing");
   t.restLipGap_mm = model.restLipGap_mm();
   return t;
+}
+
+Utterance readUtterance(const std::string& transcription, const std::string& phoneTier,
+                        const std::string& model, const std::string& timing) {
+  phonetics::ReadOptions read;
+  read.phoneTier = phoneTier;
+  phonetics::Transcription t = phonetics::readTranscription(transcription, read);
+  visemes::VisemeModel m = loadModel(model);
+  visemes::VisemeTrack track = visemes::assignVisemes(t, m);
+  return Utterance{std::move(t), std::move(m), std::move(track), timing};
+}
+
+motion::TrajectoryOptions Utterance::trajectoryOptions() const {
+  return cli::trajectoryOptions(timing, model);
+}
+
+motion::FiducialTrajectory Utterance::trajectory() const {
+  return motion::FiducialTrajectory::build(track, trajectoryOptions());
 }
 
 void addSamplesOption(CLI::App& cmd, int& samples) {

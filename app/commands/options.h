@@ -7,6 +7,7 @@
 
 #include "fala/motion/face_life.h"
 #include "fala/motion/trajectory.h"
+#include "fala/phonetics/phone.h"
 #include "fala/visemes/viseme.h"
 
 namespace fala::cli {
@@ -44,6 +45,21 @@ void addSamplesOption(CLI::App& cmd, int& samples);
 
 /// --timing: "physiological" (default) or "paper"; InputError otherwise.
 motion::TrajectoryOptions trajectoryOptions(const std::string& timing, const visemes::VisemeModel& model);
+
+/// What the commands that turn a timed transcription into trajectories share
+/// (trajectory, articulation, animate): the phones (TextGrid tier `phoneTier`
+/// when given), the viseme model by name or file (loadModel), its viseme
+/// track, and the --timing text, parsed only when a trajectory is built.
+struct Utterance {
+  phonetics::Transcription transcription;
+  visemes::VisemeModel model;
+  visemes::VisemeTrack track;
+  std::string timing;
+  motion::TrajectoryOptions trajectoryOptions() const;  ///< InputError naming --timing
+  motion::FiducialTrajectory trajectory() const;
+};
+Utterance readUtterance(const std::string& transcription, const std::string& phoneTier,
+                        const std::string& model, const std::string& timing);
 
 /// Adds --timing to `cmd`, bound to `timing`.
 void addTimingOption(CLI::App& cmd, std::string& timing);

@@ -4,7 +4,6 @@
 #include <cstdio>
 
 #include "fala/core/files.h"
-#include "fala/phonetics/transcription_io.h"
 
 #include "commands/options.h"
 #include "commands/registry.h"
@@ -24,13 +23,9 @@ struct Options {
 
 void run(const Options& o) {
   const double fps = parseFps(o.fps);
-  phonetics::ReadOptions read;
-  read.phoneTier = o.phoneTier;
-  const phonetics::Transcription t = phonetics::readTranscription(o.transcription, read);
-  const visemes::VisemeModel model = loadModel(o.model);
-  const auto traj =
-      motion::FiducialTrajectory::build(visemes::assignVisemes(t, model), trajectoryOptions(o.timing, model));
-  const std::string text = trajectoryTable(traj, fps, motion::framesCovering(t.end_s(), fps));
+  const Utterance u = readUtterance(o.transcription, o.phoneTier, o.model, o.timing);
+  const std::string text =
+      trajectoryTable(u.trajectory(), fps, motion::framesCovering(u.transcription.end_s(), fps));
   if (o.out == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);
   } else {

@@ -24,7 +24,7 @@ constexpr double kNoiseFactor = 2.5;       // |u| above this many noise SDs is m
 constexpr double kFitHalfWidth_s = 0.04;   // the stop fit's window, at least this far each side
 constexpr double kCoarseStep_s = 0.008;    // the first pass's search grid
 constexpr double kCoarseReach_s = 10.0;    // the first pass searches this far around the coarse stop
-constexpr double kProfileStep_s = 0.002;   // the later passes' search grid (the stored profile's step)
+constexpr double kProfileStep_s = 0.001;   // the last pass's search grid (the stored profile's step)
 constexpr double kRefineStep_s = 0.001;    // the final search grid
 constexpr double kSearchReach = 0.3;       // later passes search this share of the way to a neighbour
 constexpr int kPasses = 2;                 // fits with the neighbours' stops as the window's ends
@@ -145,13 +145,17 @@ class WindowMoments {
     const double u0 = (k0 - kc_) / h_;
     const double ua = (double(ka_) - kc_) / h_, ub = (double(ka_ + n_ - 1) - kc_) / h_;
     const double scale = std::max(u0 - ua, ub - u0);
-    double mu[11], binom[11][11];
+    static const auto binom = [] {
+      std::array<std::array<double, 11>, 11> b{};
+      for (int e = 0; e <= 10; ++e) {
+        b[e][0] = b[e][e] = 1;
+        for (int j = 1; j < e; ++j) b[e][j] = b[e - 1][j - 1] + b[e - 1][j];
+      }
+      return b;
+    }();
+    double mu[11];
     mu[0] = 1;
     for (int j = 1; j <= 10; ++j) mu[j] = mu[j - 1] * -u0;  // (−u0)^j
-    for (int e = 0; e <= 10; ++e) {
-      binom[e][0] = binom[e][e] = 1;
-      for (int j = 1; j < e; ++j) binom[e][j] = binom[e - 1][j - 1] + binom[e - 1][j];
-    }
     for (int side = 0; side < 2; ++side) {
       const size_t lo = side == 0 ? 0 : split, hi = side == 0 ? split : n_;
       double m[11], my[3][6];
@@ -159,7 +163,8 @@ class WindowMoments {
       for (int c = 0; c < 3; ++c)
         for (int j = 0; j <= 5; ++j) my[c][j] = q_[hi * 18 + c * 6 + j] - q_[lo * 18 + c * 6 + j];
       double se = 1;
-      for (int e = 0; e <= 10; ++e) {
+      for (int e = 0; e <= 10; ++e, se *= scale) {
+        if (e == 1 || e == 2) continue;  // no s, s² terms
         double acc = 0;
         for (int j = 0; j <= e; ++j) acc += binom[e][j] * m[j] * mu[e - j];
         pw[side][e] = acc / se;
@@ -169,7 +174,6 @@ class WindowMoments {
             for (int j = 0; j <= e; ++j) ay += binom[e][j] * my[c][j] * mu[e - j];
             sy[side][c][e] = ay / se;
           }
-        se *= scale;
       }
     }
     yy = yy_;
@@ -538,7 +542,9 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
         const double wa = std::min(t - kFitHalfWidth_s, left), wb = std::max(t + kFitHalfWidth_s, right);
         const double ta = std::max(t - kSearchReach * (t - wa), wa + kEdgeMargin_s);
         const double tb = std::min(t + kSearchReach * (wb - t), wb - kEdgeMargin_s);
-        const StopSearch sj = searchStop(tracks[j], tr, wa, wb, ta, tb, kProfileStep_s, positionNoise2[p]);
+        const StopSearch sj =
+            searchStop(tracks[j], tr, wa, wb, ta, tb,
+                       pass + 1 == kPasses ? kProfileStep_s : 2 * kProfileStep_s, positionNoise2[p]);
         if (!std::isnan(sj.t_s)) {
           next[j] = sj.t_s;
           profiles[j] = sj.profile;
