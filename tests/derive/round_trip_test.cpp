@@ -6,8 +6,8 @@
 // coordinate, the number of clusters of each group (Davies-Bouldin) and every
 // context in its cluster.
 //
-// NOT YET MET: every instant within 5 ms with that noise (worst 16 ms, median
-// 1.0 ms; docs/derive.md "Proof, figures and limits"); every instant is
+// NOT YET MET: every instant within 5 ms with that noise (worst 16.5 ms, median
+// 1.1 ms; docs/derive.md "Proof, figures and limits"); every instant is
 // within 5 ms on noise-free tracks at 250 Hz.
 #include <algorithm>
 #include <cmath>
@@ -134,10 +134,10 @@ TEST(DeriveRoundTrip, RecoversEveryInstantWithinFiveMillisecondsWithoutNoise) {
 }
 
 // With the 0.2 mm noise the bound (every instant within 5 ms) is NOT
-// met yet (docs/derive.md "Proof, figures and limits": worst 16 ms, on
+// met yet (docs/derive.md "Proof, figures and limits": worst 16.5 ms, on
 // targets that a point passes through monotonically along its dominant
 // direction). This guards what is: the median within 2 ms and at least 90 %
-// of the 56 instants within 5 ms (measured: median 1.0 ms, 54 of 56).
+// of the 56 instants within 5 ms (measured: median 1.1 ms, 54 of 56).
 TEST(DeriveRoundTrip, InstantsWithNoiseMedianWithinTwoMilliseconds) {
   const auto errors = instantErrors(roundTrip());
   ASSERT_EQ(errors.size(), 56u);
