@@ -17,13 +17,18 @@
 namespace fala::derive {
 namespace {
 
-constexpr double kSkipCost = 9.0;         // a token without a candidate instant (in normalised² units)
-constexpr double kSpeedWeight = 4.0;      // penalty on the 3-D speed left at a crossing
-constexpr double kTouchFraction = 0.1;    // a velocity minimum below this share of the peak is a stop
-constexpr double kNoiseFactor = 2.5;      // |u| above this many noise SDs is movement
-constexpr double kFitHalfWidth_s = 0.04;  // the stop fit's window, each side
-constexpr double kRefineRange_s = 0.015;  // how far the stop fit may move the coarse instant
-constexpr double kRefineStep_s = 0.001;
+constexpr double kSkipCost = 9.0;          // a token without a candidate instant (in normalised² units)
+constexpr double kSpeedWeight = 4.0;       // penalty on the 3-D speed left at a crossing
+constexpr double kTouchFraction = 0.1;     // a velocity minimum below this share of the peak is a stop
+constexpr double kNoiseFactor = 2.5;       // |u| above this many noise SDs is movement
+constexpr double kFitHalfWidth_s = 0.04;   // the stop fit's window, at least this far each side
+constexpr double kCoarseStep_s = 0.008;    // the first pass's search grid
+constexpr double kCoarseReach_s = 10.0;    // the first pass searches this far around the coarse stop
+constexpr double kProfileStep_s = 0.001;   // the last pass's search grid (the stored profile's step)
+constexpr double kRefineStep_s = 0.001;    // the final search grid
+constexpr double kSearchReach = 0.3;       // later passes search this share of the way to a neighbour
+constexpr int kPasses = 2;                 // fits with the neighbours' stops as the window's ends
+constexpr double kEdgeMargin_s = 0.01;     // a stop is searched at least this far inside its window
 constexpr double kMinSeparation_s = 0.02;  // two targets of one point are at least this far apart
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -88,91 +93,204 @@ glm::dvec3 principalDirection(const std::array<std::vector<double>, 3>& pos, siz
   return d[big] < 0 ? -d : d;
 }
 
-/// Solves the small symmetric system m·x = b in place (Gaussian elimination with
-/// partial pivoting); false when singular.
-bool solve(std::vector<std::vector<double>>& m, std::vector<double>& b) {
-  const size_t n = b.size();
-  for (size_t c = 0; c < n; ++c) {
-    size_t piv = c;
-    for (size_t r = c + 1; r < n; ++r)
-      if (std::abs(m[r][c]) > std::abs(m[piv][c])) piv = r;
-    if (std::abs(m[piv][c]) < 1e-12) return false;
-    std::swap(m[c], m[piv]);
-    std::swap(b[c], b[piv]);
-    for (size_t r = c + 1; r < n; ++r) {
-      const double f = m[r][c] / m[c][c];
-      for (size_t k = c; k < n; ++k) m[r][k] -= f * m[c][k];
-      b[r] -= f * b[c];
+/// A point's coordinates (mm from rest, head frame) from sample `first` on.
+struct StopTrack {
+  size_t first = 0;
+  std::array<std::vector<double>, 3> xyz;
+  size_t size() const { return xyz[0].size(); }
+};
+
+/// The stop model's basis (§IV step 1, docs/derive.md): per side of the stop
+/// instant t0, s³, s⁴ and s⁵ (s = t − t0): zero velocity and zero acceleration
+/// at t0, as in a point-to-point minimum-jerk movement (Hogan 1984), whose
+/// quintic it contains; separate coefficients before and after t0, so the
+/// approach and the departure may differ in extent and duration.
+constexpr int kStopPowers[] = {3, 4, 5};
+constexpr size_t kStopTerms = 1 + 2 * std::size(kStopPowers);
+
+/// Residual sum of squares of the three coordinates over samples ka..kb, each
+/// fitted by T + Σ c±ⱼ s^powerⱼ with the stop at t0 (one design, three
+/// right-hand sides; normal equations by Cholesky); NaN when singular.
+/// Prefix sums over a fixed window's samples ka..kb of u^j (j ≤ 10) and
+/// u^j·y (j ≤ 5, per coordinate), u = (k − centre) / half-width ∈ [−1, 1]:
+/// any t0's per-side sums follow by the binomial theorem in O(1).
+class WindowMoments {
+ public:
+  WindowMoments(const StopTrack& y, const Tracks& tr, size_t ka, size_t kb)
+      : tr_(tr),
+        ka_(ka),
+        n_(kb - ka + 1),
+        kc_(0.5 * double(ka + kb)),
+        h_(std::max(1.0, 0.5 * double(kb - ka))) {
+    p_.assign((n_ + 1) * 11, 0.0);
+    q_.assign((n_ + 1) * 18, 0.0);
+    for (size_t i = 0; i < n_; ++i) {
+      const double u = (double(ka + i) - kc_) / h_;
+      double w[11];
+      w[0] = 1;
+      for (int j = 1; j <= 10; ++j) w[j] = w[j - 1] * u;
+      for (int j = 0; j <= 10; ++j) p_[(i + 1) * 11 + j] = p_[i * 11 + j] + w[j];
+      for (int c = 0; c < 3; ++c) {
+        const double v = y.xyz[c][ka + i - y.first];
+        yy_ += v * v;
+        for (int j = 0; j <= 5; ++j) q_[(i + 1) * 18 + c * 6 + j] = q_[i * 18 + c * 6 + j] + w[j] * v;
+      }
     }
   }
-  for (size_t c = n; c-- > 0;) {
-    for (size_t k = c + 1; k < n; ++k) b[c] -= m[c][k] * b[k];
-    b[c] /= m[c][c];
+  /// Per side (0: before t0, 1: from t0 on): Σ s^e (e ≤ 10) and Σ s^e·y (e ≤ 5),
+  /// s = (t − t0) scaled to [−1, 1] by the farther window edge.
+  void sideSums(double t0, double pw[2][11], double sy[2][3][6], double& yy) const {
+    const double k0 = (t0 - tr_.t0_s) * tr_.rate_hz;
+    const size_t split = static_cast<size_t>(std::clamp(std::ceil(k0 - 1e-9) - double(ka_), 0.0, double(n_)));
+    const double u0 = (k0 - kc_) / h_;
+    const double ua = (double(ka_) - kc_) / h_, ub = (double(ka_ + n_ - 1) - kc_) / h_;
+    const double scale = std::max(u0 - ua, ub - u0);
+    static const auto binom = [] {
+      std::array<std::array<double, 11>, 11> b{};
+      for (int e = 0; e <= 10; ++e) {
+        b[e][0] = b[e][e] = 1;
+        for (int j = 1; j < e; ++j) b[e][j] = b[e - 1][j - 1] + b[e - 1][j];
+      }
+      return b;
+    }();
+    double mu[11];
+    mu[0] = 1;
+    for (int j = 1; j <= 10; ++j) mu[j] = mu[j - 1] * -u0;  // (−u0)^j
+    for (int side = 0; side < 2; ++side) {
+      const size_t lo = side == 0 ? 0 : split, hi = side == 0 ? split : n_;
+      double m[11], my[3][6];
+      for (int j = 0; j <= 10; ++j) m[j] = p_[hi * 11 + j] - p_[lo * 11 + j];
+      for (int c = 0; c < 3; ++c)
+        for (int j = 0; j <= 5; ++j) my[c][j] = q_[hi * 18 + c * 6 + j] - q_[lo * 18 + c * 6 + j];
+      double se = 1;
+      for (int e = 0; e <= 10; ++e, se *= scale) {
+        if (e == 1 || e == 2) continue;  // no s, s² terms
+        double acc = 0;
+        for (int j = 0; j <= e; ++j) acc += binom[e][j] * m[j] * mu[e - j];
+        pw[side][e] = acc / se;
+        if (e <= 5)
+          for (int c = 0; c < 3; ++c) {
+            double ay = 0;
+            for (int j = 0; j <= e; ++j) ay += binom[e][j] * my[c][j] * mu[e - j];
+            sy[side][c][e] = ay / se;
+          }
+      }
+    }
+    yy = yy_;
   }
-  return true;
+
+ private:
+  const Tracks& tr_;
+  size_t ka_, n_;
+  double kc_, h_, yy_ = 0;
+  std::vector<double> p_, q_;
+};
+
+/// Residual sum of squares of the three coordinates over the window of `w`,
+/// each fitted by T + Σ c±ⱼ s^powerⱼ with the stop at t0 (one design, three
+/// right-hand sides; normal equations by Cholesky); NaN when singular.
+double stopFitResidual(const WindowMoments& w, double t0) {
+  constexpr size_t m = kStopTerms;
+  // Per side: Σ s^e for e = 0, 3 … 10 (the normal matrix's entries) and
+  // Σ s^e·y for e = 0, 3, 4, 5; columns 1 + 2j + side hold s^(j+3).
+  double pw[2][11], sy[2][3][6], yy = 0;
+  w.sideSums(t0, pw, sy, yy);
+  double a[m][m] = {}, rhs[3][m] = {};
+  a[0][0] = pw[0][0] + pw[1][0];
+  for (int side = 0; side < 2; ++side)
+    for (size_t i = 0; i < std::size(kStopPowers); ++i) {
+      const size_t r = 1 + 2 * i + side;
+      a[r][0] = pw[side][3 + i];
+      for (size_t j = 0; j <= i; ++j) a[r][1 + 2 * j + side] = pw[side][6 + i + j];
+      for (int c = 0; c < 3; ++c) rhs[c][r] = sy[side][c][3 + i];
+    }
+  for (int c = 0; c < 3; ++c) rhs[c][0] = sy[0][c][0] + sy[1][c][0];
+  // Cholesky a = L·Lᵀ (lower triangle, in place); a row without samples (a
+  // side with none) makes it singular.
+  for (size_t j = 0; j < m; ++j) {
+    double d = a[j][j];
+    for (size_t k = 0; k < j; ++k) d -= a[j][k] * a[j][k];
+    if (!(d > 1e-12)) return kNaN;
+    a[j][j] = std::sqrt(d);
+    for (size_t i = j + 1; i < m; ++i) {
+      double e = a[i][j];
+      for (size_t k = 0; k < j; ++k) e -= a[i][k] * a[j][k];
+      a[i][j] = e / a[j][j];
+    }
+  }
+  // The fitted share bᵀ(LLᵀ)⁻¹b = |L⁻¹b|² per coordinate.
+  double fit = 0;
+  for (int c = 0; c < 3; ++c) {
+    double z[m];
+    for (size_t i = 0; i < m; ++i) {
+      double e = rhs[c][i];
+      for (size_t k = 0; k < i; ++k) e -= a[i][k] * z[k];
+      z[i] = e / a[i][i];
+      fit += z[i] * z[i];
+    }
+  }
+  return std::max(0.0, yy - fit);
 }
 
-/// Residual sum of squares of y(t) ≈ T + c± s³ + q± s⁴ (s = t − t0; separate
-/// c, q before and after t0) over the samples within ±kFitHalfWidth_s of t0.
-double stopFitResidual(const std::vector<double>& y, const Tracks& tr, double t0) {
-  const double a = std::ceil((t0 - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz);
-  const double b = std::floor((t0 + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz);
-  if (a < 0 || b >= double(y.size()) || b - a < 8) return kNaN;
-  std::vector<std::vector<double>> m(5, std::vector<double>(5, 0.0));
-  std::vector<double> rhs(5, 0.0);
-  double yy = 0;
-  for (size_t k = static_cast<size_t>(a); k <= static_cast<size_t>(b); ++k) {
-    const double s = (tr.time(k) - t0) / kFitHalfWidth_s;  // scaled for conditioning
-    const double s3 = s * s * s, s4 = s3 * s;
-    const double row[5] = {1.0, s < 0 ? s3 : 0.0, s < 0 ? s4 : 0.0, s >= 0 ? s3 : 0.0, s >= 0 ? s4 : 0.0};
-    if (std::isnan(y[k])) return kNaN;
-    for (int i = 0; i < 5; ++i) {
-      for (int j = 0; j < 5; ++j) m[i][j] += row[i] * row[j];
-      rhs[i] += row[i] * y[k];
-    }
-    yy += y[k] * y[k];
-  }
-  std::vector<double> x = rhs;
-  if (!solve(m, x)) return kNaN;
-  double fit = 0;  // residual = yᵀy − xᵀ(Aᵀy) for the least-squares x
-  for (int i = 0; i < 5; ++i) fit += x[i] * rhs[i];
-  return yy - fit;
-}
+struct StopSearch {
+  double t_s = kNaN;  ///< the best stop instant
+  StopProfile profile;
+};
 
-/// The instant refined from the coarse zero crossing `t`: the stop point t0
-/// whose two-sided polynomial (no linear or quadratic term: zero velocity and
-/// acceleration at the target, as in point-to-point minimum-jerk movements,
-/// Hogan 1984) fits the raw projected track best, searched within
-/// ±kRefineRange_s. Smoothing the velocity shifts its zero towards the slower
-/// side of an asymmetric stop; this fit does not. NaN when it cannot be made.
-double refineInstant(const std::array<std::vector<double>, 3>& raw, const glm::dvec3& d, const Tracks& tr,
-                     double t) {
-  const double a =
-      std::max(0.0, std::floor((t - kRefineRange_s - kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) - 1);
-  const double b = std::min(double(raw[0].size() - 1),
-                            std::ceil((t + kRefineRange_s + kFitHalfWidth_s - tr.t0_s) * tr.rate_hz) + 1);
-  std::vector<double> y(raw[0].size(), kNaN);
-  for (size_t k = static_cast<size_t>(a); k <= static_cast<size_t>(b); ++k)
-    y[k] = d.x * raw[0][k] + d.y * raw[1][k] + d.z * raw[2][k];
-  const int steps = static_cast<int>(std::lround(kRefineRange_s / kRefineStep_s));
-  double best = std::numeric_limits<double>::infinity();
-  int arg = 0;
-  std::vector<double> r(2 * steps + 1, kNaN);
-  for (int i = -steps; i <= steps; ++i) {
-    r[i + steps] = stopFitResidual(y, tr, t + i * kRefineStep_s);
-    if (r[i + steps] < best) {
-      best = r[i + steps];
-      arg = i;
+/// The stop instant t0 in [ta, tb] whose stop model fits the projected track
+/// y over the fixed window [wa, wb] best (a profile least-squares search on a
+/// grid of `step`, then 1 ms around its minimum, a parabola through the
+/// smallest three). The same samples are fitted for every t0, so residuals
+/// compare. The profile is the residual on the final grid, in units of the
+/// noise variance `noise2` (mm²), less its minimum.
+StopSearch searchStop(const StopTrack& y, const Tracks& tr, double wa, double wb, double ta, double tb,
+                      double step, double noise2) {
+  StopSearch out;
+  if (y.size() == 0) return out;
+  const double first = double(y.first), last = double(y.first + y.size() - 1);
+  const size_t ka = static_cast<size_t>(std::max(first, std::ceil((wa - tr.t0_s) * tr.rate_hz)));
+  const size_t kb = static_cast<size_t>(std::min(last, std::floor((wb - tr.t0_s) * tr.rate_hz)));
+  if (kb < ka + kStopTerms + 2) return out;
+  ta = std::max(ta, tr.time(ka) + kEdgeMargin_s);
+  tb = std::min(tb, tr.time(kb) - kEdgeMargin_s);
+  if (!(tb >= ta)) return out;
+  for (const auto& c : y.xyz)
+    for (size_t k = ka; k <= kb; ++k)
+      if (std::isnan(c[k - y.first])) return out;
+  const WindowMoments moments(y, tr, ka, kb);
+  auto grid = [&](double from, double to, double h, std::vector<double>& r) {
+    const int steps = std::max(1, static_cast<int>(std::ceil((to - from) / h - 1e-9)));
+    r.assign(steps + 1, kNaN);
+    int arg = -1;
+    for (int i = 0; i <= steps; ++i) {
+      r[i] = stopFitResidual(moments, std::min(to, from + i * h));
+      if (!std::isnan(r[i]) && (arg < 0 || r[i] < r[arg])) arg = i;
     }
+    return arg;
+  };
+  std::vector<double> r;
+  int arg = grid(ta, tb, step, r);
+  if (arg < 0) return out;
+  // The profile: this grid, less its minimum, in noise variances.
+  out.profile.start_s = ta;
+  out.profile.step_s = step;
+  for (double v : r)
+    out.profile.excess.push_back(static_cast<float>(std::isnan(v) ? 1e9 : (v - r[arg]) / noise2));
+  double from = ta;
+  if (step > kRefineStep_s * 1.5) {  // 1 ms around the coarse minimum
+    const double c = ta + arg * step;
+    from = std::max(ta, c - step);
+    arg = grid(from, std::min(tb, c + step), kRefineStep_s, r);
+    if (arg < 0) return out;
   }
-  if (!std::isfinite(best)) return kNaN;
-  double off = 0;  // parabola through the minimum and its neighbours
-  if (arg > -steps && arg < steps) {
-    const double l = r[arg - 1 + steps], c = r[arg + steps], u = r[arg + 1 + steps];
+  double off = 0;
+  if (arg > 0 && arg + 1 < static_cast<int>(r.size())) {
+    const double l = r[arg - 1], c = r[arg], u = r[arg + 1];
     const double den = l - 2 * c + u;
     if (den > 0) off = std::clamp(0.5 * (l - u) / den, -0.5, 0.5);
   }
-  return t + (arg + off) * kRefineStep_s;
+  out.t_s = from + (arg + off) * kRefineStep_s;
+  return out;
 }
 
 }  // namespace
@@ -193,7 +311,7 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
     }
   // Velocity noise per point: the rest interval's position scatter through the
   // slope filter (σ_v = σ_x · rate / sqrt(Σk²)).
-  std::array<double, 4> velocityNoise{};
+  std::array<double, 4> velocityNoise{}, positionNoise2{};
   {
     double sumK2 = 0;
     for (int k = -h; k <= h; ++k) sumK2 += double(k) * k;
@@ -207,6 +325,8 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
         m += 3;
       }
       velocityNoise[p] = m > 0 ? std::sqrt(s2 / m) * tr.rate_hz / std::sqrt(sumK2) : 0.0;
+      // Below 0.01 mm (a noise-free track) the variance is taken as that.
+      positionNoise2[p] = std::max(1e-4, m > 0 ? s2 / m : 0.0);
     }
   }
   auto sampleAt = [&](double t) { return (t - tr.t0_s) * tr.rate_hz; };
@@ -372,19 +492,76 @@ void tokenTargets(const Recording& rec, size_t index, const visemes::VisemeModel
       }
     }
     if (m == 0) continue;
+    std::vector<double> coarse(m, kNaN);
     int ci = static_cast<int>(std::min_element(cost[m - 1].begin(), cost[m - 1].end()) - cost[m - 1].begin());
     for (size_t j = m; j-- > 0;) {
+      coarse[j] = times[j][ci];
+      ci = from[j][ci];
+    }
+    // The instants from the stop model (searchStop). The coarse stops above
+    // only say which tokens have one: with noise a flat stop's velocity
+    // crosses zero many times, tens of ms either side. Pass 1: the token's
+    // neighbourhood is the window and the stop may be anywhere inside it.
+    // Passes 2…: the window reaches from the left neighbour's stop to the
+    // right one's (the two movements that meet at this stop), the search
+    // kSearchReach of the way towards each.
+    std::vector<double> inst(m, kNaN);
+    std::vector<StopProfile> profiles(m);
+    std::vector<StopTrack> tracks(m);
+    for (size_t j = 0; j < m; ++j) {
+      if (std::isnan(coarse[j])) continue;
+      // The point's positions over the neighbourhoods of this token and the
+      // adjacent ones (where later windows can reach).
+      StopTrack& y = tracks[j];
+      y.first = work[j > 0 ? j - 1 : j].a;
+      const size_t last = std::max(work[j].b, work[j + 1 < m ? j + 1 : j].b);
+      for (int a = 0; a < 3; ++a) y.xyz[a].assign(raw[p][a].begin() + y.first, raw[p][a].begin() + last + 1);
+      const double wa = tr.time(work[j].a), wb = tr.time(work[j].b);
+      const StopSearch s0 = searchStop(
+          y, tr, wa, wb, std::max(wa + kEdgeMargin_s, coarse[j] - kCoarseReach_s),
+          std::min(wb - kEdgeMargin_s, coarse[j] + kCoarseReach_s), kCoarseStep_s, positionNoise2[p]);
+      inst[j] = std::isnan(s0.t_s) ? coarse[j] : s0.t_s;
+      profiles[j] = s0.profile;
+    }
+    for (int pass = 0; pass < kPasses; ++pass) {
+      std::vector<double> next = inst;
+      for (size_t j = 0; j < m; ++j) {
+        if (std::isnan(inst[j])) continue;
+        const TokenTarget& tok = out[work[j].token];
+        // The neighbouring stops: the adjacent tokens' (when the phones are
+        // adjacent), else the middle of the neighbouring pause or the edge.
+        const size_t i = tok.phoneIndex;
+        double left = i > 0 ? 0.5 * (phones[i - 1].start_s + phones[i - 1].end_s) : tr.t0_s;
+        double right =
+            i + 1 < phones.size() ? 0.5 * (phones[i + 1].start_s + phones[i + 1].end_s) : tr.end_s();
+        if (j > 0 && out[work[j - 1].token].phoneIndex + 1 == i && !std::isnan(inst[j - 1]))
+          left = inst[j - 1];
+        if (j + 1 < m && out[work[j + 1].token].phoneIndex == i + 1 && !std::isnan(inst[j + 1]))
+          right = inst[j + 1];
+        const double t = inst[j];
+        const double wa = std::min(t - kFitHalfWidth_s, left), wb = std::max(t + kFitHalfWidth_s, right);
+        const double ta = std::max(t - kSearchReach * (t - wa), wa + kEdgeMargin_s);
+        const double tb = std::min(t + kSearchReach * (wb - t), wb - kEdgeMargin_s);
+        const StopSearch sj =
+            searchStop(tracks[j], tr, wa, wb, ta, tb,
+                       pass + 1 == kPasses ? kProfileStep_s : 2 * kProfileStep_s, positionNoise2[p]);
+        if (!std::isnan(sj.t_s)) {
+          next[j] = sj.t_s;
+          profiles[j] = sj.profile;
+        }
+      }
+      inst = next;
+    }
+    for (size_t j = 0; j < m; ++j) {
       TokenTarget& tok = out[work[j].token];
-      const double t0 = times[j][ci];
-      if (!std::isnan(t0)) {
+      const double t = inst[j];
+      if (!std::isnan(t)) {
         tok.found[p] = true;
-        const double tr0 = refineInstant(raw[p], tok.direction[p], tr, t0);
-        const double t = std::isnan(tr0) ? t0 : tr0;
         tok.instant_s[p] = t;
         tok.instantNorm[p] = (t - tok.start_s) / (tok.end_s - tok.start_s);
+        tok.profile[p] = std::move(profiles[j]);
         for (int a = 0; a < 3; ++a) tok.target.p[p][a] = interp(pos[p][a], t);
       }
-      ci = from[j][ci];
     }
   }
   for (size_t j = first; j < out.size(); ++j) {
