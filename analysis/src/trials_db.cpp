@@ -11,6 +11,7 @@
 #include "fala/analysis/trials.h"
 #include "fala/core/error.h"
 #include "fala/core/text.h"
+#include "fala/study/merge.h"
 #include "fala/study/schema.h"
 #include "fala/study/sqlite.h"
 
@@ -75,18 +76,10 @@ bool isSqliteFile(const std::filesystem::path& path) {
 
 namespace {
 
-TrialSet readOpenDatabase(const std::filesystem::path& path) {
-  // Read-only and never created: a missing file or a read-only folder is not changed.
-  std::unique_ptr<Db> opened;
-  try {
-    opened = std::make_unique<Db>(path.string(), Db::Mode::ReadOnly);
-  } catch (const study::SqliteError& e) {
-    throw InputError({path.string()}, std::string("cannot open the study database read-only: ") + e.what());
-  }
-  const Db& db = *opened;
+TrialSet readFrom(const Db& db, const std::string& source) {
   const int schemaVersion = study::checkStudySchema(db, kNeeded);
   TrialSet set;
-  set.source = path.string();
+  set.source = source;
   set.format = "study-db";
   set.study = readStudy(db, schemaVersion);
   // The rows and order of Store::trials() / `fala session export`.
@@ -125,6 +118,17 @@ TrialSet readOpenDatabase(const std::filesystem::path& path) {
   return set;
 }
 
+TrialSet readOpenDatabase(const std::filesystem::path& path) {
+  // Read-only and never created: a missing file or a read-only folder is not changed.
+  std::unique_ptr<Db> opened;
+  try {
+    opened = std::make_unique<Db>(path.string(), Db::Mode::ReadOnly);
+  } catch (const study::SqliteError& e) {
+    throw InputError({path.string()}, std::string("cannot open the study database read-only: ") + e.what());
+  }
+  return readFrom(*opened, path.string());
+}
+
 }  // namespace
 
 TrialSet readStudyDatabase(const std::filesystem::path& path) {
@@ -133,6 +137,25 @@ TrialSet readStudyDatabase(const std::filesystem::path& path) {
   } catch (const study::SqliteError& e) {
     // What SQLite cannot read of the file is the file's problem (as before the study library).
     throw InputError({path.string()}, std::string("not a readable fala study database: ") + e.what());
+  }
+}
+
+TrialSet readStudyDatabases(const std::vector<std::filesystem::path>& paths) {
+  std::string source;
+  for (const std::filesystem::path& p : paths) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(p, ec) && !isSqliteFile(p))
+      throw InputError({p.string()},
+                       "several inputs are merged as study databases, and this is not one (a trials CSV "
+                       "is analysed alone)");
+    source += (source.empty() ? "" : " + ") + p.string();
+  }
+  const Db memory(":memory:", Db::Mode::ReadWriteCreate);
+  study::mergeStudyDatabases(paths, memory);
+  try {
+    return readFrom(memory, source);
+  } catch (const study::SqliteError& e) {
+    throw InputError({source}, std::string("not readable fala study databases: ") + e.what());
   }
 }
 

@@ -1,10 +1,11 @@
-// `fala analyze <study.db | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]
+// `fala analyze <study.db… | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]
 // [--srt-percent 50] [--include-simulated]`:
 // the statistics of an intelligibility study (see docs/analysis.md).
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fala/analysis/report.h"
 #include "fala/analysis/trials.h"
@@ -19,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct AnalyzeOptions {
-  std::string input;
+  std::vector<std::string> inputs;
+  std::string input;  ///< the first of inputs
   std::string outDir;
   std::string protocol;
   analysis::AnalysisOptions analysis;
@@ -66,7 +68,10 @@ std::optional<analysis::ProtocolInfo> findProtocol(const AnalyzeOptions& o,
 }
 
 void runAnalyze(AnalyzeOptions o) {
-  const analysis::TrialSet trials = analysis::readTrials(o.input);
+  o.input = o.inputs.front();
+  std::vector<fs::path> paths(o.inputs.begin(), o.inputs.end());
+  const analysis::TrialSet trials =
+      paths.size() == 1 ? analysis::readTrials(paths.front()) : analysis::readStudyDatabases(paths);
   o.analysis.protocol = findProtocol(o, trials);
   const analysis::Analysis result = analysis::runAnalysis(trials, o.analysis);
   analysis::writeReport(result, o.outDir);
@@ -84,9 +89,10 @@ void setup(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd =
       app.add_subcommand("analyze", "Analyse an intelligibility study: tables, tests, GLMM, report");
-  cmd->add_option("input", o->input,
+  cmd->add_option("input", o->inputs,
                   "Study database (fala session … --db) or trials CSV "
-                  "(subject,condition,snr_db,item,correct[,response,…])")
+                  "(subject,condition,snr_db,item,correct[,response,…]); several study databases of one "
+                  "study (stations) are merged in memory as `fala session merge` merges them")
       ->required();
   cmd->add_option("-o,--out", o->outDir, "Report folder")->required();
   cmd->add_option(

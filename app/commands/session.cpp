@@ -8,6 +8,7 @@
 #include "fala/experiment/store.h"
 #include "fala/experiment/study_loader.h"
 #include "fala/experiment/voting_window.h"
+#include "fala/study/merge.h"
 
 #include "commands/progress.h"
 #include "commands/registry.h"
@@ -92,6 +93,23 @@ void runExport(const ExportOptions& o) {
     writeFileAtomic(o.out, csv);
 }
 
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  bool force = false;
+};
+
+void runMerge(const MergeOptions& o) {
+  std::vector<fs::path> inputs(o.inputs.begin(), o.inputs.end());
+  const study::MergeSummary sum = study::mergeStudyDatabasesToFile(inputs, o.out, o.force);
+  for (const study::MergedInput& in : sum.inputs)
+    std::printf("  %s: %lld subject(s), %lld answer(s) (%lld withdrawn)\n", in.path.c_str(),
+                static_cast<long long>(in.subjects), static_cast<long long>(in.liveResponses),
+                static_cast<long long>(in.responses - in.liveResponses));
+  std::printf("merged %zu database(s) into %s: %lld subject(s), %lld answer(s)\n", sum.inputs.size(),
+              o.out.c_str(), static_cast<long long>(sum.subjects), static_cast<long long>(sum.liveResponses));
+}
+
 void setup(CLI::App& app) {
   CLI::App* session = app.add_subcommand("session", "Run, simulate and export listening sessions");
   session->require_subcommand(1);
@@ -132,6 +150,16 @@ void setup(CLI::App& app) {
   e->add_option("db", ex->db, "Study database")->required();
   e->add_option("-o,--out", ex->out, "Output CSV ('-' for standard output)")->capture_default_str();
   e->callback([ex] { runExport(*ex); });
+
+  auto mg = std::make_shared<MergeOptions>();
+  CLI::App* m = session->add_subcommand(
+      "merge", "Merge several stations' study databases of one study into one (docs/database.md)");
+  m->add_option("databases", mg->inputs, "Study databases of the same protocol and stimulus set")
+      ->required()
+      ->expected(2, 1000);
+  m->add_option("-o,--out", mg->out, "The merged database (a new file)")->required();
+  m->add_flag("--force", mg->force, "Replace an existing output file");
+  m->callback([mg] { runMerge(*mg); });
 }
 
 }  // namespace

@@ -59,6 +59,12 @@ TrialSet parseTrialsCsv(std::string_view text, const std::string& file);
 /// fala does not know, or a bad value (naming the responses row id and column).
 TrialSet readStudyDatabase(const std::filesystem::path& path);
 
+/// The study databases of several stations of one study, merged in memory as
+/// `fala session merge` merges them (fala/study/merge.h: the same checks and
+/// errors), then read as readStudyDatabase reads one. Each path must be a study
+/// database (InputError naming a CSV or another file).
+TrialSet readStudyDatabases(const std::vector<std::filesystem::path>& paths);
+
 /// True when the file starts with the SQLite 3 header.
 bool isSqliteFile(const std::filesystem::path& path);
 

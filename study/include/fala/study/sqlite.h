@@ -64,6 +64,10 @@ class Statement {
     return check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
   Statement& bindNull(int i) { return check(sqlite3_bind_null(stmt_, i)); }
+  /// Binds column `col` of the current row of `from` as it is (its type and value).
+  Statement& bindColumn(int i, const Statement& from, int col) {
+    return check(sqlite3_bind_value(stmt_, i, sqlite3_column_value(from.stmt_, col)));
+  }
 
   /// true while a row is available.
   bool step();
