@@ -1,6 +1,7 @@
 #include "fala/analysis/report.h"
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <cstdio>
 
@@ -408,6 +409,27 @@ TrialSet selectTrials(const TrialSet& in, Analysis& a) {
   return out;
 }
 
+// Trials whose playback was faulty (docs/session-gui.md, "Honest trials"):
+// counted per subject and condition, and left out unless asked.
+void selectPlayback(TrialSet& set, Analysis& a) {
+  std::map<std::pair<std::string, std::string>, size_t> counts;
+  for (const Trial& t : set.trials)
+    if (!t.playback_fault.empty()) ++counts[{t.subject, t.condition}];
+  for (const auto& [key, n] : counts) {
+    a.faulty_playback.push_back({key.first, key.second, n});
+    a.faulty_playback_trials += n;
+  }
+  if (a.options.include_faulty_playback || a.faulty_playback_trials == 0) return;
+  std::erase_if(set.trials, [](const Trial& t) { return !t.playback_fault.empty(); });
+  if (set.trials.empty())
+    throw InputError({set.source}, "every trial's playback was faulty (" +
+                                       std::to_string(a.faulty_playback_trials) +
+                                       " trials): nothing left to analyse unless --include-faulty-playback");
+  a.skipped.push_back(std::to_string(a.faulty_playback_trials) +
+                      " trials with a faulty playback left out (per subject and condition in results.json, "
+                      "\"faulty_playback\"); --include-faulty-playback analyses them");
+}
+
 }  // namespace
 
 Analysis runAnalysis(const TrialSet& input, const AnalysisOptions& options) {
@@ -420,7 +442,8 @@ Analysis runAnalysis(const TrialSet& input, const AnalysisOptions& options) {
     throw InputError(
         {input.source},
         "no trials: expected at least one answered trial (subject,condition,snr_db,item,correct)");
-  const TrialSet trials = selectTrials(input, a);
+  TrialSet trials = selectTrials(input, a);
+  selectPlayback(trials, a);
   if (!(options.srt_percent > 0.0 && options.srt_percent < 100.0))
     throw InputError({"--srt-percent"}, "expected a percent correct strictly between 0 and 100, got " +
                                             num(options.srt_percent));
@@ -481,6 +504,12 @@ std::string resultsJson(const Analysis& a) {
   j["contains_simulated"] = a.contains_simulated;
   j["simulated_trials"] = a.simulated_trials;
   j["simulated_trials_excluded"] = a.simulated_trials_excluded;
+  json faulty = json::array();
+  for (const FaultyPlaybackCount& f : a.faulty_playback)
+    faulty.push_back({{"subject", f.subject}, {"condition", f.condition}, {"trials", f.trials}});
+  j["faulty_playback"] = {{"included", a.options.include_faulty_playback},
+                          {"trials", a.faulty_playback_trials},
+                          {"by_subject_condition", faulty}};
   json input = {{"format", a.format}, {"study", nullptr}, {"protocol", nullptr}};
   if (a.study)
     input["study"] = {{"schema_version", a.study->schema_version}, {"study_id", a.study->study_id},

@@ -40,7 +40,7 @@ std::string requireText(std::string_view s, const SourceLocation& at) {
 // Column positions in the header; -1 when absent.
 struct Columns {
   int subject = -1, condition = -1, snr = -1, item = -1, correct = -1, response = -1, session = -1, rt = -1,
-      mode = -1, trial = -1;
+      mode = -1, trial = -1, fault = -1;
 };
 
 // Every field of a record (header included) must be UTF-8: subject codes and
@@ -68,7 +68,8 @@ Columns mapHeader(const CsvRecord& header, const std::string& file) {
   }
   auto find = [&](const char* name) { return index.count(name) ? index[name] : -1; };
   Columns c{find("subject"),  find("condition"), find("snr_db"), find("item"), find("correct"),
-            find("response"), find("session"),   find("rt_ms"),  find("mode"), find("trial")};
+            find("response"), find("session"),   find("rt_ms"),  find("mode"), find("trial"),
+            find("playback_fault")};
   std::vector<std::string> names;
   for (const auto& [name, _] : index) names.push_back(name);
   for (std::string_view required : kRequiredColumns) {
@@ -108,6 +109,7 @@ Trial parseRow(const CsvRecord& row, const Columns& c, const std::vector<std::st
                        "expected a session mode, \"gui\" or \"simulated\" (or empty), got \"" + mode + "\"");
     t.simulated = mode == "simulated";
   }
+  if (c.fault >= 0) t.playback_fault = std::string(text::trim(field(c.fault)));
   return t;
 }
 

@@ -83,10 +83,13 @@ TrialSet readFrom(const Db& db, const std::string& source) {
   set.format = "study-db";
   set.study = readStudy(db, schemaVersion);
   // The rows and order of Store::trials() / `fala session export`.
-  Query q(db,
+  const std::string sql =
           "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "
-          "r.rt_from_end_ms, e.mode FROM responses r JOIN subjects s ON s.id = r.subject_id "
-          "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 ORDER BY s.id, r.trial");
+          "r.rt_from_end_ms, e.mode, " +
+              std::string(schemaVersion >= 3 ? "r.playback_fault" : "''") +  // schema 3 added the column
+              " FROM responses r JOIN subjects s ON s.id = r.subject_id "
+              "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 ORDER BY s.id, r.trial";
+  Query q(db, sql.c_str());
   bool allResponses = true;
   while (q.step()) {
     const RowChecker c{db, q.integer(0)};
@@ -111,6 +114,7 @@ TrialSet readFrom(const Db& db, const std::string& source) {
                                                          " in the sessions table (its mode says whether "
                                                          "the answers are a subject's or simulated)");
     t.simulated = q.text(9) == "simulated";
+    t.playback_fault = q.text(10);
     allResponses = allResponses && !t.response.empty();
     set.trials.push_back(std::move(t));
   }

@@ -77,6 +77,10 @@ void runSession(const RunOptions& o) {
   std::printf("subject %s: %d answer(s) recorded in this run; session %s; database %s\n", o.subject.c_str(),
               sum.answered, sum.completed ? "completed" : "aborted (run the same command to resume)",
               dbPath.c_str());
+  if (sum.faultyTrials > 0)
+    std::printf("subject %s: %d trial(s) of this run flagged for a faulty playback (%d re-presentation(s)); "
+                "fala analyze leaves flagged trials out\n",
+                o.subject.c_str(), sum.faultyTrials, sum.representedTrials);
 }
 
 struct ExportOptions {

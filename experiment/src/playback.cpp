@@ -34,6 +34,26 @@ PlaybackReport summarizePlayback(const std::vector<FrameRecord>& frames, media::
   return r;
 }
 
+std::string playbackFault(const PlaybackReport& r, const PlaybackTolerance& t) {
+  std::string out;
+  auto add = [&out](const std::string& what) { out += (out.empty() ? "" : "; ") + what; };
+  char text[128];
+  if (r.droppedFrames > t.maxDroppedFrames) {
+    std::snprintf(text, sizeof text, "%d dropped frame(s) (at most %d)", r.droppedFrames, t.maxDroppedFrames);
+    add(text);
+  }
+  if (r.lateFrames > t.maxLateFrames) {
+    std::snprintf(text, sizeof text, "%d late frame(s) (at most %d)", r.lateFrames, t.maxLateFrames);
+    add(text);
+  }
+  if (r.avOffsetMax_ms > t.maxAvOffset_ms) {
+    std::snprintf(text, sizeof text, "A/V offset %.1f ms (at most %g)", r.avOffsetMax_ms, t.maxAvOffset_ms);
+    add(text);
+  }
+  if (r.shownFrames == 0 && r.droppedFrames > 0) add("no frame shown");
+  return out;
+}
+
 struct AvClipPlayer::Impl {
   fs::path path;
   media::ClipInfo info;

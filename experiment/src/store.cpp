@@ -256,7 +256,7 @@ struct Store::Impl {
             "INSERT INTO responses(subject_id, session_id, trial, stimulus, item, condition, snr_db, "
             "answer, correct, rt_from_end_ms, rt_from_start_ms, clip_start_utc, clip_end_utc, "
             "answered_utc, replays, av_offset_mean_ms, av_offset_max_ms, late_frames, dropped_frames, "
-            "frame_log) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            "frame_log, playback_fault) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
             path),
         firstOpen(
             db,
@@ -268,9 +268,13 @@ struct Store::Impl {
         begin(db, "BEGIN IMMEDIATE", path),
         commit(db, "COMMIT", path),
         owner(db, "SELECT pid, process_start FROM session_owners WHERE session_id = ?", path),
+        supersede(db,
+                  "UPDATE responses SET undone = 2 WHERE id = ? AND subject_id = ? AND trial = ? AND undone = 0 "
+                  "AND playback_fault != ''",
+                  path),
         checkpointer(path),
         heartbeat(path) {}
-  Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit, owner;
+  Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit, owner, supersede;
   Checkpointer checkpointer;
   Heartbeat heartbeat;  // owns the sessions this Store began and has not ended
   const SessionOwner me = thisProcess();
@@ -414,14 +418,18 @@ void Store::migrate() {
                                   " is newer than this fala (" + std::to_string(kSchemaVersion) +
                                   "): use a newer fala");
   if (version < 1) throw InputError({path_}, "database has no schema version: not a fala study database");
-  if (version == 1) {
-    // 1 → 2 adds a table; no existing row is touched.
+  // Each step only adds (1 → 2 a table; 2 → 3 a column with a default and a
+  // table): no existing row is touched. One transaction per step.
+  for (int from = version; from < kSchemaVersion; ++from) {
     exec("BEGIN IMMEDIATE");
     try {
-      exec(std::string(study::schemaSql(2)).c_str());
-      exec("UPDATE meta SET value = '2' WHERE key = 'schema_version'");
-      Statement(db_, "INSERT OR REPLACE INTO meta VALUES ('migrated_1_to_2', ?)", path_)
-          .bind(1, utcNow() + " " + versionLine())
+      exec(std::string(study::schemaSql(from + 1)).c_str());
+      Statement(db_, "UPDATE meta SET value = ? WHERE key = 'schema_version'", path_)
+          .bind(1, std::to_string(from + 1))
+          .run();
+      Statement(db_, "INSERT OR REPLACE INTO meta VALUES (?, ?)", path_)
+          .bind(1, "migrated_" + std::to_string(from) + "_to_" + std::to_string(from + 1))
+          .bind(2, utcNow() + " " + versionLine())
           .run();
       exec("COMMIT");
     } catch (...) {
@@ -677,7 +685,8 @@ void Store::recordResponse(const Response& r) {
       .bind(17, r.avOffsetMax_ms)
       .bind(18, r.lateFrames)
       .bind(19, r.droppedFrames)
-      .bind(20, r.frameLog);
+      .bind(20, r.frameLog)
+      .bind(21, r.playbackFault);
   impl_->begin.run();
   impl_->begin.reset();
   // Still this process's session? Another process takes it over only when
@@ -696,6 +705,27 @@ void Store::recordResponse(const Response& r) {
         " is no longer owned by this process (ended, or taken over by another); the answer "
         "to trial " +
         std::to_string(r.trial) + " was not recorded");
+  }
+  if (r.supersedes > 0) {
+    // A re-presentation: its faulty answer stops being the live one in the
+    // same transaction (kept, undone = 2).
+    Statement& sup = impl_->supersede;
+    sup.bind(1, r.supersedes).bind(2, r.subjectId).bind(3, r.trial);
+    try {
+      sup.run();
+    } catch (...) {
+      sup.reset();
+      ins.reset();
+      exec("ROLLBACK");
+      throw;
+    }
+    sup.reset();
+    if (sqlite3_changes(db_) != 1) {
+      ins.reset();
+      exec("ROLLBACK");
+      throw InternalError("Store::recordResponse: response " + std::to_string(r.supersedes) +
+                          " is not the live faulty answer of trial " + std::to_string(r.trial));
+    }
   }
   try {
     ins.run();
@@ -766,7 +796,7 @@ std::vector<TrialRow> Store::trials() const {
   Statement q(db_,
               "SELECT s.code, r.session_id, r.trial, r.stimulus, r.item, r.condition, r.snr_db, r.answer, "
               "r.correct, r.rt_from_end_ms, r.rt_from_start_ms, r.replays, r.av_offset_mean_ms, "
-              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id, e.mode "
+              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id, e.mode, r.playback_fault "
               "FROM responses r JOIN subjects s ON s.id = r.subject_id "
               "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 "
               "ORDER BY s.id, r.trial",
@@ -790,9 +820,23 @@ std::vector<TrialRow> Store::trials() const {
     r.lateFrames = static_cast<int>(q.integer(14));
     r.droppedFrames = static_cast<int>(q.integer(15));
     row.mode = q.text(17);
+    r.playbackFault = q.text(18);
     r.subjectId = q.integer(16);
     out.push_back(std::move(row));
   }
+  return out;
+}
+
+std::vector<FaultyAnswer> Store::faultyAnswers(int64_t subjectId) const {
+  Statement q(db_,
+              "SELECT r.id, r.trial, r.playback_fault, (SELECT count(*) FROM responses p WHERE p.subject_id = "
+              "r.subject_id AND p.trial = r.trial AND p.undone = 2) FROM responses r WHERE r.subject_id = ? "
+              "AND r.undone = 0 AND r.playback_fault != '' ORDER BY r.trial",
+              path_);
+  q.bind(1, subjectId);
+  std::vector<FaultyAnswer> out;
+  while (q.step())
+    out.push_back({q.integer(0), static_cast<int>(q.integer(1)), q.text(2), static_cast<int>(q.integer(3))});
   return out;
 }
 
@@ -805,7 +849,7 @@ int Store::countEvents(const std::string& kind) const {
 std::string trialsCsv(const std::vector<TrialRow>& rows) {
   std::string out =
       "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
-      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode\n";
+      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode,playback_fault\n";
   char num[256];
   for (const TrialRow& row : rows) {
     const Response& r = row.response;
@@ -821,7 +865,7 @@ std::string trialsCsv(const std::vector<TrialRow>& rows) {
                   r.rtFromStart_ms, r.replays, r.avOffsetMean_ms, r.avOffsetMax_ms, r.lateFrames,
                   r.droppedFrames);
     out += num;
-    out += csvField(row.mode) + "\n";
+    out += csvField(row.mode) + "," + csvField(r.playbackFault) + "\n";
   }
   return out;
 }

@@ -109,6 +109,10 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   spec.interTrialInterval_s = ss.interTrialInterval_s;
   spec.replayLimit = ss.replayLimit;
   spec.practiceItems = ss.practiceItems;
+  const stimuli::PlaybackSettings& pb = info.protocol.playback;
+  spec.playbackTolerance = {pb.maxDroppedFrames, pb.maxLateFrames, pb.maxAvOffset_ms};
+  spec.representFaulty = pb.representFaulty;
+  spec.representLimit = pb.representLimit;
   for (const stimuli::Condition& c : info.protocol.conditions)
     info.conditionKinds[c.id] = stimuli::conditionKindName(c.kind);
   if (verifyFiles) verifyStimuli(dir, spec.stimuli);

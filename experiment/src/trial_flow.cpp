@@ -177,6 +177,11 @@ bool TrialFlow::answer(const std::string& item) {
     r.lateFrames = rep.lateFrames;
     r.droppedFrames = rep.droppedFrames;
     r.frameLog = rep.frameLog;
+    // Flagged when it happens, stored with the answer (docs/session-gui.md, "Honest trials").
+    r.playbackFault = playbackFault(rep, spec_.playbackTolerance);
+    lastFault_ = r.playbackFault;
+    faulty_ += r.playbackFault.empty() ? 0 : 1;
+    represented_ += session_.representing() ? 1 : 0;
     // Real steady time, not now_(): the latency is a property of the disk.
     const auto t0 = std::chrono::steady_clock::now();
     session_.answer(std::move(r));

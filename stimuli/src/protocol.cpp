@@ -346,6 +346,20 @@ void requireDistinctFileNames(const Protocol& p, const SourceLocation& where) {
       }
 }
 
+PlaybackSettings readPlayback(TableReader& root) {
+  PlaybackSettings p;
+  const toml::table* table = root.optionalTable("playback");
+  if (!table) return p;
+  TableReader t(*table, root.where("playback").file, "playback");
+  p.maxDroppedFrames = static_cast<int>(t.optionalInteger("max_dropped_frames", p.maxDroppedFrames, 0, 100000));
+  p.maxLateFrames = static_cast<int>(t.optionalInteger("max_late_frames", p.maxLateFrames, 0, 100000));
+  p.maxAvOffset_ms = t.optionalNumber("max_av_offset_ms", p.maxAvOffset_ms, 0, 10000);
+  p.representFaulty = t.optionalBool("represent_faulty", p.representFaulty);
+  p.representLimit = static_cast<int>(t.optionalInteger("represent_limit", p.representLimit, 1, 10));
+  t.rejectUnknownKeys();
+  return p;
+}
+
 FaceSettings readFace(TableReader& root) {
   FaceSettings f;
   const toml::table* table = root.optionalTable("face");
@@ -396,6 +410,7 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.levels = readLevels(root);
   p.conditions = readConditions(root, baseDir);
   p.session = readSession(root, p.items);
+  p.playback = readPlayback(root);
   p.face = readFace(root);
   p.output = readOutput(root);
   root.rejectUnknownKeys();

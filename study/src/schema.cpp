@@ -56,6 +56,21 @@ CREATE TABLE session_owners (
   started_utc TEXT NOT NULL, heartbeat_ms INTEGER NOT NULL);
 )sql";
 
+// Added by schema version 3 (both additive; migration from 2 changes no row):
+// - responses.playback_fault: why the trial's playback was faulty against the
+//   protocol's [playback] tolerances ('' when it was not). A faulty answer
+//   re-presented at the end of its block is kept with undone = 2 (superseded
+//   by the re-presentation's answer), so the live-answer index still holds.
+// - stimulus_checks: each stimulus file as last checked in full against the
+//   manifest (size, mtime, inode, sha256), so that later starts check by
+//   size, mtime and inode and re-hash in the background.
+constexpr std::string_view kSchemaV3 = R"sql(
+ALTER TABLE responses ADD COLUMN playback_fault TEXT NOT NULL DEFAULT '';
+CREATE TABLE stimulus_checks (
+  file TEXT PRIMARY KEY, size INTEGER NOT NULL, mtime_ns INTEGER NOT NULL, inode INTEGER NOT NULL,
+  sha256 TEXT NOT NULL, checked_utc TEXT NOT NULL);
+)sql";
+
 // The canonical columns, read once from an in-memory database made with the
 // SQL above: the schema's one source is that SQL.
 const std::map<std::string, std::vector<std::string>, std::less<>>& canonicalColumns() {
@@ -79,6 +94,7 @@ const std::map<std::string, std::vector<std::string>, std::less<>>& canonicalCol
 std::string_view schemaSql(int version) {
   if (version == 1) return kSchemaV1;
   if (version == 2) return kSchemaV2;
+  if (version == 3) return kSchemaV3;
   return {};
 }
 

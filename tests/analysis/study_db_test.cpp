@@ -128,9 +128,9 @@ TEST(AnalysisStudyDb, FilesThatAreNotFalaStudiesAreNamed) {
 }
 
 TEST(AnalysisStudyDb, AnUnknownSchemaVersionIsRefused) {
-  const fs::path db = studyDb("db-v3", "UPDATE meta SET value = '3' WHERE key = 'schema_version';");
+  const fs::path db = studyDb("db-v99", "UPDATE meta SET value = '99' WHERE key = 'schema_version';");
   const std::string e = errorOf(db);
-  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 3 is not one this fala reads"),
+  EXPECT_NE(e.find("study.db: meta.schema_version: schema version 99 is not one this fala reads"),
             std::string::npos)
       << e;
   EXPECT_NE(e.find("use a newer fala"), std::string::npos) << e;

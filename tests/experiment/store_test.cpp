@@ -167,10 +167,10 @@ TEST(Store, TidyCsvHasTheDocumentedColumns) {
   EXPECT_EQ(
       csv.substr(0, csv.find('\n')),
       "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
-      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode");
+      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode,playback_fault");
   EXPECT_NE(csv.find("S09,1,0," + schedule.trials[0].stimulus.file), std::string::npos) << csv;
   EXPECT_NE(csv.find(",1,850.5,2450.5,"), std::string::npos) << csv;
-  EXPECT_EQ(csv.substr(csv.size() - 6), ",test\n") << csv;  // the session's mode, last
+  EXPECT_EQ(csv.substr(csv.size() - 7), ",test,\n") << csv;  // the session's mode, then no playback fault
 }
 
 // ---- live sessions (issue 17, item 4) and schema migration ----
@@ -337,7 +337,10 @@ TEST(StoreMigration, ASchemaVersion1DatabaseKeepsEveryAnswer) {
   }
   // Schema version 1 is version 2 without session_owners: the database as fala
   // 1 left it, with a session still "running".
-  live::sql(db, "DROP TABLE session_owners; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+  // (Version 3's column and table are dropped too.)
+  live::sql(db,
+            "DROP TABLE session_owners; DROP TABLE stimulus_checks; ALTER TABLE responses DROP COLUMN "
+            "playback_fault; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   const std::string before = live::scalar(
       db, "SELECT group_concat(id || ':' || trial || ':' || answer || ':' || undone, ';') FROM responses");
   ASSERT_EQ(std::count(before.begin(), before.end(), ';'), 3) << before;

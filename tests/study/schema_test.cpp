@@ -73,7 +73,7 @@ TEST(StudySchema, WhatIsNotAStudyOfAReadableVersionIsAnInputErrorNamingIt) {
   }
   std::string e = inputErrorOf(newer, {});
   EXPECT_NE(
-      e.find("study.db: meta.schema_version: schema version 9 is not one this fala reads (versions 1 to 2)"
+      e.find("study.db: meta.schema_version: schema version 9 is not one this fala reads (versions 1 to 3)"
              ": use a newer fala"),
       std::string::npos)
       << e;

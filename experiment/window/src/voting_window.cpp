@@ -444,6 +444,22 @@ struct Drawer {
     return spans;
   }
 
+  /// The operator's discreet indicator of faulty playbacks (docs/session-gui.md,
+  /// "Honest trials"): a small dot in the bottom-right corner, amber after a
+  /// faulty trial, grey afterwards, with the count of this run beside it.
+  void faultIndicator() {
+    if (flow.faultyTrials() == 0) return;
+    const ImVec2 size = ImGui::GetIO().DisplaySize;
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    const bool last = !flow.lastFault().empty();
+    const ImU32 colour = last ? IM_COL32(230, 160, 30, 255) : IM_COL32(110, 110, 110, 255);
+    dl->AddCircleFilled(ImVec2(size.x - 12, size.y - 12), 4.0f, colour);
+    const std::string n = std::to_string(flow.faultyTrials());
+    const ImVec2 textSize = ImGui::CalcTextSize(n.c_str());
+    dl->AddText(ImVec2(size.x - 22 - textSize.x, size.y - 12 - textSize.y / 2), IM_COL32(110, 110, 110, 255),
+                n.c_str());
+  }
+
   /// Draws the current screen; returns an answer or replay clicked with the mouse.
   void draw(std::string& clicked, bool& replay) {
     ImGui::SetNextWindowPos(ImVec2(0, 0));
@@ -480,6 +496,7 @@ struct Drawer {
         clicked = trialScreen(replay);
         break;
     }
+    faultIndicator();
     ImGui::End();
   }
 };
@@ -851,6 +868,8 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
   sum.answered = static_cast<int>(sum.commit_ms.size());
   sum.load_ms = player.loadTimes_ms();
   sum.realtime = realtime.granted();
+  sum.faultyTrials = flow.faultyTrials();
+  sum.representedTrials = flow.representedTrials();
   return sum;
 }
 

@@ -51,6 +51,14 @@ struct AnalysisOptions {
   bool glmm = true;          ///< fit the GLMMs (the slowest part)
   /// Analyse simulated subjects' trials (sessions.mode "simulated") too; by default only real ones.
   bool include_simulated = false;
+  /// Analyse trials whose playback was faulty (Trial::playback_fault) too; by default they are left out.
+  bool include_faulty_playback = false;
+};
+
+/// Trials with a faulty playback of one subject in one condition.
+struct FaultyPlaybackCount {
+  std::string subject, condition;
+  size_t trials = 0;
 };
 
 struct Analysis {
@@ -70,6 +78,10 @@ struct Analysis {
   bool contains_simulated = false;              ///< simulated subjects' trials are among the analysed ones
   size_t simulated_trials = 0;                  ///< analysed trials of simulated subjects
   size_t simulated_trials_excluded = 0;  ///< simulated trials in the input left out (no include_simulated)
+  /// Trials with a faulty playback among the selected subjects' (left out unless include_faulty_playback),
+  /// per subject and condition, in subject then condition order.
+  std::vector<FaultyPlaybackCount> faulty_playback;
+  size_t faulty_playback_trials = 0;
 };
 
 /// Runs every analysis on the trials: the real subjects' only, unless options.include_simulated.

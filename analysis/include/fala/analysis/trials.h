@@ -25,6 +25,10 @@ struct Trial {
   /// Answered by a simulated subject: its session's mode is "simulated" (a database's sessions.mode, a
   /// CSV's optional `mode` column). Analysed only when asked (AnalysisOptions::include_simulated).
   bool simulated = false;
+  /// Why the trial's playback was faulty (a database's responses.playback_fault, a CSV's optional
+  /// `playback_fault` column); empty when it was not. Left out unless asked
+  /// (AnalysisOptions::include_faulty_playback).
+  std::string playback_fault;
 };
 
 /// The study row of a fala study database.

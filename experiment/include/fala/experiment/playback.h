@@ -47,6 +47,20 @@ struct FrameRecord {
 /// The report of a play from its frame records (pure; tested directly).
 PlaybackReport summarizePlayback(const std::vector<FrameRecord>& frames, media::FrameRate fps);
 
+/// How faulty a play may be before its trial is flagged (the protocol's
+/// [playback] keys; docs/session-gui.md, "Honest trials").
+struct PlaybackTolerance {
+  int maxDroppedFrames = 0;
+  int maxLateFrames = 0;
+  double maxAvOffset_ms = 45.0;  ///< ITU-R BT.1359-1 (1998), sound before vision
+};
+
+/// Why a play is faulty against `tolerance` (pure; tested on fake clocks):
+/// "" when it is not, else each limit it exceeds, e.g. "3 dropped frames
+/// (at most 0); A/V offset 61.2 ms (at most 45)". A play that showed no frame
+/// of a clip that has frames is faulty too.
+std::string playbackFault(const PlaybackReport& report, const PlaybackTolerance& tolerance);
+
 /// What the trial flow needs from a player (faked in tests).
 class ClipPlayer {
  public:

@@ -5,9 +5,12 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "fala/experiment/playback.h"
 #include "fala/experiment/schedule.h"
 #include "fala/experiment/store.h"
 
@@ -27,6 +30,12 @@ struct StudySpec {
   double interTrialInterval_s = 1.0;
   int replayLimit = 0;
   std::vector<std::string> practiceItems;
+  /// [playback]: a test trial whose play exceeds these is flagged faulty
+  /// (Response::playbackFault), and with representFaulty presented again at
+  /// the end of its block, at most representLimit times.
+  PlaybackTolerance playbackTolerance;
+  bool representFaulty = false;
+  int representLimit = 1;
 };
 
 /// The answer given for "none of the above".
@@ -41,8 +50,12 @@ class Session {
   /// Session that is immediately done(), with no session row (sessionId() 0).
   Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode);
 
-  bool done() const { return position_ >= static_cast<int>(schedule_.trials.size()); }
-  int position() const { return position_; }  ///< index of the current trial
+  /// Every trial answered, and no faulty one left to present again.
+  bool done() const { return position_ >= static_cast<int>(schedule_.trials.size()) && !repeat_; }
+  int position() const { return position_; }  ///< the first unanswered trial
+  /// The current trial presents a faulty trial again (at the end of its block:
+  /// every trial of the block answered), replacing its faulty answer.
+  bool representing() const { return repeat_.has_value(); }
   int total() const { return static_cast<int>(schedule_.trials.size()); }
   const ScheduledTrial& current() const;
   const Schedule& schedule() const { return schedule_; }
@@ -52,8 +65,11 @@ class Session {
   bool breakDue() const;
 
   /// Commits the answer to the current trial (subject, session, trial index,
-  /// stimulus and correctness are filled here) and advances.
+  /// stimulus and correctness are filled here; for a re-presentation the
+  /// faulty answer it supersedes) and advances.
   void answer(Response response);
+  /// The subject's live answers flagged faulty (all sessions).
+  std::vector<FaultyAnswer> faultyAnswers() const { return store_.faultyAnswers(subjectId_); }
   /// Withdraws the last answer where the protocol allows it (an event is
   /// recorded); returns false when not allowed or nothing to undo.
   bool undo();
@@ -68,7 +84,13 @@ class Session {
   int64_t subjectId_ = 0;
   int64_t sessionId_ = 0;
   int position_ = 0;
+  std::optional<FaultyAnswer> repeat_;  ///< the faulty answer the current trial presents again
+  std::map<int, int> blockEnd_;         ///< block → one past its last schedule position
   bool closed_ = false;
+
+  /// The current trial from the store: the first unanswered one, or a faulty
+  /// trial of a finished block to present again.
+  void refresh();
 };
 
 }  // namespace fala::experiment

@@ -24,8 +24,9 @@ struct sqlite3;
 namespace fala::experiment {
 
 /// The schema version written (fala/study/schema.h): 2 added `session_owners`
-/// (the live-session lock); version 1 databases are migrated in place on
-/// opening, keeping every row (docs/database.md).
+/// (the live-session lock), 3 `responses.playback_fault` and `stimulus_checks`;
+/// older databases are migrated in place on opening, keeping every row
+/// (docs/database.md).
 using study::kSchemaVersion;
 
 /// A live session refreshes its owner row this often (background thread).
@@ -84,6 +85,20 @@ struct Response {
   int lateFrames = 0;
   int droppedFrames = 0;
   std::string frameLog;  ///< JSON: per frame [k, audio clock at presentation] (may be empty)
+  /// Why the playback was faulty against the protocol's [playback] tolerances
+  /// (playbackFault()); empty when it was not.
+  std::string playbackFault;
+  /// A re-presentation of a faulty trial: the responses.id of the faulty answer
+  /// it replaces as the trial's live answer (kept, undone = 2); 0 otherwise.
+  int64_t supersedes = 0;
+};
+
+/// A live answer whose playback was faulty.
+struct FaultyAnswer {
+  int64_t responseId = 0;
+  int trial = 0;
+  std::string fault;
+  int representations = 0;  ///< answers of this trial it already superseded (re-presentations before it)
 };
 
 /// A row of the tidy export.
@@ -147,6 +162,8 @@ class Store {
 
   /// All answered (non-undone) trials, in subject then trial order.
   std::vector<TrialRow> trials() const;
+  /// The subject's live answers flagged faulty (playback_fault), in trial order.
+  std::vector<FaultyAnswer> faultyAnswers(int64_t subjectId) const;
   /// Number of events of a kind (for tests and reports).
   int countEvents(const std::string& kind) const;
 
@@ -167,7 +184,7 @@ std::string utcNow();
 
 /// The tidy CSV of Store::trials(): subject,session,trial,stimulus,item,
 /// condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,
-/// av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames.
+/// av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode,playback_fault.
 std::string trialsCsv(const std::vector<TrialRow>& rows);
 
 }  // namespace fala::experiment

@@ -79,6 +79,14 @@ class TrialFlow {
   const std::vector<double>& commitLatencies_ms() const { return commit_ms_; }
   /// Playback report of every committed test answer, in order.
   const std::vector<PlaybackReport>& reports() const { return reports_; }
+  /// Test answers of this run whose playback was faulty (flagged; docs/session-gui.md, "Honest trials").
+  int faultyTrials() const { return faulty_; }
+  /// Re-presentations of faulty trials answered in this run.
+  int representedTrials() const { return represented_; }
+  /// The fault of the last test answer ("" when its playback was fine).
+  const std::string& lastFault() const { return lastFault_; }
+  /// The trial being played or answered presents a faulty trial again.
+  bool representing() const { return !inPractice_ && session_.representing(); }
 
  private:
   bool practicePhase() const { return practiceIndex_ < static_cast<int>(practice_.size()); }
@@ -113,6 +121,8 @@ class TrialFlow {
 
   std::vector<double> commit_ms_;
   std::vector<PlaybackReport> reports_;
+  int faulty_ = 0, represented_ = 0;
+  std::string lastFault_;
 };
 
 /// The practice stimuli of a set: for each protocol practice item, its

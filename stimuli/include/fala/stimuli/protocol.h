@@ -149,6 +149,21 @@ struct SessionSettings {
   ScheduleSettings schedule;
 };
 
+/// [playback]: when a trial's playback counts as faulty (docs/session-gui.md,
+/// "Honest trials"): more dropped or late frames than allowed, or a frame
+/// presented further than max_av_offset_ms from its time on the audio clock.
+/// A faulty trial is flagged and stored as such; with represent_faulty it is
+/// presented again at the end of its block (at most represent_limit times).
+struct PlaybackSettings {
+  int maxDroppedFrames = 0;
+  int maxLateFrames = 0;
+  /// The audio-leading detectability threshold of ITU-R BT.1359-1 (1998): sound
+  /// 45 ms before the picture is detectable (a late frame lags its sound).
+  double maxAvOffset_ms = 45.0;
+  bool representFaulty = false;
+  int representLimit = 1;
+};
+
 /// [face]: eyes that live and the camera of the talking-head conditions
 /// (docs/face-life.md, protocols/README.md). Off unless the protocol says so.
 struct FaceSettings {
@@ -175,6 +190,7 @@ struct Protocol {
   LevelSettings levels;
   std::vector<Condition> conditions;
   SessionSettings session;
+  PlaybackSettings playback;
   FaceSettings face;
   OutputSettings output;
 

@@ -12,13 +12,15 @@
 namespace fala::study {
 
 /// The version this fala writes (meta.schema_version).
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 /// The oldest version this fala still reads (the Store migrates it to kSchemaVersion).
 inline constexpr int kOldestSchemaVersion = 1;
 
 /// The SQL that creates what `version` added: 1 every table of the study, its
 /// subjects, sessions, schedules, responses and events; 2 the session_owners
-/// table (the live-session lock). Empty for another version.
+/// table (the live-session lock); 3 responses.playback_fault (honest trials)
+/// and the stimulus_checks table (the start-up check's cache). Empty for
+/// another version.
 std::string_view schemaSql(int version);
 
 /// The columns of `table` in the current schema, in order, read from the SQL

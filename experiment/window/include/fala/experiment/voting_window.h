@@ -75,6 +75,8 @@ struct VotingRunSummary {
   int partialFrames = 0;                  ///< frames that redrew the clip area only
   bool realtime = false;                  ///< real-time priority was granted while clips played
   std::vector<double> load_ms;            ///< each clip load (audio + decoder start), during the interval
+  int faultyTrials = 0;                   ///< answers of this run flagged for a faulty playback
+  int representedTrials = 0;              ///< re-presentations of faulty trials answered in this run
 };
 
 /// Runs one subject's session (or resumes it) in a window until it ends or is aborted.
