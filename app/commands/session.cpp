@@ -54,6 +54,7 @@ void runSimulate(const SimulateOptions& o) {
 struct RunOptions {
   std::string dir, subject, db, size = "1280x800";
   bool fullscreen = false;
+  bool fullCheck = false;
 };
 
 void parseSize(const std::string& size, int& w, int& h) {
@@ -69,14 +70,20 @@ void runSession(const RunOptions& o) {
   experiment::VotingWindowOptions w;
   parseSize(o.size, w.width, w.height);
   w.fullscreen = o.fullscreen;
+  w.fullCheck = o.fullCheck;
   w = experiment::votingOptionsFromEnv(w);
-  // Every stimulus is checked against the manifest before the window opens.
-  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
+  // The folder, manifest and protocol are checked here; the stimulus files in
+  // the window, which shows the check's progress (docs/session-gui.md, "Start-up").
+  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir, /*verifyFiles=*/false);
   const std::string dbPath = defaultDb(o.dir, o.db);
   const experiment::VotingRunSummary sum = experiment::runVotingWindow(set, dbPath, o.subject, w);
   std::printf("subject %s: %d answer(s) recorded in this run; session %s; database %s\n", o.subject.c_str(),
               sum.answered, sum.completed ? "completed" : "aborted (run the same command to resume)",
               dbPath.c_str());
+  if (!sum.refusal.empty())
+    throw InputError({o.dir}, "a trial was refused: " + sum.refusal +
+                                  ". The session stopped (aborted); every answer is saved. Restore the file "
+                                  "or rebuild the set, then run the same command to resume");
   if (sum.faultyTrials > 0)
     std::printf("subject %s: %d trial(s) of this run flagged for a faulty playback (%d re-presentation(s)); "
                 "fala analyze leaves flagged trials out\n",
@@ -146,6 +153,9 @@ void setup(CLI::App& app) {
   r->add_option("--db", run->db, "Study database (default: <stimulus-dir>/study.db)");
   r->add_flag("--fullscreen", run->fullscreen, "Full screen on the primary monitor");
   r->add_option("--size", run->size, "Window size WIDTHxHEIGHT (pixels)")->capture_default_str();
+  r->add_flag("--full-check", run->fullCheck,
+              "Hash every stimulus file before the first trial (by default a file checked before is checked by "
+              "size, mtime and inode, and re-hashed in the background)");
   r->callback([run] { runSession(*run); });
 
   auto ex = std::make_shared<ExportOptions>();

@@ -840,6 +840,40 @@ std::vector<FaultyAnswer> Store::faultyAnswers(int64_t subjectId) const {
   return out;
 }
 
+std::map<std::string, StimulusCheckRecord> Store::stimulusChecks() const {
+  Statement q(db_, "SELECT file, size, mtime_ns, inode, sha256 FROM stimulus_checks", path_);
+  std::map<std::string, StimulusCheckRecord> out;
+  while (q.step()) out[q.text(0)] = {q.text(0), {q.integer(1), q.integer(2), q.integer(3)}, q.text(4)};
+  return out;
+}
+
+void Store::saveStimulusChecks(const std::vector<StimulusCheckRecord>& records) {
+  if (records.empty()) return;
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement ins(db_, "INSERT OR REPLACE INTO stimulus_checks VALUES (?, ?, ?, ?, ?, ?)", path_);
+    const std::string now = utcNow();
+    for (const StimulusCheckRecord& r : records) {
+      ins.bind(1, r.file)
+          .bind(2, r.stamp.size)
+          .bind(3, r.stamp.mtime_ns)
+          .bind(4, r.stamp.inode)
+          .bind(5, r.sha256)
+          .bind(6, now);
+      ins.run();
+      ins.reset();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void Store::forgetStimulusCheck(const std::string& file) {
+  Statement(db_, "DELETE FROM stimulus_checks WHERE file = ?", path_).bind(1, file).run();
+}
+
 int Store::countEvents(const std::string& kind) const {
   Statement q(db_, "SELECT count(*) FROM events WHERE kind = ?", path_);
   q.bind(1, kind).step();

@@ -5,6 +5,7 @@
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/core/text.h"
+#include "fala/experiment/stimulus_check.h"
 #include "fala/stimuli/set_check.h"
 
 namespace fala::experiment {
@@ -37,25 +38,8 @@ std::vector<Stimulus> readManifest(const json& m, const std::string& file) {
 }
 
 void verifyStimuli(const fs::path& dir, const std::vector<Stimulus>& stimuli) {
-  std::string problems;
-  size_t count = 0;
-  for (const Stimulus& s : stimuli) {
-    const fs::path p = dir / s.file;
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
-      problems += "\n  missing: " + s.file;
-      ++count;
-    } else if (sha256File(p) != s.sha256) {
-      problems += "\n  changed since the build (sha256 differs): " + s.file;
-      ++count;
-    }
-  }
-  if (count > 0)
-    throw InputError({dir.string()}, std::to_string(count) +
-                                         " stimulus file(s) do not match the manifest; the "
-                                         "session cannot start:" +
-                                         problems +
-                                         "\nRebuild the set (fala stimuli build) or restore the files.");
+  // Every file hashed in full (no record of an earlier check is trusted).
+  StimulusChecker(dir, stimuli, {}, true).checkAtStart();
 }
 
 }  // namespace

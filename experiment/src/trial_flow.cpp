@@ -77,11 +77,23 @@ void TrialFlow::startTrial() {
   current_ = *s;
   replays_ = 0;
   answerPause_ms_ = 0;
+  practiceRight_.reset();
+  if (check_)
+    if (const std::string problem = check_(current_); !problem.empty()) return refuse(problem);
   if (loadedFile_ != current_.file) {
     player_.load(current_);
     loadedFile_ = current_.file;
   }
   playClip();
+}
+
+void TrialFlow::refuse(const std::string& problem) {
+  refusal_ = problem;
+  refusedFile_ = current_.file;
+  session_.log("stimulus-refused", problem + "; the session stops (every answer kept)");
+  session_.close();
+  enter(Screen::Aborted);
+  finished_ = true;
 }
 
 void TrialFlow::playClip() {
@@ -163,6 +175,7 @@ bool TrialFlow::answer(const std::string& item) {
         {"stimulus", current_.file},        {"item", current_.item}, {"answer", item},
         {"correct", item == current_.item}, {"rt_ms", fromEnd},      {"replays", replays_}};
     session_.log("practice-answer", detail.dump());
+    practiceRight_ = item == current_.item;
     ++practiceIndex_;
   } else {
     Response r;

@@ -360,6 +360,23 @@ PlaybackSettings readPlayback(TableReader& root) {
   return p;
 }
 
+TextSettings readTexts(TableReader& root) {
+  TextSettings x;
+  const toml::table* table = root.optionalTable("texts");
+  if (!table) return x;
+  TableReader t(*table, root.where("texts").file, "texts");
+  x.language = t.optionalChoice("language", {"pt-BR", "en"}, x.language);
+  x.operatorLanguage = t.optionalChoice("operator_language", {"pt-BR", "en"}, x.language);
+  x.instructions = t.optionalString("instructions", "");
+  x.practiceDone = t.optionalString("practice_done", "");
+  x.practiceCorrect = t.optionalString("practice_correct", "");
+  x.practiceWrong = t.optionalString("practice_wrong", "");
+  x.breakText = t.optionalString("break", "");
+  x.end = t.optionalString("end", "");
+  t.rejectUnknownKeys();
+  return x;
+}
+
 FaceSettings readFace(TableReader& root) {
   FaceSettings f;
   const toml::table* table = root.optionalTable("face");
@@ -411,6 +428,7 @@ Protocol parseProtocol(std::string_view bytes, const std::string& name,
   p.conditions = readConditions(root, baseDir);
   p.session = readSession(root, p.items);
   p.playback = readPlayback(root);
+  p.texts = readTexts(root);
   p.face = readFace(root);
   p.output = readOutput(root);
   root.rejectUnknownKeys();

@@ -13,7 +13,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <atomic>
 #include <deque>
+#include <exception>
+#include <memory>
 #include <filesystem>
 #include <thread>
 #include <utility>
@@ -26,8 +29,11 @@
 
 #include "fala/core/error.h"
 #include "fala/experiment/frame_pacing.h"
+#include "fala/experiment/stimulus_check.h"
 #include "fala/experiment/trial_flow.h"
 #include "fala/render/image.h"
+
+#include "fala/experiment/session_texts.h"
 
 namespace fala::experiment {
 namespace {
@@ -307,30 +313,36 @@ void blendOff(const ImDrawList*, const ImDrawCmd*) {
   glDisable(GL_BLEND);
 }
 
-// ---- texts (pt-BR for the subject, English for the operator) ----
-
-std::string instructionsText(const stimuli::Protocol& p) {
-  return "Você vai ouvir a frase \"" + p.carrier.text +
-         " ...\" seguida de uma palavra sem sentido.\n\n"
-         "Depois de cada frase, escolha no painel à direita a palavra que você ouviu\n"
-         "(clique no botão ou pressione a tecla indicada nele).\n\n"
-         "Se estiver em dúvida, arrisque. Escolha \"" +
-         p.session.noneLabel +
-         "\" somente se não tiver\nnenhuma ideia ou se ouviu algo que não está na lista.\n\n"
-         "Pressione Enter para começar.";
-}
-
-constexpr const char* kOperatorNote =
-    "Operator: F9 pause/resume   F10 abort (F10 or Y confirms, Esc cancels)   Ctrl+Z undo the last answer "
-    "(when the protocol allows it)";
-
 // ---- drawing ----
+
+/// The start-up check's progress: the first screen of a session, drawn at once
+/// (docs/session-gui.md, "Start-up").
+void drawChecking(const WindowTexts& texts, size_t done, size_t total) {
+  const ImVec2 size = ImGui::GetIO().DisplaySize;
+  ImGui::SetNextWindowPos(ImVec2(0, 0));
+  ImGui::SetNextWindowSize(size);
+  ImGui::Begin("##checking", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoBackground);
+  ImGui::SetCursorPos(ImVec2(size.x * 0.12f, size.y * 0.18f));
+  ImGui::BeginGroup();
+  ImGui::TextUnformatted(texts.checkingTitle.c_str());
+  ImGui::Dummy(ImVec2(0, 16));
+  ImGui::TextUnformatted(
+      fillIn(fillIn(texts.checking, "done", std::to_string(done)), "total", std::to_string(total)).c_str());
+  ImGui::Dummy(ImVec2(0, 8));
+  ImGui::ProgressBar(total ? static_cast<float>(done) / static_cast<float>(total) : 0.0f,
+                     ImVec2(size.x * 0.5f, 18), "");
+  ImGui::EndGroup();
+  ImGui::End();
+}
 
 struct Drawer {
   const StimulusSetInfo& set;
   TrialFlow& flow;
   Gui& gui;
   const VotingWindowOptions& opt;
+  const WindowTexts& texts;
 
   PanelLayout layout() const {
     int w = 0, h = 0;
@@ -349,17 +361,17 @@ struct Drawer {
     ImGui::EndGroup();
     if (operatorNote) {
       ImGui::SetCursorPos(ImVec2(16, size.y - 40));
-      ImGui::TextDisabled("%s", kOperatorNote);
+      ImGui::TextDisabled("%s", texts.operatorKeys.c_str());
     }
   }
 
   void progressBar(const PanelLayout& l) {
     const FlowProgress p = flow.progress();
     ImGui::SetCursorScreenPos(ImVec2(l.progress.x, l.progress.y));
-    if (p.practice)
-      ImGui::Text("Treino %d de %d", p.index + 1, p.total);
-    else
-      ImGui::Text("Estímulo %d de %d", std::min(p.index + 1, p.total), p.total);
+    const std::string& format = p.practice ? texts.practiceProgress : texts.trialProgress;
+    const int shown = p.practice ? p.index + 1 : std::min(p.index + 1, p.total);
+    ImGui::TextUnformatted(
+        fillIn(fillIn(format, "i", std::to_string(shown)), "n", std::to_string(p.total)).c_str());
     ImGui::SetCursorScreenPos(ImVec2(l.progress.x, l.progress.y + 30));
     const float done = p.total > 0 ? static_cast<float>(p.index) / p.total : 0.0f;
     ImGui::ProgressBar(done, ImVec2(l.progress.w, 18), "");
@@ -378,6 +390,7 @@ struct Drawer {
       dl->AddCallback(ImDrawCallback_ResetRenderState, nullptr);
     }
     progressBar(l);
+    if (const std::optional<bool> right = flow.practiceFeedback()) practiceFeedback(l, *right);
     const bool open = flow.screen() == Screen::Answering;
     std::string clicked;
     ImGui::BeginDisabled(!open);
@@ -396,10 +409,22 @@ struct Drawer {
     if (set.spec.replayLimit > 0) {
       ImGui::BeginDisabled(!flow.canReplay());
       ImGui::SetCursorScreenPos(ImVec2(l.replay.x, l.replay.y));
-      replayClicked = ImGui::Button("Espaço   Ouvir de novo##replay", ImVec2(l.replay.w, l.replay.h));
+      replayClicked = ImGui::Button((texts.replayButton + "##replay").c_str(), ImVec2(l.replay.w, l.replay.h));
       ImGui::EndDisabled();
     }
     return clicked;
+  }
+
+  /// After a practice answer, in the clip area during the interval.
+  void practiceFeedback(const PanelLayout& l, bool right) {
+    std::string label = flow.currentStimulus().item;
+    for (size_t i = 0; i < set.spec.itemIds.size(); ++i)
+      if (set.spec.itemIds[i] == label) label = set.spec.itemLabels[i];
+    const std::string text = right ? texts.practiceCorrect : fillIn(texts.practiceWrong, "answer", label);
+    const ImVec2 size = ImGui::CalcTextSize(text.c_str());
+    ImGui::SetCursorScreenPos(
+        ImVec2(l.clipArea.x + (l.clipArea.w - size.x) / 2, l.clipArea.y + (l.clipArea.h - size.y) / 2));
+    ImGui::TextUnformatted(text.c_str());
   }
 
   /// While the clip plays the panel cannot change (it is disabled, and the
@@ -470,27 +495,26 @@ struct Drawer {
                      ImGuiWindowFlags_NoBackground);
     switch (flow.screen()) {
       case Screen::Instructions:
-        message("Instruções", instructionsText(set.protocol), true);
+        message(texts.instructionsTitle, texts.instructions, true);
         break;
       case Screen::PracticeDone:
-        message("Fim do treino",
-                "O teste vai começar. As respostas agora contam.\n\nPressione Enter para continuar.", true);
+        message(texts.practiceDoneTitle, texts.practiceDone, true);
         break;
       case Screen::Break:
-        message("Pausa", "Descanse um pouco.\n\nPressione Enter quando quiser continuar.", true);
+        message(texts.breakTitle, texts.breakText, true);
         break;
       case Screen::Paused:
-        message("Pausado", "Aguarde o responsável pelo teste.\n\n(Operator: F9 resumes.)", true);
+        message(texts.pausedTitle, texts.paused + "\n\n" + texts.pausedOperator, true);
         break;
       case Screen::ConfirmAbort:
-        message("Abort the session?",
-                "Every answer given so far is kept.\n\nF10 or Y: abort    Esc or N: go back", false);
+        message(texts.confirmAbortTitle, texts.confirmAbort, false);
         break;
       case Screen::End:
-        message("Fim", "Obrigado pela sua participação!\n\nPressione Enter para fechar.", false);
+        message(texts.endTitle, texts.end, false);
         break;
       case Screen::Aborted:
-        message("Session aborted", "All answers are saved.", false);
+        message(flow.refusal().empty() ? texts.abortedTitle : texts.refusedTitle,
+                flow.refusal().empty() ? texts.aborted : flow.refusal() + "\n\n" + texts.aborted, false);
         break;
       default:
         clicked = trialScreen(replay);
@@ -503,7 +527,7 @@ struct Drawer {
 
 // ---- keys ----
 
-void handleKey(const KeyPress& k, TrialFlow& flow, const StudySpec& spec) {
+void handleKey(const KeyPress& k, TrialFlow& flow, const StudySpec& spec, char confirmKey) {
   const Screen s = flow.screen();
   if (k.key == GLFW_KEY_F9) return flow.togglePause();
   if (k.key == GLFW_KEY_F10) return s == Screen::ConfirmAbort ? flow.confirmAbort() : flow.requestAbort();
@@ -512,7 +536,8 @@ void handleKey(const KeyPress& k, TrialFlow& flow, const StudySpec& spec) {
     return;
   }
   if (s == Screen::ConfirmAbort) {
-    if (k.key == GLFW_KEY_Y) flow.confirmAbort();
+    // Y, or the operator language's letter of "yes" (pt-BR: S).
+    if (k.key == GLFW_KEY_Y || k.key == GLFW_KEY_A + (confirmKey - 'A')) flow.confirmAbort();
     if (k.key == GLFW_KEY_ESCAPE || k.key == GLFW_KEY_N) flow.cancelAbort();
     return;
   }
@@ -766,15 +791,73 @@ std::string windowTitle(const StimulusSetInfo& set, const std::string& subjectCo
   return "fala session - " + set.protocol.study.id + " - " + subjectCode;
 }
 
+/// The start-up check in the window (docs/session-gui.md, "Start-up"): the
+/// progress screen at once, the files checked on a worker thread (by their
+/// recorded size, mtime and inode, or hashed in full), the new full checks
+/// recorded. Null when the window was closed meanwhile (nothing started).
+std::unique_ptr<StimulusChecker> checkInWindow(const StimulusSetInfo& set, Store& store,
+                                               const VotingWindowOptions& opt, Gui& gui,
+                                               const WindowTexts& texts, VotingRunSummary& sum) {
+  auto checker = std::make_unique<StimulusChecker>(set.dir, set.spec.stimuli, store.stimulusChecks(),
+                                                   opt.fullCheck);
+  std::atomic<size_t> done{0};
+  std::atomic<bool> finished{false};
+  const size_t total = set.spec.stimuli.size();
+  std::vector<StimulusCheckRecord> records;
+  std::exception_ptr failure;
+  std::thread worker([&] {
+    try {
+      records = checker->checkAtStart([&](size_t d, size_t) { done = d; });
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    finished = true;
+  });
+  bool closed = false;
+  for (bool first = true; !finished || first; first = false) {
+    gui.beginFrame();
+    drawChecking(texts, done, total);
+    gui.endFrame();
+    glfwSwapBuffers(gui.window());
+    if (first) {
+      sum.firstScreen_ms = steadyMs();
+      if (opt.testHooks) std::fprintf(stderr, "fala-hook screen=checking total=%zu\n", total);
+    }
+    glfwWaitEventsTimeout(0.05);
+    if (glfwWindowShouldClose(gui.window())) {
+      closed = true;
+      checker->cancel();
+      break;
+    }
+  }
+  worker.join();  // a closed window waits for the file being hashed, no more (see checkAtStart)
+  if (failure) std::rethrow_exception(failure);
+  if (closed) return nullptr;
+  store.saveStimulusChecks(records);
+  sum.hashedAtStart = checker->hashedAtStart();
+  return checker;
+}
+
 VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
                              const VotingWindowOptions& opt, Gui& gui) {
+  const WindowTexts texts = windowTexts(set.protocol);
+  VotingRunSummary sum;
+  const std::unique_ptr<StimulusChecker> checker = checkInWindow(set, store, opt, gui, texts, sum);
+  if (!checker) return sum;  // closed while checking: no session was begun
   Session session(store, set.spec, subjectCode, opt.answerDriver ? "window-auto" : "window");
   AvClipPlayer player(set.dir);
   const std::string firstCondition =
       set.protocol.conditions.empty() ? "" : set.protocol.conditions.front().id;
   TrialFlow flow(session, set.spec, practiceStimuli(set.spec, firstCondition), player, steadyMs);
-  Drawer drawer{set, flow, gui, opt};
-  VotingRunSummary sum;
+  // The files not hashed at start are hashed in the background, the coming trials' first;
+  // each trial's file is verified before it plays (a changed one is refused).
+  std::vector<std::string> order;
+  for (const Stimulus& s : practiceStimuli(set.spec, firstCondition)) order.push_back(s.file);
+  for (size_t i = static_cast<size_t>(session.position()); i < session.schedule().trials.size(); ++i)
+    order.push_back(session.schedule().trials[i].stimulus.file);
+  checker->startBackground(order);
+  flow.setStimulusCheck([&checker](const Stimulus& s) { return checker->verify(s.file); });
+  Drawer drawer{set, flow, gui, opt, texts};
   gui.input().keys.clear();
 
   Screen shown = Screen::Aborted;  // forces the first hook line
@@ -796,7 +879,7 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
       break;
     }
     for (std::deque<KeyPress>& keys = gui.input().keys; !keys.empty(); keys.pop_front())
-      handleKey(keys.front(), flow, set.spec);
+      handleKey(keys.front(), flow, set.spec, texts.confirmKey);
     flow.tick();
     if (opt.answerDriver) {
       opt.answerDriver->tick(flow);
@@ -806,6 +889,7 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
     if (changed) {
       if (flow.screen() == Screen::Playing && shown != Screen::Paused && shown != Screen::ConfirmAbort)
         gui.clearFrame();
+      if (flow.screen() == Screen::Instructions && sum.instructions_ms == 0) sum.instructions_ms = steadyMs();
       if (opt.testHooks) {
         hookScreen(flow);
         if (flow.screen() == Screen::Answering) hookButtons(drawer.layout(), set.spec);
@@ -869,6 +953,10 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
   sum.load_ms = player.loadTimes_ms();
   sum.realtime = realtime.granted();
   sum.faultyTrials = flow.faultyTrials();
+  if (!flow.refusal().empty()) {
+    sum.refusal = flow.refusal();
+    store.forgetStimulusCheck(flow.refusedFile());  // the next start hashes it in full
+  }
   sum.representedTrials = flow.representedTrials();
   return sum;
 }

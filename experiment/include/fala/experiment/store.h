@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 
 #include "fala/core/error.h"
 #include "fala/experiment/schedule.h"
+#include "fala/experiment/stimulus_check.h"
 #include "fala/study/schema.h"
 
 struct sqlite3;
@@ -164,6 +166,12 @@ class Store {
   std::vector<TrialRow> trials() const;
   /// The subject's live answers flagged faulty (playback_fault), in trial order.
   std::vector<FaultyAnswer> faultyAnswers(int64_t subjectId) const;
+  /// The stimulus files as last hashed in full (stimulus_checks), by file.
+  std::map<std::string, StimulusCheckRecord> stimulusChecks() const;
+  /// Records full checks (one transaction), replacing earlier ones of the same files.
+  void saveStimulusChecks(const std::vector<StimulusCheckRecord>& records);
+  /// Forgets a file's check (it was found changed): the next start hashes it in full.
+  void forgetStimulusCheck(const std::string& file);
   /// Number of events of a kind (for tests and reports).
   int countEvents(const std::string& kind) const;
 

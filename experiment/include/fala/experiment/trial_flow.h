@@ -12,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -85,6 +86,17 @@ class TrialFlow {
   int representedTrials() const { return represented_; }
   /// The fault of the last test answer ("" when its playback was fine).
   const std::string& lastFault() const { return lastFault_; }
+  /// Checks each stimulus before it plays ("" when it may play, else what is
+  /// wrong): a trial whose file changed since the start-up check is refused,
+  /// and the session stops as aborted, every answer kept (docs/session-gui.md, "Start-up").
+  void setStimulusCheck(std::function<std::string(const Stimulus&)> check) { check_ = std::move(check); }
+  /// Why a trial was refused ("" when none was); the file refused.
+  const std::string& refusal() const { return refusal_; }
+  const std::string& refusedFile() const { return refusedFile_; }
+  /// After a practice answer, during the interval: whether it was right (practice feedback).
+  std::optional<bool> practiceFeedback() const {
+    return screen_ == Screen::InterTrial ? practiceRight_ : std::nullopt;
+  }
   /// The trial being played or answered presents a faulty trial again.
   bool representing() const { return !inPractice_ && session_.representing(); }
 
@@ -123,6 +135,10 @@ class TrialFlow {
   std::vector<PlaybackReport> reports_;
   int faulty_ = 0, represented_ = 0;
   std::string lastFault_;
+  std::function<std::string(const Stimulus&)> check_;
+  std::string refusal_, refusedFile_;
+  std::optional<bool> practiceRight_;
+  void refuse(const std::string& problem);
 };
 
 /// The practice stimuli of a set: for each protocol practice item, its

@@ -164,6 +164,19 @@ struct PlaybackSettings {
   int representLimit = 1;
 };
 
+/// [texts]: what the subject and the operator read in the session window
+/// (docs/session-gui.md, "Texts"). `language` picks the built-in texts of the
+/// subject's screens ("pt-BR", the default, or "en"); `operatorLanguage` (by
+/// default the same) those of the operator, all in that one language. A
+/// non-empty text below replaces the built-in one of its screen; in
+/// `instructions`, "{carrier}" and "{none}" stand for the carrier text and the
+/// none label; in `practiceWrong`, "{answer}" for the right item's label.
+struct TextSettings {
+  std::string language = "pt-BR";
+  std::string operatorLanguage = "pt-BR";
+  std::string instructions, practiceDone, practiceCorrect, practiceWrong, breakText, end;
+};
+
 /// [face]: eyes that live and the camera of the talking-head conditions
 /// (docs/face-life.md, protocols/README.md). Off unless the protocol says so.
 struct FaceSettings {
@@ -191,6 +204,7 @@ struct Protocol {
   std::vector<Condition> conditions;
   SessionSettings session;
   PlaybackSettings playback;
+  TextSettings texts;
   FaceSettings face;
   OutputSettings output;
 

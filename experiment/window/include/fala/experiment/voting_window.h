@@ -41,6 +41,10 @@ struct VotingWindowOptions {
   /// plays (env FALA_REALTIME=1); needs CAP_SYS_NICE or an rtprio limit,
   /// else a warning and normal priority.
   bool realtime = false;
+  /// Hash every stimulus file in full before the first trial, trusting no
+  /// record of an earlier check (the behaviour before the start-up cache;
+  /// `fala session run --full-check`).
+  bool fullCheck = false;
 };
 
 /// Options with the test hooks taken from the environment.
@@ -77,6 +81,11 @@ struct VotingRunSummary {
   std::vector<double> load_ms;            ///< each clip load (audio + decoder start), during the interval
   int faultyTrials = 0;                   ///< answers of this run flagged for a faulty playback
   int representedTrials = 0;              ///< re-presentations of faulty trials answered in this run
+  /// A trial refused because its file changed since the start-up check (the session stopped); "" otherwise.
+  std::string refusal;
+  double firstScreen_ms = 0;  ///< steady clock (ms since its epoch) when the first screen was on screen
+  double instructions_ms = 0;  ///< … when the instructions were (the check done, the session begun)
+  size_t hashedAtStart = 0;    ///< stimulus files hashed in full before the first trial
 };
 
 /// Runs one subject's session (or resumes it) in a window until it ends or is aborted.
