@@ -26,19 +26,24 @@ namespace fs = std::filesystem;
 using namespace fala;
 
 double steadyMs() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
-/// Closes the window as soon as the instructions are up.
+/// Closes the window once the instructions have been on screen (the driver
+/// is called before each frame is drawn: the second call at the instructions).
 class CloseAtInstructions : public experiment::AnswerDriver {
  public:
   void tick(experiment::TrialFlow& flow) override {
-    if (flow.screen() == experiment::Screen::Instructions) flow.windowClosed();
+    if (flow.screen() == experiment::Screen::Instructions && ++seen_ == 2) flow.windowClosed();
   }
+
+ private:
+  int seen_ = 0;
 };
 
 struct Start {
-  double firstScreen_s = 0, instructions_s = 0;
+  double read_s = 0, firstScreen_s = 0, instructions_s = 0;
   size_t hashed = 0;
 };
 
@@ -46,11 +51,12 @@ struct Start {
 Start start(const fs::path& set, const fs::path& db, bool fullCheck) {
   const double t0 = steadyMs();
   const experiment::StimulusSetInfo info = experiment::openStimulusSet(set, /*verifyFiles=*/false);
+  const double read_s = (steadyMs() - t0) / 1000.0;
   experiment::VotingWindowOptions w;
   w.fullCheck = fullCheck;
   w.answerDriver = std::make_shared<CloseAtInstructions>();
   const experiment::VotingRunSummary s = experiment::runVotingWindow(info, db, "BENCH01", w);
-  return {(s.firstScreen_ms - t0) / 1000.0, (s.instructions_ms - t0) / 1000.0, s.hashedAtStart};
+  return {read_s, (s.firstScreen_ms - t0) / 1000.0, (s.instructions_ms - t0) / 1000.0, s.hashedAtStart};
 }
 
 double median(std::vector<double> v) {
@@ -81,7 +87,8 @@ int main(int argc, char** argv) {
     size_t files = 0;
     for (int r = 0; r < rounds; ++r) {
       const fs::path db = tmp / ("round" + std::to_string(r) + ".db");
-      const Start a = start(set, db, false);  // first start: no record yet, every file hashed (window at once)
+      const Start a =
+          start(set, db, false);  // first start: no record yet, every file hashed (window at once)
       const Start b = start(set, db, false);  // a later start (a resume): by size, mtime and inode
       const Start c = start(set, tmp / ("full" + std::to_string(r) + ".db"), true);  // the baseline
       files = a.hashed;
@@ -90,20 +97,23 @@ int main(int argc, char** argv) {
       resumeFirst.push_back(b.firstScreen_s);
       resumeInstr.push_back(b.instructions_s);
       full.push_back(c.instructions_s);
-      std::printf("round %d: first start: screen %.3f s, instructions %.2f s (%zu files hashed); later start: "
-                  "screen %.3f s, instructions %.3f s (%zu hashed); full check: instructions %.2f s\n",
-                  r + 1, a.firstScreen_s, a.instructions_s, a.hashed, b.firstScreen_s, b.instructions_s, b.hashed,
-                  c.instructions_s);
+      std::printf(
+          "round %d: first start: screen %.3f s, instructions %.2f s (%zu files hashed); later start: "
+          "screen %.3f s, instructions %.3f s (%zu hashed); full check: instructions %.2f s\n",
+          r + 1, a.firstScreen_s, a.instructions_s, a.hashed, b.firstScreen_s, b.instructions_s, b.hashed,
+          c.instructions_s);
     }
     std::printf("\n%s: %zu stimulus files, medians of %d round(s)\n", set.string().c_str(), files, rounds);
-    std::printf("  before (every file hashed before the first screen, --full-check): %.2f s to the instructions\n",
-                median(full));
-    std::printf("  now, first start: progress screen after %.3f s, instructions after %.2f s\n", median(fresh),
-                median(freshInstr));
+    std::printf(
+        "  before (every file hashed before the first screen, --full-check): %.2f s to the instructions\n",
+        median(full));
+    std::printf("  now, first start: progress screen after %.3f s, instructions after %.2f s\n",
+                median(fresh), median(freshInstr));
     std::printf("  now, later starts: progress screen after %.3f s, instructions after %.3f s\n",
                 median(resumeFirst), median(resumeInstr));
     std::printf("  ratio, time to the first screen, before / now (later start): %.1fx; first start: %.1fx\n",
-                median(full) / std::max(1e-9, median(resumeFirst)), median(full) / std::max(1e-9, median(fresh)));
+                median(full) / std::max(1e-9, median(resumeFirst)),
+                median(full) / std::max(1e-9, median(fresh)));
     std::printf("  ratio, time to the instructions, before / now (later start): %.1fx\n",
                 median(full) / std::max(1e-9, median(resumeInstr)));
   } catch (const std::exception& e) {

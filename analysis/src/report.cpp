@@ -1,9 +1,9 @@
 #include "fala/analysis/report.h"
 
 #include <algorithm>
-#include <map>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include <nlohmann/json.hpp>
 

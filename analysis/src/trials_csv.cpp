@@ -67,9 +67,9 @@ Columns mapHeader(const CsvRecord& header, const std::string& file) {
     index[name] = static_cast<int>(i);
   }
   auto find = [&](const char* name) { return index.count(name) ? index[name] : -1; };
-  Columns c{find("subject"),  find("condition"), find("snr_db"), find("item"), find("correct"),
-            find("response"), find("session"),   find("rt_ms"),  find("mode"), find("trial"),
-            find("playback_fault")};
+  Columns c{find("subject"), find("condition"), find("snr_db"),        find("item"),
+            find("correct"), find("response"),  find("session"),       find("rt_ms"),
+            find("mode"),    find("trial"),     find("playback_fault")};
   std::vector<std::string> names;
   for (const auto& [name, _] : index) names.push_back(name);
   for (std::string_view required : kRequiredColumns) {

@@ -84,11 +84,11 @@ TrialSet readFrom(const Db& db, const std::string& source) {
   set.study = readStudy(db, schemaVersion);
   // The rows and order of Store::trials() / `fala session export`.
   const std::string sql =
-          "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "
-          "r.rt_from_end_ms, e.mode, " +
-              std::string(schemaVersion >= 3 ? "r.playback_fault" : "''") +  // schema 3 added the column
-              " FROM responses r JOIN subjects s ON s.id = r.subject_id "
-              "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 ORDER BY s.id, r.trial";
+      "SELECT r.id, s.code, r.session_id, r.item, r.condition, r.snr_db, r.answer, r.correct, "
+      "r.rt_from_end_ms, e.mode, " +
+      std::string(schemaVersion >= 3 ? "r.playback_fault" : "''") +  // schema 3 added the column
+      " FROM responses r JOIN subjects s ON s.id = r.subject_id "
+      "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 ORDER BY s.id, r.trial";
   Query q(db, sql.c_str());
   bool allResponses = true;
   while (q.step()) {

@@ -84,7 +84,8 @@ void runAnalyze(AnalyzeOptions o) {
               result.reference_from.c_str(), o.outDir.c_str());
   for (const auto& s : result.skipped) std::fprintf(stderr, "fala analyze: note: %s\n", s.c_str());
   for (const analysis::FaultyPlaybackCount& f : result.faulty_playback)
-    std::fprintf(stderr, "fala analyze: note: subject %s, condition %s: %zu trial(s) with a faulty playback%s\n",
+    std::fprintf(stderr,
+                 "fala analyze: note: subject %s, condition %s: %zu trial(s) with a faulty playback%s\n",
                  f.subject.c_str(), f.condition.c_str(), f.trials,
                  result.options.include_faulty_playback ? " (included)" : " (left out)");
 }
@@ -113,9 +114,10 @@ void setup(CLI::App& app) {
       ->check(CLI::Range(0, 1000000));
   cmd->add_flag("--include-simulated", o->analysis.include_simulated,
                 "Also analyse simulated subjects (sessions of mode \"simulated\"); the report then says so");
-  cmd->add_flag("--include-faulty-playback", o->analysis.include_faulty_playback,
-                "Also analyse trials whose playback was faulty (dropped or late frames, A/V offset beyond the "
-                "protocol's [playback] tolerances); by default they are left out and counted");
+  cmd->add_flag(
+      "--include-faulty-playback", o->analysis.include_faulty_playback,
+      "Also analyse trials whose playback was faulty (dropped or late frames, A/V offset beyond the "
+      "protocol's [playback] tolerances); by default they are left out and counted");
   cmd->add_option("--srt-percent", o->analysis.srt_percent,
                   "Percent correct of the speech reception threshold (SRT) and the visual benefit in dB")
       ->capture_default_str()

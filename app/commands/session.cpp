@@ -85,9 +85,10 @@ void runSession(const RunOptions& o) {
                                   ". The session stopped (aborted); every answer is saved. Restore the file "
                                   "or rebuild the set, then run the same command to resume");
   if (sum.faultyTrials > 0)
-    std::printf("subject %s: %d trial(s) of this run flagged for a faulty playback (%d re-presentation(s)); "
-                "fala analyze leaves flagged trials out\n",
-                o.subject.c_str(), sum.faultyTrials, sum.representedTrials);
+    std::printf(
+        "subject %s: %d trial(s) of this run flagged for a faulty playback (%d re-presentation(s)); "
+        "fala analyze leaves flagged trials out\n",
+        o.subject.c_str(), sum.faultyTrials, sum.representedTrials);
 }
 
 struct ExportOptions {
@@ -153,9 +154,10 @@ void setup(CLI::App& app) {
   r->add_option("--db", run->db, "Study database (default: <stimulus-dir>/study.db)");
   r->add_flag("--fullscreen", run->fullscreen, "Full screen on the primary monitor");
   r->add_option("--size", run->size, "Window size WIDTHxHEIGHT (pixels)")->capture_default_str();
-  r->add_flag("--full-check", run->fullCheck,
-              "Hash every stimulus file before the first trial (by default a file checked before is checked by "
-              "size, mtime and inode, and re-hashed in the background)");
+  r->add_flag(
+      "--full-check", run->fullCheck,
+      "Hash every stimulus file before the first trial (by default a file checked before is checked by "
+      "size, mtime and inode, and re-hashed in the background)");
   r->callback([run] { runSession(*run); });
 
   auto ex = std::make_shared<ExportOptions>();

@@ -40,7 +40,8 @@ void Session::refresh() {
   repeat_.reset();
   if (!spec_.representFaulty) return;
   if (blockEnd_.empty())
-    for (const ScheduledTrial& t : schedule_.trials) blockEnd_[t.block] = std::max(blockEnd_[t.block], t.index + 1);
+    for (const ScheduledTrial& t : schedule_.trials)
+      blockEnd_[t.block] = std::max(blockEnd_[t.block], t.index + 1);
   // The block's trials are contiguous in the schedule: a block is finished
   // when the first unanswered trial lies past its end. Fewest re-presentations
   // first, then schedule order.

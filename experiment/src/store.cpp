@@ -268,10 +268,11 @@ struct Store::Impl {
         begin(db, "BEGIN IMMEDIATE", path),
         commit(db, "COMMIT", path),
         owner(db, "SELECT pid, process_start FROM session_owners WHERE session_id = ?", path),
-        supersede(db,
-                  "UPDATE responses SET undone = 2 WHERE id = ? AND subject_id = ? AND trial = ? AND undone = 0 "
-                  "AND playback_fault != ''",
-                  path),
+        supersede(
+            db,
+            "UPDATE responses SET undone = 2 WHERE id = ? AND subject_id = ? AND trial = ? AND undone = 0 "
+            "AND playback_fault != ''",
+            path),
         checkpointer(path),
         heartbeat(path) {}
   Statement insertResponse, firstOpen, trialCount, insertEvent, begin, commit, owner, supersede;
@@ -828,11 +829,12 @@ std::vector<TrialRow> Store::trials() const {
 }
 
 std::vector<FaultyAnswer> Store::faultyAnswers(int64_t subjectId) const {
-  Statement q(db_,
-              "SELECT r.id, r.trial, r.playback_fault, (SELECT count(*) FROM responses p WHERE p.subject_id = "
-              "r.subject_id AND p.trial = r.trial AND p.undone = 2) FROM responses r WHERE r.subject_id = ? "
-              "AND r.undone = 0 AND r.playback_fault != '' ORDER BY r.trial",
-              path_);
+  Statement q(
+      db_,
+      "SELECT r.id, r.trial, r.playback_fault, (SELECT count(*) FROM responses p WHERE p.subject_id = "
+      "r.subject_id AND p.trial = r.trial AND p.undone = 2) FROM responses r WHERE r.subject_id = ? "
+      "AND r.undone = 0 AND r.playback_fault != '' ORDER BY r.trial",
+      path_);
   q.bind(1, subjectId);
   std::vector<FaultyAnswer> out;
   while (q.step())
@@ -844,6 +846,20 @@ std::map<std::string, StimulusCheckRecord> Store::stimulusChecks() const {
   Statement q(db_, "SELECT file, size, mtime_ns, inode, sha256 FROM stimulus_checks", path_);
   std::map<std::string, StimulusCheckRecord> out;
   while (q.step()) out[q.text(0)] = {q.text(0), {q.integer(1), q.integer(2), q.integer(3)}, q.text(4)};
+  return out;
+}
+
+std::map<std::string, StimulusCheckRecord> readStimulusChecks(const std::filesystem::path& path) {
+  std::map<std::string, StimulusCheckRecord> out;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return out;
+  try {
+    const study::Connection db(path.string(), study::Connection::Mode::ReadOnly);
+    Statement q(db, "SELECT file, size, mtime_ns, inode, sha256 FROM stimulus_checks");
+    while (q.step()) out[q.text(0)] = {q.text(0), {q.integer(1), q.integer(2), q.integer(3)}, q.text(4)};
+  } catch (const Error&) {
+    out.clear();  // no records: every file is hashed in full
+  }
   return out;
 }
 

@@ -351,7 +351,8 @@ PlaybackSettings readPlayback(TableReader& root) {
   const toml::table* table = root.optionalTable("playback");
   if (!table) return p;
   TableReader t(*table, root.where("playback").file, "playback");
-  p.maxDroppedFrames = static_cast<int>(t.optionalInteger("max_dropped_frames", p.maxDroppedFrames, 0, 100000));
+  p.maxDroppedFrames =
+      static_cast<int>(t.optionalInteger("max_dropped_frames", p.maxDroppedFrames, 0, 100000));
   p.maxLateFrames = static_cast<int>(t.optionalInteger("max_late_frames", p.maxLateFrames, 0, 100000));
   p.maxAvOffset_ms = t.optionalNumber("max_av_offset_ms", p.maxAvOffset_ms, 0, 10000);
   p.representFaulty = t.optionalBool("represent_faulty", p.representFaulty);

@@ -128,8 +128,10 @@ void checkSameStudy(const Input& first, const Input& other) {
                          "stimulus set)");
   };
   if (first.studyId != other.studyId) differ("study id", first.studyId, other.studyId);
-  if (first.protocolHash != other.protocolHash) differ("protocol hash", first.protocolHash, other.protocolHash);
-  if (first.manifestHash != other.manifestHash) differ("manifest hash", first.manifestHash, other.manifestHash);
+  if (first.protocolHash != other.protocolHash)
+    differ("protocol hash", first.protocolHash, other.protocolHash);
+  if (first.manifestHash != other.manifestHash)
+    differ("manifest hash", first.manifestHash, other.manifestHash);
 }
 
 std::vector<std::string> columnsOf(const Connection& db, const std::string& table) {
@@ -239,9 +241,10 @@ MergeSummary mergeStudyDatabases(const std::vector<fs::path>& paths, const Conne
   for (Input& in : inputs) in.db->exec("BEGIN");
   std::map<std::string, std::pair<std::string, int64_t>> owner;  // code → (file, live answers)
   for (const Input& in : inputs) {
-    Statement q(*in.db,
-                "SELECT s.code, (SELECT count(*) FROM responses r WHERE r.subject_id = s.id AND r.undone = 0) "
-                "FROM subjects s ORDER BY s.id");
+    Statement q(
+        *in.db,
+        "SELECT s.code, (SELECT count(*) FROM responses r WHERE r.subject_id = s.id AND r.undone = 0) "
+        "FROM subjects s ORDER BY s.id");
     while (q.step()) {
       const std::string code = q.text(0);
       const auto [it, fresh] = owner.emplace(code, std::make_pair(in.path.string(), q.integer(1)));
@@ -259,7 +262,9 @@ MergeSummary mergeStudyDatabases(const std::vector<fs::path>& paths, const Conne
   into.exec("BEGIN IMMEDIATE");
   try {
     for (int v = 1; v <= kSchemaVersion; ++v) into.exec(std::string(schemaSql(v)).c_str());
-    Statement(into, "INSERT INTO meta VALUES ('schema_version', ?)").bind(1, std::to_string(kSchemaVersion)).run();
+    Statement(into, "INSERT INTO meta VALUES ('schema_version', ?)")
+        .bind(1, std::to_string(kSchemaVersion))
+        .run();
     Statement(into, "INSERT INTO meta VALUES ('created_by', ?)").bind(1, versionLine()).run();
     {
       const Input& first = inputs.front();
@@ -311,11 +316,13 @@ MergeSummary mergeStudyDatabasesToFile(const std::vector<fs::path>& inputs, cons
   if (!fs::is_directory(parent, ec)) throw InputError({output.string()}, "its folder does not exist");
   if (fs::exists(output, ec)) {
     if (!force)
-      throw InputError({output.string()},
-                       "exists: a merge never overwrites a file (choose another -o, or --force to replace it)");
+      throw InputError(
+          {output.string()},
+          "exists: a merge never overwrites a file (choose another -o, or --force to replace it)");
     for (const char* side : {"-wal", "-journal"})
       if (fs::exists(output.string() + side, ec))
-        throw InputError({output.string()}, std::string("has a ") + side + " file beside it (a database in use, "
+        throw InputError({output.string()}, std::string("has a ") + side +
+                                                " file beside it (a database in use, "
                                                 "or not closed cleanly): it is not replaced");
   }
   AtomicOutput out(output);

@@ -113,8 +113,8 @@ class FaultInjectingPlayer : public ClipPlayer {
     // 24 frames, 2 of them dropped behind a stall when faulty.
     std::vector<FrameRecord> frames;
     for (int64_t k = 0; k < 24; ++k)
-      frames.push_back({k, faultyPlay_ && (k == 7 || k == 8) ? std::nullopt
-                                                             : std::optional<double>(kFps.frameTime_s(k))});
+      frames.push_back(
+          {k, faultyPlay_ && (k == 7 || k == 8) ? std::nullopt : std::optional<double>(kFps.frameTime_s(k))});
     return summarizePlayback(frames, kFps);
   }
   std::set<std::string> faulty, always;
@@ -147,7 +147,10 @@ StudySpec blockedSpec(bool represent) {
 
 struct Rig {
   Rig(const fs::path& db, const StudySpec& s)
-      : spec(s), store(db), session(store, spec, "S01", "test"), player(now),
+      : spec(s),
+        store(db),
+        session(store, spec, "S01", "test"),
+        player(now),
         flow(session, spec, {}, player, [this] { return now; }) {}
   void tickUntil(Screen target) {
     for (int i = 0; i < 10000 && flow.screen() != target && !flow.finished(); ++i) {
@@ -198,7 +201,8 @@ TEST(HonestTrials, AFaultyTrialIsPresentedAgainAtTheEndOfItsBlockAndItsFaultyAns
   ASSERT_EQ(r.flow.screen(), Screen::End);
   // Played: the four trials of the first block, the faulty one again, then the second block.
   ASSERT_EQ(r.player.played.size(), 9u);
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(r.player.played[static_cast<size_t>(i)], sched.trials[i].stimulus.file);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(r.player.played[static_cast<size_t>(i)], sched.trials[i].stimulus.file);
   EXPECT_EQ(r.player.played[4], second.stimulus.file);
   for (int i = 4; i < 8; ++i)
     EXPECT_EQ(r.player.played[static_cast<size_t>(i) + 1], sched.trials[i].stimulus.file);
@@ -233,7 +237,8 @@ TEST(HonestTrials, WithoutReRepresentationTheFaultyAnswerStaysFlaggedAndAnalysis
   EXPECT_EQ(sqlText(db, "SELECT count(*) FROM responses WHERE playback_fault != '' AND undone = 0"), "2");
   // fala analyze: 6 trials analysed by default, the 2 flagged counted per subject and condition.
   const fs::path out = dir / "report";
-  auto a = test::runFala({"analyze", db.string(), "-o", out.string(), "--reference", "A", "--bootstrap", "0"});
+  auto a =
+      test::runFala({"analyze", db.string(), "-o", out.string(), "--reference", "A", "--bootstrap", "0"});
   ASSERT_EQ(a.exitCode, 0) << a.err;
   nlohmann::json j = nlohmann::json::parse(readFile(out / "results.json"));
   EXPECT_EQ(j["trials"], 6);
@@ -285,8 +290,9 @@ TEST(HonestTrials, AReRepresentationThatFailsAgainIsNotRepeatedBeyondTheLimitAnd
   EXPECT_EQ(std::count(r.player.played.begin(), r.player.played.end(), always), 1);  // limit 1
   // Two answers of that trial: the first superseded, the second live and still flagged.
   EXPECT_EQ(sqlText(db, "SELECT count(*) FROM responses WHERE trial = 3 AND undone = 2"), "1");
-  EXPECT_EQ(sqlText(db, "SELECT count(*) FROM responses WHERE trial = 3 AND undone = 0 AND playback_fault != ''"),
-            "1");
+  EXPECT_EQ(
+      sqlText(db, "SELECT count(*) FROM responses WHERE trial = 3 AND undone = 0 AND playback_fault != ''"),
+      "1");
   EXPECT_EQ(r.store.trials().size(), 8u);
   EXPECT_TRUE(r.session.done());
 }

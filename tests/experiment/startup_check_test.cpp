@@ -223,8 +223,9 @@ bool looksEnglish(const std::string& t) {
 
 TEST(SessionTexts, TheOperatorsTextsAreInOneLanguageAndTheSubjectsComeFromTheProtocol) {
   const WindowTexts pt = windowTexts(protocolWith(""));
-  for (const std::string* t : {&pt.operatorKeys, &pt.pausedOperator, &pt.confirmAbortTitle, &pt.confirmAbort,
-                               &pt.abortedTitle, &pt.aborted, &pt.checkingTitle, &pt.checking, &pt.refusedTitle})
+  for (const std::string* t :
+       {&pt.operatorKeys, &pt.pausedOperator, &pt.confirmAbortTitle, &pt.confirmAbort, &pt.abortedTitle,
+        &pt.aborted, &pt.checkingTitle, &pt.checking, &pt.refusedTitle})
     EXPECT_FALSE(looksEnglish(*t)) << *t;
   EXPECT_EQ(pt.confirmKey, 'S');
   EXPECT_NE(pt.instructions.find("\"Eu falo ...\""), std::string::npos) << pt.instructions;
@@ -233,9 +234,9 @@ TEST(SessionTexts, TheOperatorsTextsAreInOneLanguageAndTheSubjectsComeFromThePro
   EXPECT_TRUE(looksEnglish(en.confirmAbortTitle)) << en.confirmAbortTitle;
   EXPECT_EQ(en.instructionsTitle, pt.instructionsTitle);  // the subject's stay pt-BR
   EXPECT_EQ(en.confirmKey, 'Y');
-  const WindowTexts own = windowTexts(protocolWith(
-      "[texts]\ninstructions = \"Ouça \\\"{carrier}\\\" e escolha.\"\nbreak = \"Intervalo.\"\n"
-      "practice_wrong = \"Era {answer}.\"\nend = \"Até logo.\"\n"));
+  const WindowTexts own = windowTexts(
+      protocolWith("[texts]\ninstructions = \"Ouça \\\"{carrier}\\\" e escolha.\"\nbreak = \"Intervalo.\"\n"
+                   "practice_wrong = \"Era {answer}.\"\nend = \"Até logo.\"\n"));
   EXPECT_EQ(own.instructions, "Ouça \"Eu falo\" e escolha.");
   EXPECT_EQ(own.breakText, "Intervalo.");
   EXPECT_EQ(fillIn(own.practiceWrong, "answer", "PAPA"), "Era PAPA.");

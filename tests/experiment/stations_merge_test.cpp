@@ -148,7 +148,8 @@ TEST(StationsMerge, AnotherProtocolIsRefusedNamingBothFilesAndWhatDiffers) {
   EXPECT_NE(r.err.find("protocol hash"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
   // fala analyze merges in memory with the same check.
-  const auto a = test::runFala({"analyze", s.dbs[0].string(), otherDb.string(), "-o", (s.dir / "rx").string()});
+  const auto a =
+      test::runFala({"analyze", s.dbs[0].string(), otherDb.string(), "-o", (s.dir / "rx").string()});
   EXPECT_EQ(a.exitCode, 2) << a.err;
   EXPECT_NE(a.err.find("protocol hash"), std::string::npos) << a.err;
 }

@@ -65,7 +65,8 @@ void operatorPtBr(WindowTexts& t) {
       "resposta (se o protocolo permitir)";
   t.pausedOperator = "(Operador: F9 continua.)";
   t.confirmAbortTitle = "Interromper a sessão?";
-  t.confirmAbort = "Todas as respostas dadas até agora ficam salvas.\n\nF10 ou S: interromper    Esc ou N: voltar";
+  t.confirmAbort =
+      "Todas as respostas dadas até agora ficam salvas.\n\nF10 ou S: interromper    Esc ou N: voltar";
   t.abortedTitle = "Sessão interrompida";
   t.aborted = "Todas as respostas estão salvas.";
   t.checkingTitle = "Verificando os estímulos";

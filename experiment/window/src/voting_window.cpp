@@ -8,16 +8,16 @@
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <atomic>
 #include <deque>
 #include <exception>
-#include <memory>
 #include <filesystem>
+#include <memory>
 #include <thread>
 #include <utility>
 
@@ -29,11 +29,10 @@
 
 #include "fala/core/error.h"
 #include "fala/experiment/frame_pacing.h"
+#include "fala/experiment/session_texts.h"
 #include "fala/experiment/stimulus_check.h"
 #include "fala/experiment/trial_flow.h"
 #include "fala/render/image.h"
-
-#include "fala/experiment/session_texts.h"
 
 namespace fala::experiment {
 namespace {
@@ -409,7 +408,8 @@ struct Drawer {
     if (set.spec.replayLimit > 0) {
       ImGui::BeginDisabled(!flow.canReplay());
       ImGui::SetCursorScreenPos(ImVec2(l.replay.x, l.replay.y));
-      replayClicked = ImGui::Button((texts.replayButton + "##replay").c_str(), ImVec2(l.replay.w, l.replay.h));
+      replayClicked =
+          ImGui::Button((texts.replayButton + "##replay").c_str(), ImVec2(l.replay.w, l.replay.h));
       ImGui::EndDisabled();
     }
     return clicked;
@@ -795,11 +795,16 @@ std::string windowTitle(const StimulusSetInfo& set, const std::string& subjectCo
 /// progress screen at once, the files checked on a worker thread (by their
 /// recorded size, mtime and inode, or hashed in full), the new full checks
 /// recorded. Null when the window was closed meanwhile (nothing started).
-std::unique_ptr<StimulusChecker> checkInWindow(const StimulusSetInfo& set, Store& store,
-                                               const VotingWindowOptions& opt, Gui& gui,
-                                               const WindowTexts& texts, VotingRunSummary& sum) {
-  auto checker = std::make_unique<StimulusChecker>(set.dir, set.spec.stimuli, store.stimulusChecks(),
-                                                   opt.fullCheck);
+struct Checked {
+  std::unique_ptr<StimulusChecker> checker;  ///< null: the window was closed during the check
+  std::vector<StimulusCheckRecord> records;  ///< the new full checks, to be stored
+};
+
+Checked checkInWindow(const StimulusSetInfo& set, std::map<std::string, StimulusCheckRecord> known,
+                      const VotingWindowOptions& opt, Gui& gui, const WindowTexts& texts,
+                      VotingRunSummary& sum) {
+  auto checker =
+      std::make_unique<StimulusChecker>(set.dir, set.spec.stimuli, std::move(known), opt.fullCheck);
   std::atomic<size_t> done{0};
   std::atomic<bool> finished{false};
   const size_t total = set.spec.stimuli.size();
@@ -832,18 +837,14 @@ std::unique_ptr<StimulusChecker> checkInWindow(const StimulusSetInfo& set, Store
   }
   worker.join();  // a closed window waits for the file being hashed, no more (see checkAtStart)
   if (failure) std::rethrow_exception(failure);
-  if (closed) return nullptr;
-  store.saveStimulusChecks(records);
+  if (closed) return {};
   sum.hashedAtStart = checker->hashedAtStart();
-  return checker;
+  return {std::move(checker), std::move(records)};
 }
 
 VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
-                             const VotingWindowOptions& opt, Gui& gui) {
-  const WindowTexts texts = windowTexts(set.protocol);
-  VotingRunSummary sum;
-  const std::unique_ptr<StimulusChecker> checker = checkInWindow(set, store, opt, gui, texts, sum);
-  if (!checker) return sum;  // closed while checking: no session was begun
+                             const VotingWindowOptions& opt, Gui& gui, const WindowTexts& texts,
+                             const std::unique_ptr<StimulusChecker>& checker, VotingRunSummary sum) {
   Session session(store, set.spec, subjectCode, opt.answerDriver ? "window-auto" : "window");
   AvClipPlayer player(set.dir);
   const std::string firstCondition =
@@ -889,7 +890,6 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
     if (changed) {
       if (flow.screen() == Screen::Playing && shown != Screen::Paused && shown != Screen::ConfirmAbort)
         gui.clearFrame();
-      if (flow.screen() == Screen::Instructions && sum.instructions_ms == 0) sum.instructions_ms = steadyMs();
       if (opt.testHooks) {
         hookScreen(flow);
         if (flow.screen() == Screen::Answering) hookButtons(drawer.layout(), set.spec);
@@ -943,6 +943,7 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
       if (opt.testHooks) std::fprintf(stderr, "fala-hook screenshot=%s\n", opt.screenshotPath.c_str());
     }
     glfwSwapBuffers(gui.window());
+    if (flow.screen() == Screen::Instructions && sum.instructions_ms == 0) sum.instructions_ms = steadyMs();
     if (!clicked.empty()) flow.answer(clicked);
     if (replay) flow.replay();
   }
@@ -966,7 +967,12 @@ VotingRunSummary runInWindow(const StimulusSetInfo& set, Store& store, const std
 VotingRunSummary runVotingWindow(const StimulusSetInfo& set, Store& store, const std::string& subjectCode,
                                  const VotingWindowOptions& opt) {
   Gui gui(opt, windowTitle(set, subjectCode));
-  return runInWindow(set, store, subjectCode, opt, gui);
+  const WindowTexts texts = windowTexts(set.protocol);
+  VotingRunSummary sum;
+  Checked checked = checkInWindow(set, store.stimulusChecks(), opt, gui, texts, sum);
+  if (!checked.checker) return sum;  // closed while checking: no session was begun
+  store.saveStimulusChecks(checked.records);
+  return runInWindow(set, store, subjectCode, opt, gui, texts, checked.checker, std::move(sum));
 }
 
 VotingRunSummary runVotingWindow(const StimulusSetInfo& set, const std::filesystem::path& db,
@@ -975,8 +981,15 @@ VotingRunSummary runVotingWindow(const StimulusSetInfo& set, const std::filesyst
   // start never creates a study database.
   checkSubjectCode(subjectCode);
   Gui gui(opt, windowTitle(set, subjectCode));
+  // The stimuli are checked before the store is opened (its records read
+  // read-only), so a set that fails the check leaves no database either.
+  const WindowTexts texts = windowTexts(set.protocol);
+  VotingRunSummary sum;
+  Checked checked = checkInWindow(set, readStimulusChecks(db), opt, gui, texts, sum);
+  if (!checked.checker) return sum;
   Store store(db);
-  return runInWindow(set, store, subjectCode, opt, gui);
+  store.saveStimulusChecks(checked.records);
+  return runInWindow(set, store, subjectCode, opt, gui, texts, checked.checker, std::move(sum));
 }
 
 }  // namespace fala::experiment

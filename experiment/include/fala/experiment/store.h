@@ -187,6 +187,12 @@ class Store {
   std::unique_ptr<Impl> impl_;  // prepared statements, the background checkpointer
 };
 
+/// The stimulus_checks records of the study database at `path`, read
+/// read-only without creating or changing it; empty when there is no such
+/// file or it cannot be read as a study database of schema 3 or later (then
+/// every file is hashed in full, and the Store's opening reports what is wrong).
+std::map<std::string, StimulusCheckRecord> readStimulusChecks(const std::filesystem::path& path);
+
 /// Current UTC time as ISO 8601 with milliseconds.
 std::string utcNow();
 

@@ -16,12 +16,12 @@ struct WindowTexts {
   std::string practiceCorrect, practiceWrong;  ///< practiceWrong holds "{answer}"
   std::string breakTitle, breakText;
   std::string endTitle, end;
-  std::string pausedTitle, paused;  ///< what the subject reads while the operator pauses
+  std::string pausedTitle, paused;              ///< what the subject reads while the operator pauses
   std::string practiceProgress, trialProgress;  ///< with "{i}" and "{n}"
   std::string replayButton;                     ///< its key first
   // The operator's.
-  std::string operatorKeys;       ///< the line of operator keys
-  std::string pausedOperator;     ///< added to the pause screen
+  std::string operatorKeys;    ///< the line of operator keys
+  std::string pausedOperator;  ///< added to the pause screen
   std::string confirmAbortTitle, confirmAbort;
   std::string abortedTitle, aborted;
   std::string checkingTitle, checking;  ///< checking: with "{done}" and "{total}"

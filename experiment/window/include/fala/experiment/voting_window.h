@@ -83,7 +83,7 @@ struct VotingRunSummary {
   int representedTrials = 0;              ///< re-presentations of faulty trials answered in this run
   /// A trial refused because its file changed since the start-up check (the session stopped); "" otherwise.
   std::string refusal;
-  double firstScreen_ms = 0;  ///< steady clock (ms since its epoch) when the first screen was on screen
+  double firstScreen_ms = 0;   ///< steady clock (ms since its epoch) when the first screen was on screen
   double instructions_ms = 0;  ///< … when the instructions were (the check done, the session begun)
   size_t hashedAtStart = 0;    ///< stimulus files hashed in full before the first trial
 };
