@@ -1,10 +1,11 @@
-// `fala analyze <study.db | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]
+// `fala analyze <study.db… | trials.csv> -o <report-dir> [--reference <condition>] [--protocol <file>]
 // [--srt-percent 50] [--include-simulated]`:
 // the statistics of an intelligibility study (see docs/analysis.md).
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "fala/analysis/report.h"
 #include "fala/analysis/trials.h"
@@ -19,7 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct AnalyzeOptions {
-  std::string input;
+  std::vector<std::string> inputs;
+  std::string input;  ///< the first of inputs
   std::string outDir;
   std::string protocol;
   analysis::AnalysisOptions analysis;
@@ -66,7 +68,10 @@ std::optional<analysis::ProtocolInfo> findProtocol(const AnalyzeOptions& o,
 }
 
 void runAnalyze(AnalyzeOptions o) {
-  const analysis::TrialSet trials = analysis::readTrials(o.input);
+  o.input = o.inputs.front();
+  std::vector<fs::path> paths(o.inputs.begin(), o.inputs.end());
+  const analysis::TrialSet trials =
+      paths.size() == 1 ? analysis::readTrials(paths.front()) : analysis::readStudyDatabases(paths);
   o.analysis.protocol = findProtocol(o, trials);
   const analysis::Analysis result = analysis::runAnalysis(trials, o.analysis);
   analysis::writeReport(result, o.outDir);
@@ -78,15 +83,21 @@ void runAnalyze(AnalyzeOptions o) {
               result.reference_present ? result.options.reference.c_str() : "absent",
               result.reference_from.c_str(), o.outDir.c_str());
   for (const auto& s : result.skipped) std::fprintf(stderr, "fala analyze: note: %s\n", s.c_str());
+  for (const analysis::FaultyPlaybackCount& f : result.faulty_playback)
+    std::fprintf(stderr,
+                 "fala analyze: note: subject %s, condition %s: %zu trial(s) with a faulty playback%s\n",
+                 f.subject.c_str(), f.condition.c_str(), f.trials,
+                 result.options.include_faulty_playback ? " (included)" : " (left out)");
 }
 
 void setup(CLI::App& app) {
   auto o = std::make_shared<AnalyzeOptions>();
   CLI::App* cmd =
       app.add_subcommand("analyze", "Analyse an intelligibility study: tables, tests, GLMM, report");
-  cmd->add_option("input", o->input,
+  cmd->add_option("input", o->inputs,
                   "Study database (fala session … --db) or trials CSV "
-                  "(subject,condition,snr_db,item,correct[,response,…])")
+                  "(subject,condition,snr_db,item,correct[,response,…]); several study databases of one "
+                  "study (stations) are merged in memory as `fala session merge` merges them")
       ->required();
   cmd->add_option("-o,--out", o->outDir, "Report folder")->required();
   cmd->add_option(
@@ -103,6 +114,10 @@ void setup(CLI::App& app) {
       ->check(CLI::Range(0, 1000000));
   cmd->add_flag("--include-simulated", o->analysis.include_simulated,
                 "Also analyse simulated subjects (sessions of mode \"simulated\"); the report then says so");
+  cmd->add_flag(
+      "--include-faulty-playback", o->analysis.include_faulty_playback,
+      "Also analyse trials whose playback was faulty (dropped or late frames, A/V offset beyond the "
+      "protocol's [playback] tolerances); by default they are left out and counted");
   cmd->add_option("--srt-percent", o->analysis.srt_percent,
                   "Percent correct of the speech reception threshold (SRT) and the visual benefit in dB")
       ->capture_default_str()

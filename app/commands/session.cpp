@@ -9,6 +9,7 @@
 #include "fala/experiment/store.h"
 #include "fala/experiment/study_loader.h"
 #include "fala/experiment/voting_window.h"
+#include "fala/study/merge.h"
 
 #include "commands/progress.h"
 #include "commands/registry.h"
@@ -60,6 +61,7 @@ void runSimulate(const SimulateOptions& o) {
 struct RunOptions {
   std::string dir, subject, db, size = "1280x800";
   bool fullscreen = false;
+  bool fullCheck = false;
 };
 
 void parseSize(const std::string& size, int& w, int& h) {
@@ -75,14 +77,25 @@ void runSession(const RunOptions& o) {
   experiment::VotingWindowOptions w;
   parseSize(o.size, w.width, w.height);
   w.fullscreen = o.fullscreen;
+  w.fullCheck = o.fullCheck;
   w = experiment::votingOptionsFromEnv(w);
-  // Every stimulus is checked against the manifest before the window opens.
-  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir);
+  // The folder, manifest and protocol are checked here; the stimulus files in
+  // the window, which shows the check's progress (docs/session-gui.md, "Start-up").
+  const experiment::StimulusSetInfo set = experiment::openStimulusSet(o.dir, /*verifyFiles=*/false);
   const std::string dbPath = defaultDb(o.dir, o.db);
   const experiment::VotingRunSummary sum = experiment::runVotingWindow(set, dbPath, o.subject, w);
   std::printf("subject %s: %d answer(s) recorded in this run; session %s; database %s\n", o.subject.c_str(),
               sum.answered, sum.completed ? "completed" : "aborted (run the same command to resume)",
               dbPath.c_str());
+  if (!sum.refusal.empty())
+    throw InputError({o.dir}, "a trial was refused: " + sum.refusal +
+                                  ". The session stopped (aborted); every answer is saved. Restore the file "
+                                  "or rebuild the set, then run the same command to resume");
+  if (sum.faultyTrials > 0)
+    std::printf(
+        "subject %s: %d trial(s) of this run flagged for a faulty playback (%d re-presentation(s)); "
+        "fala analyze leaves flagged trials out\n",
+        o.subject.c_str(), sum.faultyTrials, sum.representedTrials);
 }
 
 struct ExportOptions {
@@ -97,6 +110,23 @@ void runExport(const ExportOptions& o) {
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   else
     writeFileAtomic(o.out, csv);
+}
+
+struct MergeOptions {
+  std::vector<std::string> inputs;
+  std::string out;
+  bool force = false;
+};
+
+void runMerge(const MergeOptions& o) {
+  std::vector<fs::path> inputs(o.inputs.begin(), o.inputs.end());
+  const study::MergeSummary sum = study::mergeStudyDatabasesToFile(inputs, o.out, o.force);
+  for (const study::MergedInput& in : sum.inputs)
+    std::printf("  %s: %lld subject(s), %lld answer(s) (%lld withdrawn)\n", in.path.c_str(),
+                static_cast<long long>(in.subjects), static_cast<long long>(in.liveResponses),
+                static_cast<long long>(in.responses - in.liveResponses));
+  std::printf("merged %zu database(s) into %s: %lld subject(s), %lld answer(s)\n", sum.inputs.size(),
+              o.out.c_str(), static_cast<long long>(sum.subjects), static_cast<long long>(sum.liveResponses));
 }
 
 void setup(CLI::App& app) {
@@ -131,6 +161,10 @@ void setup(CLI::App& app) {
   r->add_option("--db", run->db, "Study database (default: <stimulus-dir>/study.db)");
   r->add_flag("--fullscreen", run->fullscreen, "Full screen on the primary monitor");
   r->add_option("--size", run->size, "Window size WIDTHxHEIGHT (pixels)")->capture_default_str();
+  r->add_flag(
+      "--full-check", run->fullCheck,
+      "Hash every stimulus file before the first trial (by default a file checked before is checked by "
+      "size, mtime and inode, and re-hashed in the background)");
   r->callback([run] { runSession(*run); });
 
   auto ex = std::make_shared<ExportOptions>();
@@ -139,6 +173,16 @@ void setup(CLI::App& app) {
   e->add_option("db", ex->db, "Study database")->required();
   e->add_option("-o,--out", ex->out, "Output CSV ('-' for standard output)")->capture_default_str();
   e->callback([ex] { runExport(*ex); });
+
+  auto mg = std::make_shared<MergeOptions>();
+  CLI::App* m = session->add_subcommand(
+      "merge", "Merge several stations' study databases of one study into one (docs/database.md)");
+  m->add_option("databases", mg->inputs, "Study databases of the same protocol and stimulus set")
+      ->required()
+      ->expected(2, 1000);
+  m->add_option("-o,--out", mg->out, "The merged database (a new file)")->required();
+  m->add_flag("--force", mg->force, "Replace an existing output file");
+  m->callback([mg] { runMerge(*mg); });
 }
 
 }  // namespace

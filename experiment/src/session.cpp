@@ -1,5 +1,6 @@
 #include "fala/experiment/session.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "fala/core/error.h"
@@ -25,7 +26,7 @@ Session::Session(Store& store, const StudySpec& spec, const std::string& subject
   // not add an empty "completed" session per finished subject.
   if (store_.hasSchedule(subjectId_)) {
     schedule_ = store_.loadSchedule(subjectId_);
-    position_ = store_.firstUnanswered(subjectId_);
+    refresh();
     if (done()) {
       closed_ = true;
       return;
@@ -41,7 +42,7 @@ Session::Session(Store& store, const StudySpec& spec, const std::string& subject
     store_.saveSchedule(subjectId_, fresh);
   }
   schedule_ = store_.loadSchedule(subjectId_);
-  position_ = store_.firstUnanswered(subjectId_);
+  refresh();
   if (position_ > 0 && !done())
     store_.logEvent(sessionId_, "resume", "resumed at trial " + std::to_string(position_));
 }
@@ -103,7 +104,7 @@ void Session::replayAdaptive() {
 
 bool Session::done() const {
   if (plan_) return plan_->done();
-  return position_ >= static_cast<int>(schedule_.trials.size());
+  return position_ >= static_cast<int>(schedule_.trials.size()) && !repeat_;
 }
 
 int Session::total() const {
@@ -111,10 +112,28 @@ int Session::total() const {
   return static_cast<int>(schedule_.trials.size());
 }
 
+void Session::refresh() {
+  position_ = store_.firstUnanswered(subjectId_);
+  repeat_.reset();
+  if (!spec_.representFaulty) return;
+  if (blockEnd_.empty())
+    for (const ScheduledTrial& t : schedule_.trials)
+      blockEnd_[t.block] = std::max(blockEnd_[t.block], t.index + 1);
+  // The block's trials are contiguous in the schedule: a block is finished
+  // when the first unanswered trial lies past its end. Fewest re-presentations
+  // first, then schedule order.
+  for (const FaultyAnswer& f : store_.faultyAnswers(subjectId_)) {
+    if (f.trial < 0 || f.trial >= static_cast<int>(schedule_.trials.size())) continue;
+    if (f.representations >= spec_.representLimit) continue;
+    if (position_ < blockEnd_[schedule_.trials[static_cast<size_t>(f.trial)].block]) continue;
+    if (!repeat_ || f.representations < repeat_->representations) repeat_ = f;
+  }
+}
+
 const ScheduledTrial& Session::current() const {
   if (done()) throw InternalError("Session::current: the session has no current trial (all answered)");
   if (plan_) return adaptiveCurrent_;
-  return schedule_.trials[static_cast<size_t>(position_)];
+  return schedule_.trials[static_cast<size_t>(repeat_ ? repeat_->trial : position_)];
 }
 
 bool Session::breakDue() const {
@@ -152,8 +171,9 @@ void Session::answer(Response r) {
     replayAdaptive();
     return;
   }
+  r.supersedes = repeat_ ? repeat_->responseId : 0;
   store_.recordResponse(r);
-  position_ = store_.firstUnanswered(subjectId_);
+  refresh();
 }
 
 bool Session::undo() {
@@ -164,7 +184,7 @@ bool Session::undo() {
     replayAdaptive();
     return true;
   }
-  position_ = store_.firstUnanswered(subjectId_);
+  refresh();
   return true;
 }
 

@@ -256,7 +256,7 @@ struct Store::Impl {
             "INSERT INTO responses(subject_id, session_id, trial, stimulus, item, condition, snr_db, "
             "answer, correct, rt_from_end_ms, rt_from_start_ms, clip_start_utc, clip_end_utc, "
             "answered_utc, replays, av_offset_mean_ms, av_offset_max_ms, late_frames, dropped_frames, "
-            "frame_log) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
+            "frame_log, playback_fault) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)",
             path),
         firstOpen(
             db,
@@ -273,9 +273,14 @@ struct Store::Impl {
         begin(db, "BEGIN IMMEDIATE", path),
         commit(db, "COMMIT", path),
         owner(db, "SELECT pid, process_start FROM session_owners WHERE session_id = ?", path),
+        supersede(
+            db,
+            "UPDATE responses SET undone = 2 WHERE id = ? AND subject_id = ? AND trial = ? AND undone = 0 "
+            "AND playback_fault != ''",
+            path),
         checkpointer(path),
         heartbeat(path) {}
-  Statement insertResponse, firstOpen, trialCount, insertEvent, insertAdaptive, begin, commit, owner;
+  Statement insertResponse, firstOpen, trialCount, insertEvent, insertAdaptive, begin, commit, owner, supersede;
   Checkpointer checkpointer;
   Heartbeat heartbeat;  // owns the sessions this Store began and has not ended
   const SessionOwner me = thisProcess();
@@ -419,7 +424,8 @@ void Store::migrate() {
                                   " is newer than this fala (" + std::to_string(kSchemaVersion) +
                                   "): use a newer fala");
   if (version < 1) throw InputError({path_}, "database has no schema version: not a fala study database");
-  // Each step (1 → 2, 2 → 3) only adds a table; no existing row is touched.
+  // Each step only adds (1 → 2 a table; 2 → 3 a table; 3 → 4 a column with a
+  // default and a table): no existing row is touched. One transaction per step.
   for (int from = version; from < kSchemaVersion; ++from) {
     const std::string to = std::to_string(from + 1);
     exec("BEGIN IMMEDIATE");
@@ -684,7 +690,8 @@ void Store::recordResponse(const Response& r) {
       .bind(17, r.avOffsetMax_ms)
       .bind(18, r.lateFrames)
       .bind(19, r.droppedFrames)
-      .bind(20, r.frameLog);
+      .bind(20, r.frameLog)
+      .bind(21, r.playbackFault);
   impl_->begin.run();
   impl_->begin.reset();
   // Still this process's session? Another process takes it over only when
@@ -703,6 +710,27 @@ void Store::recordResponse(const Response& r) {
         " is no longer owned by this process (ended, or taken over by another); the answer "
         "to trial " +
         std::to_string(r.trial) + " was not recorded");
+  }
+  if (r.supersedes > 0) {
+    // A re-presentation: its faulty answer stops being the live one in the
+    // same transaction (kept, undone = 2).
+    Statement& sup = impl_->supersede;
+    sup.bind(1, r.supersedes).bind(2, r.subjectId).bind(3, r.trial);
+    try {
+      sup.run();
+    } catch (...) {
+      sup.reset();
+      ins.reset();
+      exec("ROLLBACK");
+      throw;
+    }
+    sup.reset();
+    if (sqlite3_changes(db_) != 1) {
+      ins.reset();
+      exec("ROLLBACK");
+      throw InternalError("Store::recordResponse: response " + std::to_string(r.supersedes) +
+                          " is not the live faulty answer of trial " + std::to_string(r.trial));
+    }
   }
   try {
     ins.run();
@@ -797,7 +825,7 @@ std::vector<TrialRow> Store::trials() const {
   Statement q(db_,
               "SELECT s.code, r.session_id, r.trial, r.stimulus, r.item, r.condition, r.snr_db, r.answer, "
               "r.correct, r.rt_from_end_ms, r.rt_from_start_ms, r.replays, r.av_offset_mean_ms, "
-              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id, e.mode "
+              "r.av_offset_max_ms, r.late_frames, r.dropped_frames, r.subject_id, e.mode, r.playback_fault "
               "FROM responses r JOIN subjects s ON s.id = r.subject_id "
               "LEFT JOIN sessions e ON e.id = r.session_id WHERE r.undone = 0 "
               "ORDER BY s.id, r.trial",
@@ -821,6 +849,7 @@ std::vector<TrialRow> Store::trials() const {
     r.lateFrames = static_cast<int>(q.integer(14));
     r.droppedFrames = static_cast<int>(q.integer(15));
     row.mode = q.text(17);
+    r.playbackFault = q.text(18);
     r.subjectId = q.integer(16);
     out.push_back(std::move(row));
   }
@@ -864,10 +893,72 @@ std::vector<AdaptiveHistoryRow> Store::adaptiveHistory(int64_t subjectId) const 
   return out;
 }
 
+std::vector<FaultyAnswer> Store::faultyAnswers(int64_t subjectId) const {
+  Statement q(
+      db_,
+      "SELECT r.id, r.trial, r.playback_fault, (SELECT count(*) FROM responses p WHERE p.subject_id = "
+      "r.subject_id AND p.trial = r.trial AND p.undone = 2) FROM responses r WHERE r.subject_id = ? "
+      "AND r.undone = 0 AND r.playback_fault != '' ORDER BY r.trial",
+      path_);
+  q.bind(1, subjectId);
+  std::vector<FaultyAnswer> out;
+  while (q.step())
+    out.push_back({q.integer(0), static_cast<int>(q.integer(1)), q.text(2), static_cast<int>(q.integer(3))});
+  return out;
+}
+
+std::map<std::string, StimulusCheckRecord> Store::stimulusChecks() const {
+  Statement q(db_, "SELECT file, size, mtime_ns, inode, sha256 FROM stimulus_checks", path_);
+  std::map<std::string, StimulusCheckRecord> out;
+  while (q.step()) out[q.text(0)] = {q.text(0), {q.integer(1), q.integer(2), q.integer(3)}, q.text(4)};
+  return out;
+}
+
+std::map<std::string, StimulusCheckRecord> readStimulusChecks(const std::filesystem::path& path) {
+  std::map<std::string, StimulusCheckRecord> out;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return out;
+  try {
+    const study::Connection db(path.string(), study::Connection::Mode::ReadOnly);
+    Statement q(db, "SELECT file, size, mtime_ns, inode, sha256 FROM stimulus_checks");
+    while (q.step()) out[q.text(0)] = {q.text(0), {q.integer(1), q.integer(2), q.integer(3)}, q.text(4)};
+  } catch (const Error&) {
+    out.clear();  // no records: every file is hashed in full
+  }
+  return out;
+}
+
 int Store::countAnswers(int64_t subjectId) const {
   Statement q(db_, "SELECT count(*) FROM responses WHERE subject_id = ? AND undone = 0", path_);
   q.bind(1, subjectId).step();
   return static_cast<int>(q.integer(0));
+}
+
+void Store::saveStimulusChecks(const std::vector<StimulusCheckRecord>& records) {
+  if (records.empty()) return;
+  exec("BEGIN IMMEDIATE");
+  try {
+    Statement ins(db_, "INSERT OR REPLACE INTO stimulus_checks VALUES (?, ?, ?, ?, ?, ?)", path_);
+    const std::string now = utcNow();
+    for (const StimulusCheckRecord& r : records) {
+      ins.bind(1, r.file)
+          .bind(2, r.stamp.size)
+          .bind(3, r.stamp.mtime_ns)
+          .bind(4, r.stamp.inode)
+          .bind(5, r.sha256)
+          .bind(6, now);
+      ins.run();
+      ins.reset();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void Store::forgetStimulusCheck(const std::string& file) {
+  Statement(db_, "DELETE FROM stimulus_checks WHERE file = ?", path_).bind(1, file).run();
 }
 
 int Store::countEvents(const std::string& kind) const {
@@ -879,7 +970,7 @@ int Store::countEvents(const std::string& kind) const {
 std::string trialsCsv(const std::vector<TrialRow>& rows) {
   std::string out =
       "subject,session,trial,stimulus,item,condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,"
-      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode\n";
+      "av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode,playback_fault\n";
   char num[256];
   for (const TrialRow& row : rows) {
     const Response& r = row.response;
@@ -895,7 +986,7 @@ std::string trialsCsv(const std::vector<TrialRow>& rows) {
                   r.rtFromStart_ms, r.replays, r.avOffsetMean_ms, r.avOffsetMax_ms, r.lateFrames,
                   r.droppedFrames);
     out += num;
-    out += csvField(row.mode) + "\n";
+    out += csvField(row.mode) + "," + csvField(r.playbackFault) + "\n";
   }
   return out;
 }

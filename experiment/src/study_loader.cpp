@@ -7,6 +7,7 @@
 #include "fala/core/error.h"
 #include "fala/core/files.h"
 #include "fala/core/text.h"
+#include "fala/experiment/stimulus_check.h"
 #include "fala/stimuli/set_check.h"
 
 namespace fala::experiment {
@@ -43,25 +44,8 @@ std::vector<Stimulus> readManifest(const json& m, const std::string& file,
 }
 
 void verifyStimuli(const fs::path& dir, const std::vector<Stimulus>& stimuli) {
-  std::string problems;
-  size_t count = 0;
-  for (const Stimulus& s : stimuli) {
-    const fs::path p = dir / s.file;
-    std::error_code ec;
-    if (!fs::is_regular_file(p, ec)) {
-      problems += "\n  missing: " + s.file;
-      ++count;
-    } else if (sha256File(p) != s.sha256) {
-      problems += "\n  changed since the build (sha256 differs): " + s.file;
-      ++count;
-    }
-  }
-  if (count > 0)
-    throw InputError({dir.string()}, std::to_string(count) +
-                                         " stimulus file(s) do not match the manifest; the "
-                                         "session cannot start:" +
-                                         problems +
-                                         "\nRebuild the set (fala stimuli build) or restore the files.");
+  // Every file hashed in full (no record of an earlier check is trusted).
+  StimulusChecker(dir, stimuli, {}, true).checkAtStart();
 }
 
 }  // namespace
@@ -126,6 +110,10 @@ StimulusSetInfo openStimulusSet(const fs::path& dir, bool verifyFiles) {
   spec.interTrialInterval_s = ss.interTrialInterval_s;
   spec.replayLimit = ss.replayLimit;
   spec.practiceItems = ss.practiceItems;
+  const stimuli::PlaybackSettings& pb = info.protocol.playback;
+  spec.playbackTolerance = {pb.maxDroppedFrames, pb.maxLateFrames, pb.maxAvOffset_ms};
+  spec.representFaulty = pb.representFaulty;
+  spec.representLimit = pb.representLimit;
   for (const stimuli::Condition& c : info.protocol.conditions)
     info.conditionKinds[c.id] = stimuli::conditionKindName(c.kind);
   if (verifyFiles) verifyStimuli(dir, spec.stimuli);

@@ -85,11 +85,23 @@ void TrialFlow::startTrial() {
   current_ = *s;
   replays_ = 0;
   answerPause_ms_ = 0;
+  practiceRight_.reset();
+  if (check_)
+    if (const std::string problem = check_(current_); !problem.empty()) return refuse(problem);
   if (loadedFile_ != loadKey(current_)) {
     player_.load(current_);
     loadedFile_ = loadKey(current_);
   }
   playClip();
+}
+
+void TrialFlow::refuse(const std::string& problem) {
+  refusal_ = problem;
+  refusedFile_ = current_.file;
+  session_.log("stimulus-refused", problem + "; the session stops (every answer kept)");
+  session_.close();
+  enter(Screen::Aborted);
+  finished_ = true;
 }
 
 void TrialFlow::playClip() {
@@ -171,6 +183,7 @@ bool TrialFlow::answer(const std::string& item) {
         {"stimulus", current_.file},        {"item", current_.item}, {"answer", item},
         {"correct", item == current_.item}, {"rt_ms", fromEnd},      {"replays", replays_}};
     session_.log("practice-answer", detail.dump());
+    practiceRight_ = item == current_.item;
     ++practiceIndex_;
   } else {
     Response r;
@@ -185,6 +198,11 @@ bool TrialFlow::answer(const std::string& item) {
     r.lateFrames = rep.lateFrames;
     r.droppedFrames = rep.droppedFrames;
     r.frameLog = rep.frameLog;
+    // Flagged when it happens, stored with the answer (docs/session-gui.md, "Honest trials").
+    r.playbackFault = playbackFault(rep, spec_.playbackTolerance);
+    lastFault_ = r.playbackFault;
+    faulty_ += r.playbackFault.empty() ? 0 : 1;
+    represented_ += session_.representing() ? 1 : 0;
     // Real steady time, not now_(): the latency is a property of the disk.
     const auto t0 = std::chrono::steady_clock::now();
     session_.answer(std::move(r));

@@ -69,6 +69,21 @@ CREATE TABLE adaptive_trials (
   target_percent REAL NOT NULL);
 )sql";
 
+// Added by schema version 4 (both additive; migration from 3 changes no row):
+// - responses.playback_fault: why the trial's playback was faulty against the
+//   protocol's [playback] tolerances ('' when it was not). A faulty answer
+//   re-presented at the end of its block is kept with undone = 2 (superseded
+//   by the re-presentation's answer), so the live-answer index still holds.
+// - stimulus_checks: each stimulus file as last checked in full against the
+//   manifest (size, mtime, inode, sha256), so that later starts check by
+//   size, mtime and inode and re-hash in the background.
+constexpr std::string_view kSchemaV4 = R"sql(
+ALTER TABLE responses ADD COLUMN playback_fault TEXT NOT NULL DEFAULT '';
+CREATE TABLE stimulus_checks (
+  file TEXT PRIMARY KEY, size INTEGER NOT NULL, mtime_ns INTEGER NOT NULL, inode INTEGER NOT NULL,
+  sha256 TEXT NOT NULL, checked_utc TEXT NOT NULL);
+)sql";
+
 // The canonical columns, read once from an in-memory database made with the
 // SQL above: the schema's one source is that SQL.
 const std::map<std::string, std::vector<std::string>, std::less<>>& canonicalColumns() {
@@ -93,6 +108,7 @@ std::string_view schemaSql(int version) {
   if (version == 1) return kSchemaV1;
   if (version == 2) return kSchemaV2;
   if (version == 3) return kSchemaV3;
+  if (version == 4) return kSchemaV4;
   return {};
 }
 

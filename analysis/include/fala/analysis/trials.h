@@ -39,6 +39,10 @@ struct Trial {
   /// CSV's optional `mode` column). Analysed only when asked (AnalysisOptions::include_simulated).
   bool simulated = false;
   std::optional<AdaptiveInfo> adaptive;  ///< trials of an adaptive procedure (study databases only)
+  /// Why the trial's playback was faulty (a database's responses.playback_fault, a CSV's optional
+  /// `playback_fault` column); empty when it was not. Left out unless asked
+  /// (AnalysisOptions::include_faulty_playback).
+  std::string playback_fault;
 };
 
 /// The study row of a fala study database.
@@ -72,6 +76,12 @@ TrialSet parseTrialsCsv(std::string_view text, const std::string& file);
 /// not SQLite, an SQLite file that is not a fala study, a schema version this
 /// fala does not know, or a bad value (naming the responses row id and column).
 TrialSet readStudyDatabase(const std::filesystem::path& path);
+
+/// The study databases of several stations of one study, merged in memory as
+/// `fala session merge` merges them (fala/study/merge.h: the same checks and
+/// errors), then read as readStudyDatabase reads one. Each path must be a study
+/// database (InputError naming a CSV or another file).
+TrialSet readStudyDatabases(const std::vector<std::filesystem::path>& paths);
 
 /// True when the file starts with the SQLite 3 header.
 bool isSqliteFile(const std::filesystem::path& path);

@@ -5,12 +5,14 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "fala/experiment/adaptive.h"
+#include "fala/experiment/playback.h"
 #include "fala/experiment/schedule.h"
 #include "fala/experiment/store.h"
 #include "fala/stimuli/protocol.h"
@@ -37,6 +39,12 @@ struct StudySpec {
   std::vector<std::string> conditionIds;  ///< the protocol's conditions, in order (one track each)
   /// Adaptive: the clean clip of an item × condition (nullptr when the set has none).
   const Stimulus* cleanStimulus(const std::string& item, const std::string& condition) const;
+  /// [playback]: a test trial whose play exceeds these is flagged faulty
+  /// (Response::playbackFault), and with representFaulty presented again at
+  /// the end of its block, at most representLimit times.
+  PlaybackTolerance playbackTolerance;
+  bool representFaulty = false;
+  int representLimit = 1;
 };
 
 /// The answer given for "none of the above".
@@ -51,8 +59,13 @@ class Session {
   /// Session that is immediately done(), with no session row (sessionId() 0).
   Session(Store& store, const StudySpec& spec, const std::string& subjectCode, const std::string& mode);
 
+  /// Every trial answered, and no faulty one left to present again (adaptive:
+  /// every track finished).
   bool done() const;
-  int position() const { return position_; }  ///< index of the current trial
+  int position() const { return position_; }  ///< the first unanswered trial
+  /// The current trial presents a faulty trial again (at the end of its block:
+  /// every trial of the block answered), replacing its faulty answer.
+  bool representing() const { return repeat_.has_value(); }
   /// Trials of the schedule; adaptive: AdaptivePlan::totalEstimate().
   int total() const;
   const ScheduledTrial& current() const;
@@ -65,8 +78,11 @@ class Session {
   bool breakDue() const;
 
   /// Commits the answer to the current trial (subject, session, trial index,
-  /// stimulus and correctness are filled here) and advances.
+  /// stimulus and correctness are filled here; for a re-presentation the
+  /// faulty answer it supersedes) and advances.
   void answer(Response response);
+  /// The subject's live answers flagged faulty (all sessions).
+  std::vector<FaultyAnswer> faultyAnswers() const { return store_.faultyAnswers(subjectId_); }
   /// Withdraws the last answer where the protocol allows it (an event is
   /// recorded); returns false when not allowed or nothing to undo.
   bool undo();
@@ -88,7 +104,13 @@ class Session {
   int64_t subjectId_ = 0;
   int64_t sessionId_ = 0;
   int position_ = 0;
+  std::optional<FaultyAnswer> repeat_;  ///< the faulty answer the current trial presents again
+  std::map<int, int> blockEnd_;         ///< block → one past its last schedule position
   bool closed_ = false;
+
+  /// The current trial from the store: the first unanswered one, or a faulty
+  /// trial of a finished block to present again.
+  void refresh();
 };
 
 }  // namespace fala::experiment

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,6 +18,7 @@
 
 #include "fala/core/error.h"
 #include "fala/experiment/schedule.h"
+#include "fala/experiment/stimulus_check.h"
 #include "fala/study/schema.h"
 
 struct sqlite3;
@@ -24,8 +26,9 @@ struct sqlite3;
 namespace fala::experiment {
 
 /// The schema version written (fala/study/schema.h): 2 added `session_owners`
-/// (the live-session lock); version 1 databases are migrated in place on
-/// opening, keeping every row (docs/database.md).
+/// (the live-session lock), 3 `responses.playback_fault` and `stimulus_checks`;
+/// older databases are migrated in place on opening, keeping every row
+/// (docs/database.md).
 using study::kSchemaVersion;
 
 /// A live session refreshes its owner row this often (background thread).
@@ -101,6 +104,12 @@ struct Response {
   int droppedFrames = 0;
   std::string frameLog;  ///< JSON: per frame [k, audio clock at presentation] (may be empty)
   std::optional<AdaptiveRecord> adaptive;  ///< adaptive procedures only
+  /// Why the playback was faulty against the protocol's [playback] tolerances
+  /// (playbackFault()); empty when it was not.
+  std::string playbackFault;
+  /// A re-presentation of a faulty trial: the responses.id of the faulty answer
+  /// it replaces as the trial's live answer (kept, undone = 2); 0 otherwise.
+  int64_t supersedes = 0;
 };
 
 /// A live answer of an adaptive session with its track state, for replaying the tracks.
@@ -110,6 +119,14 @@ struct AdaptiveHistoryRow {
   double snr_db = 0;
   bool correct = false;
   AdaptiveRecord record;
+};
+
+/// A live answer whose playback was faulty.
+struct FaultyAnswer {
+  int64_t responseId = 0;
+  int trial = 0;
+  std::string fault;
+  int representations = 0;  ///< answers of this trial it already superseded (re-presentations before it)
 };
 
 /// A row of the tidy export.
@@ -178,6 +195,14 @@ class Store {
 
   /// All answered (non-undone) trials, in subject then trial order.
   std::vector<TrialRow> trials() const;
+  /// The subject's live answers flagged faulty (playback_fault), in trial order.
+  std::vector<FaultyAnswer> faultyAnswers(int64_t subjectId) const;
+  /// The stimulus files as last hashed in full (stimulus_checks), by file.
+  std::map<std::string, StimulusCheckRecord> stimulusChecks() const;
+  /// Records full checks (one transaction), replacing earlier ones of the same files.
+  void saveStimulusChecks(const std::vector<StimulusCheckRecord>& records);
+  /// Forgets a file's check (it was found changed): the next start hashes it in full.
+  void forgetStimulusCheck(const std::string& file);
   /// Number of events of a kind (for tests and reports).
   int countEvents(const std::string& kind) const;
 
@@ -193,12 +218,18 @@ class Store {
   std::unique_ptr<Impl> impl_;  // prepared statements, the background checkpointer
 };
 
+/// The stimulus_checks records of the study database at `path`, read
+/// read-only without creating or changing it; empty when there is no such
+/// file or it cannot be read as a study database of schema 3 or later (then
+/// every file is hashed in full, and the Store's opening reports what is wrong).
+std::map<std::string, StimulusCheckRecord> readStimulusChecks(const std::filesystem::path& path);
+
 /// Current UTC time as ISO 8601 with milliseconds.
 std::string utcNow();
 
 /// The tidy CSV of Store::trials(): subject,session,trial,stimulus,item,
 /// condition,snr_db,response,correct,rt_ms,rt_from_start_ms,replays,
-/// av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames.
+/// av_offset_mean_ms,av_offset_max_ms,late_frames,dropped_frames,mode,playback_fault.
 std::string trialsCsv(const std::vector<TrialRow>& rows);
 
 }  // namespace fala::experiment

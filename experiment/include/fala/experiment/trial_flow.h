@@ -12,6 +12,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,25 @@ class TrialFlow {
   const std::vector<double>& commitLatencies_ms() const { return commit_ms_; }
   /// Playback report of every committed test answer, in order.
   const std::vector<PlaybackReport>& reports() const { return reports_; }
+  /// Test answers of this run whose playback was faulty (flagged; docs/session-gui.md, "Honest trials").
+  int faultyTrials() const { return faulty_; }
+  /// Re-presentations of faulty trials answered in this run.
+  int representedTrials() const { return represented_; }
+  /// The fault of the last test answer ("" when its playback was fine).
+  const std::string& lastFault() const { return lastFault_; }
+  /// Checks each stimulus before it plays ("" when it may play, else what is
+  /// wrong): a trial whose file changed since the start-up check is refused,
+  /// and the session stops as aborted, every answer kept (docs/session-gui.md, "Start-up").
+  void setStimulusCheck(std::function<std::string(const Stimulus&)> check) { check_ = std::move(check); }
+  /// Why a trial was refused ("" when none was); the file refused.
+  const std::string& refusal() const { return refusal_; }
+  const std::string& refusedFile() const { return refusedFile_; }
+  /// After a practice answer, during the interval: whether it was right (practice feedback).
+  std::optional<bool> practiceFeedback() const {
+    return screen_ == Screen::InterTrial ? practiceRight_ : std::nullopt;
+  }
+  /// The trial being played or answered presents a faulty trial again.
+  bool representing() const { return !inPractice_ && session_.representing(); }
 
  private:
   bool practicePhase() const { return practiceIndex_ < static_cast<int>(practice_.size()); }
@@ -113,6 +133,12 @@ class TrialFlow {
 
   std::vector<double> commit_ms_;
   std::vector<PlaybackReport> reports_;
+  int faulty_ = 0, represented_ = 0;
+  std::string lastFault_;
+  std::function<std::string(const Stimulus&)> check_;
+  std::string refusal_, refusedFile_;
+  std::optional<bool> practiceRight_;
+  void refuse(const std::string& problem);
 };
 
 /// The practice stimuli of a set: for each protocol practice item, its

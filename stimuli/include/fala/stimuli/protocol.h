@@ -162,6 +162,34 @@ struct SessionSettings {
   ScheduleSettings schedule;
 };
 
+/// [playback]: when a trial's playback counts as faulty (docs/session-gui.md,
+/// "Honest trials"): more dropped or late frames than allowed, or a frame
+/// presented further than max_av_offset_ms from its time on the audio clock.
+/// A faulty trial is flagged and stored as such; with represent_faulty it is
+/// presented again at the end of its block (at most represent_limit times).
+struct PlaybackSettings {
+  int maxDroppedFrames = 0;
+  int maxLateFrames = 0;
+  /// The audio-leading detectability threshold of ITU-R BT.1359-1 (1998): sound
+  /// 45 ms before the picture is detectable (a late frame lags its sound).
+  double maxAvOffset_ms = 45.0;
+  bool representFaulty = false;
+  int representLimit = 1;
+};
+
+/// [texts]: what the subject and the operator read in the session window
+/// (docs/session-gui.md, "Texts"). `language` picks the built-in texts of the
+/// subject's screens ("pt-BR", the default, or "en"); `operatorLanguage` (by
+/// default the same) those of the operator, all in that one language. A
+/// non-empty text below replaces the built-in one of its screen; in
+/// `instructions`, "{carrier}" and "{none}" stand for the carrier text and the
+/// none label; in `practiceWrong`, "{answer}" for the right item's label.
+struct TextSettings {
+  std::string language = "pt-BR";
+  std::string operatorLanguage = "pt-BR";
+  std::string instructions, practiceDone, practiceCorrect, practiceWrong, breakText, end;
+};
+
 /// [face]: eyes that live and the camera of the talking-head conditions
 /// (docs/face-life.md, protocols/README.md). Off unless the protocol says so.
 struct FaceSettings {
@@ -220,6 +248,8 @@ struct Protocol {
   LevelSettings levels;
   std::vector<Condition> conditions;
   SessionSettings session;
+  PlaybackSettings playback;
+  TextSettings texts;
   FaceSettings face;
   OutputSettings output;
   /// [procedure]; for an adaptive protocol `noise.snrs_db` is its grid (the
