@@ -127,6 +127,7 @@ fala_fuzzer(trials_csv SOURCES ${_core} ${_study} ${CMAKE_SOURCE_DIR}/analysis/s
                                ${CMAKE_SOURCE_DIR}/analysis/src/trials_db.cpp
             LIBS -lsqlite3 -lcrypto)
 fala_fuzzer(manifest SOURCES ${_protocol} ${CMAKE_SOURCE_DIR}/experiment/src/study_loader.cpp
+                             ${CMAKE_SOURCE_DIR}/experiment/src/stimulus_check.cpp
                              ${CMAKE_SOURCE_DIR}/stimuli/src/set_check.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/manifest.cpp
                              ${CMAKE_SOURCE_DIR}/stimuli/src/face_settings.cpp ${CMAKE_SOURCE_DIR}/stimuli/src/noise.cpp
                              ${CMAKE_SOURCE_DIR}/player/motion/src/face_life.cpp
