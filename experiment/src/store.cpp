@@ -280,7 +280,8 @@ struct Store::Impl {
             path),
         checkpointer(path),
         heartbeat(path) {}
-  Statement insertResponse, firstOpen, trialCount, insertEvent, insertAdaptive, begin, commit, owner, supersede;
+  Statement insertResponse, firstOpen, trialCount, insertEvent, insertAdaptive, begin, commit, owner,
+      supersede;
   Checkpointer checkpointer;
   Heartbeat heartbeat;  // owns the sessions this Store began and has not ended
   const SessionOwner me = thisProcess();

@@ -338,9 +338,10 @@ TEST(StoreMigration, ASchemaVersion1DatabaseKeepsEveryAnswer) {
   // Schema version 1 is the current version without session_owners,
   // adaptive_trials (3), responses.playback_fault and stimulus_checks (4):
   // the database as fala 1 left it, with a session still "running".
-  live::sql(db,
-            "DROP TABLE session_owners; DROP TABLE adaptive_trials; DROP TABLE stimulus_checks; ALTER TABLE "
-            "responses DROP COLUMN playback_fault; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
+  live::sql(
+      db,
+      "DROP TABLE session_owners; DROP TABLE adaptive_trials; DROP TABLE stimulus_checks; ALTER TABLE "
+      "responses DROP COLUMN playback_fault; UPDATE meta SET value = '1' WHERE key = 'schema_version';");
   const std::string before = live::scalar(
       db, "SELECT group_concat(id || ':' || trial || ':' || answer || ':' || undone, ';') FROM responses");
   ASSERT_EQ(std::count(before.begin(), before.end(), ';'), 3) << before;
