@@ -16,6 +16,7 @@
 #include "fala/experiment/session.h"
 #include "fala/experiment/simulate.h"
 #include "fala/stimuli/protocol.h"
+#include "fala/study/schema.h"
 #include "fala/study/sqlite.h"
 
 #include "support/test_support.h"
@@ -375,11 +376,15 @@ TEST(AdaptiveSession, ASchemaVersion2DatabaseGainsTheAdaptiveTableAndKeepsEveryR
   }
   {
     study::Connection c(db.string(), study::Connection::Mode::ReadWriteCreate);
-    c.exec("DROP TABLE adaptive_trials; UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+    // Version 2 is the current schema without version 3's table and version 4's column and table.
+    c.exec(
+        "DROP TABLE adaptive_trials; DROP TABLE stimulus_checks; ALTER TABLE responses DROP COLUMN "
+        "playback_fault; UPDATE meta SET value = '2' WHERE key = 'schema_version'");
   }
   const std::string before = scalar(db, "SELECT group_concat(id || ':' || answer, ';') FROM responses");
   Store store(db);
-  EXPECT_EQ(scalar(db, "SELECT value FROM meta WHERE key = 'schema_version'"), "3");
+  EXPECT_EQ(scalar(db, "SELECT value FROM meta WHERE key = 'schema_version'"),
+            std::to_string(study::kSchemaVersion));
   EXPECT_EQ(scalar(db, "SELECT count(*) FROM sqlite_master WHERE name = 'adaptive_trials'"), "1");
   EXPECT_NE(scalar(db, "SELECT value FROM meta WHERE key = 'migrated_2_to_3'"), "");
   EXPECT_EQ(scalar(db, "SELECT group_concat(id || ':' || answer, ';') FROM responses"), before);
