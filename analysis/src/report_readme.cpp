@@ -53,6 +53,11 @@ Run and input:
   `simulated_trials`: how many of the analysed trials are simulated;
   `simulated_trials_excluded`: simulated trials in the input left out
   (without `--include-simulated` only real subjects are analysed).
+- `faulty_playback`: trials whose playback was flagged faulty against the
+  protocol's [playback] tolerances (docs/session-gui.md, "Honest trials"):
+  `included` (true with `--include-faulty-playback`, else they were left
+  out), `trials` (how many), `by_subject_condition[]` {`subject, condition,
+  trials`}.
 - `input`: `format` (`study-db`, `csv` or `generated`); `study` (from a study
   database, else null): `schema_version, study_id, protocol_hash,
   manifest_hash, created_utc, fala_version`; `protocol` (when one was read,

@@ -210,13 +210,26 @@ TEST(DefaultHead, CavityIsDarkAndBehindTheLips) {
   const MeshPart& cavity = part("mouth_cavity");
   const Landmarks& lm = head().landmarks;
   const glm::vec4 colour = m.materials.at(cavity.primitives.at(0).material).baseColor;
-  EXPECT_LT(colour.r + colour.g + colour.b, 0.15f);
-  float frontZ = -1e9f, minY = 1e9f, maxY = -1e9f;
-  for (const glm::vec3& p : cavity.positions) {
+  // Albedo = vertex shade x the material (linear): a dark mucosa red at the
+  // opening, near black at the back, never lighter deeper in.
+  ASSERT_EQ(cavity.colors.size(), cavity.positions.size());
+  auto albedo = [&](size_t v) {
+    const glm::vec4 c = cavity.colors[v] * colour;
+    return c.r + c.g + c.b;
+  };
+  float frontZ = -1e9f, minY = 1e9f, maxY = -1e9f, front = 0, back = 1e9f;
+  for (size_t v = 0; v < cavity.positions.size(); ++v) {
+    const glm::vec3& p = cavity.positions[v];
     frontZ = std::max(frontZ, p.z);
     minY = std::min(minY, p.y);
     maxY = std::max(maxY, p.y);
+    front = std::max(front, albedo(v));
+    back = std::min(back, albedo(v));
+    for (size_t w = 0; w < cavity.positions.size(); w += 37)
+      if (cavity.positions[w].z < p.z - 1.0f) EXPECT_LE(albedo(w), albedo(v) + 1e-6f) << v << " " << w;
   }
+  EXPECT_LT(front, 0.3f);
+  EXPECT_LT(back, 0.05f);
   EXPECT_LT(frontZ, lm.p1.position.z - 5.0f);  // behind the lips
   EXPECT_GT(maxY, lm.p1.position.y + 5.0f);    // spans the cleft
   EXPECT_LT(minY, lm.p3.position.y - 15.0f);   // room for the jaw to open
